@@ -1,0 +1,76 @@
+"""motes: physically-based particle animation.
+
+The public names resolve lazily, so ``import motes`` (and ``motes --help``) stays fast
+and Numba compiles nothing until a feature is used.
+"""
+
+from __future__ import annotations
+
+import importlib
+from typing import TYPE_CHECKING, Any
+
+__version__ = "0.1.0"
+
+_EXPORTS: dict[str, str] = {
+    "integrate": "motes.ode",
+    "OdeResult": "motes.ode",
+    "METHODS": "motes.ode",
+    "get_stepper": "motes.ode",
+    "ButcherTableau": "motes.ode",
+    "NonFiniteStateError": "motes.ode",
+    "Particles": "motes.state",
+    "ParticleSystem": "motes.system",
+    "Simulation": "motes.simulation",
+    "Gravity": "motes.forces",
+    "LinearDrag": "motes.forces",
+    "DampedSprings": "motes.forces",
+    "CallableForce": "motes.forces",
+    "Plane": "motes.collide",
+    "Sphere": "motes.collide",
+    "Box": "motes.collide",
+}
+
+__all__ = [
+    "METHODS",
+    "Box",
+    "ButcherTableau",
+    "CallableForce",
+    "DampedSprings",
+    "Gravity",
+    "LinearDrag",
+    "NonFiniteStateError",
+    "OdeResult",
+    "ParticleSystem",
+    "Particles",
+    "Plane",
+    "Simulation",
+    "Sphere",
+    "__version__",
+    "get_stepper",
+    "integrate",
+]
+
+if TYPE_CHECKING:
+    from motes.collide import Box, Plane, Sphere
+    from motes.forces import CallableForce, DampedSprings, Gravity, LinearDrag
+    from motes.ode import (
+        METHODS,
+        ButcherTableau,
+        NonFiniteStateError,
+        OdeResult,
+        get_stepper,
+        integrate,
+    )
+    from motes.simulation import Simulation
+    from motes.state import Particles
+    from motes.system import ParticleSystem
+
+
+def __getattr__(name: str) -> Any:
+    try:
+        module = _EXPORTS[name]
+    except KeyError:
+        raise AttributeError(f"module 'motes' has no attribute {name!r}") from None
+    value = getattr(importlib.import_module(module), name)
+    globals()[name] = value
+    return value

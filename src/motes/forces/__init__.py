@@ -1,0 +1,16 @@
+"""Forces: unary fields, n-ary springs, user callables; one protocol for all."""
+
+from motes.forces.base import ConservativeForce, Force, ForceContext
+from motes.forces.fields import Gravity, LinearDrag
+from motes.forces.springs import DampedSprings
+from motes.forces.user import CallableForce
+
+__all__ = [
+    "CallableForce",
+    "ConservativeForce",
+    "DampedSprings",
+    "Force",
+    "ForceContext",
+    "Gravity",
+    "LinearDrag",
+]

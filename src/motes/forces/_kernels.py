@@ -1,0 +1,82 @@
+"""Numba kernels of the built-in forces. Each gathers into the particle it updates."""
+
+from __future__ import annotations
+
+import numba as nb
+import numpy as np
+from numpy.typing import NDArray
+
+
+@nb.njit(parallel=True, fastmath=True, cache=True, error_model="numpy")
+def add_uniform_acceleration(
+    mass: NDArray[np.float64], acceleration: NDArray[np.float64], out: NDArray[np.float64]
+) -> None:
+    """``out[i] += m_i g``."""
+    for i in nb.prange(out.shape[0]):
+        for k in range(out.shape[1]):
+            out[i, k] += mass[i] * acceleration[k]
+
+
+@nb.njit(parallel=True, fastmath=True, cache=True, error_model="numpy")
+def add_linear_drag(
+    velocity: NDArray[np.float64], coefficient: float, out: NDArray[np.float64]
+) -> None:
+    """``out[i] -= k_d v_i``."""
+    for i in nb.prange(out.shape[0]):
+        for k in range(out.shape[1]):
+            out[i, k] -= coefficient * velocity[i, k]
+
+
+@nb.njit(inline="always")
+def _spring_force_on_a(
+    position: NDArray[np.float64],
+    velocity: NDArray[np.float64],
+    a: int,
+    b: int,
+    rest_length: float,
+    stiffness: float,
+    damping: float,
+    force: NDArray[np.float64],
+) -> None:
+    dim = position.shape[1]
+    length_sq = 0.0
+    for k in range(dim):
+        length_sq += (position[a, k] - position[b, k]) ** 2
+    length = np.sqrt(length_sq)
+    if length == 0.0:
+        for k in range(dim):
+            force[k] = 0.0
+        return
+    rate = 0.0
+    for k in range(dim):
+        rate += (velocity[a, k] - velocity[b, k]) * (position[a, k] - position[b, k])
+    magnitude = -(stiffness * (length - rest_length) + damping * rate / length) / length
+    for k in range(dim):
+        force[k] = magnitude * (position[a, k] - position[b, k])
+
+
+@nb.njit(parallel=True, cache=True, error_model="numpy")
+def add_damped_springs(
+    position: NDArray[np.float64],
+    velocity: NDArray[np.float64],
+    pairs: NDArray[np.int64],
+    rest_length: NDArray[np.float64],
+    stiffness: NDArray[np.float64],
+    damping: NDArray[np.float64],
+    offsets: NDArray[np.int64],
+    incident: NDArray[np.int64],
+    out: NDArray[np.float64],
+) -> None:
+    """Damped springs gathered per particle over its incident springs (CSR ``offsets``)."""
+    dim = position.shape[1]
+    for i in nb.prange(out.shape[0]):
+        force = np.empty(dim)
+        for q in range(offsets[i], offsets[i + 1]):
+            s = incident[q]
+            a, b = pairs[s, 0], pairs[s, 1]
+            _spring_force_on_a(
+                position, velocity, a, b, rest_length[s], stiffness[s], damping[s], force
+            )
+            sign = 1.0 if a == i else -1.0
+            for k in range(dim):
+                out[i, k] += sign * force[k]

@@ -1,0 +1,102 @@
+"""Numba kernels shared by the Runge–Kutta steppers.
+
+Each kernel exists in a serial and a parallel build: thread start-up costs more than
+it saves on the small state vectors of textbook ODEs, so the stepper picks the build
+by the length of the state.
+"""
+
+from __future__ import annotations
+
+import numba as nb
+import numpy as np
+from numpy.typing import NDArray
+
+PARALLEL_THRESHOLD = 32_768
+"""State length from which the parallel builds are used."""
+
+
+def _lincomb(
+    y: NDArray[np.float64],
+    h: float,
+    coeffs: NDArray[np.float64],
+    stages: NDArray[np.float64],
+    count: int,
+    out: NDArray[np.float64],
+) -> None:
+    # out = y + h * sum_j coeffs[j] * stages[j] over the first `count` stages, fused in one pass.
+    for i in nb.prange(y.shape[0]):
+        acc = 0.0
+        for j in range(count):
+            acc += coeffs[j] * stages[j, i]
+        out[i] = y[i] + h * acc
+
+
+def _error_norm(
+    y: NDArray[np.float64],
+    y_new: NDArray[np.float64],
+    h: float,
+    error_weights: NDArray[np.float64],
+    stages: NDArray[np.float64],
+    rtol: float,
+    atol: float,
+) -> float:
+    # RMS of the scaled local error estimate (Hairer, Nørsett & Wanner I, eq. II.4.11).
+    total = 0.0
+    for i in nb.prange(y.shape[0]):
+        err = 0.0
+        for j in range(stages.shape[0]):
+            err += error_weights[j] * stages[j, i]
+        scale = atol + rtol * max(abs(y[i]), abs(y_new[i]))
+        ratio = h * err / scale
+        total += ratio * ratio
+    return float(np.sqrt(total / max(y.shape[0], 1)))
+
+
+def _all_finite(values: NDArray[np.float64]) -> bool:
+    bad = 0
+    for i in nb.prange(values.shape[0]):
+        if not np.isfinite(values[i]):
+            bad += 1
+    return bad == 0
+
+
+
+lincomb_serial = nb.njit(cache=True, error_model="numpy")(_lincomb)
+lincomb_parallel = nb.njit(parallel=True, cache=True, error_model="numpy")(_lincomb)
+error_norm_serial = nb.njit(cache=True, error_model="numpy")(_error_norm)
+error_norm_parallel = nb.njit(parallel=True, cache=True, error_model="numpy")(_error_norm)
+all_finite_serial = nb.njit(cache=True, error_model="numpy")(_all_finite)
+all_finite_parallel = nb.njit(parallel=True, cache=True, error_model="numpy")(_all_finite)
+
+
+def lincomb(
+    y: NDArray[np.float64],
+    h: float,
+    coeffs: NDArray[np.float64],
+    stages: NDArray[np.float64],
+    count: int,
+    out: NDArray[np.float64],
+) -> None:
+    """``out = y + h Σ_{j<count} coeffs[j] stages[j]``; arrays 1-D of length N, stages (s, N)."""
+    kernel = lincomb_parallel if y.shape[0] >= PARALLEL_THRESHOLD else lincomb_serial
+    kernel(y, h, coeffs, stages, count, out)
+
+
+def error_norm(
+    y: NDArray[np.float64],
+    y_new: NDArray[np.float64],
+    h: float,
+    error_weights: NDArray[np.float64],
+    stages: NDArray[np.float64],
+    rtol: float,
+    atol: float,
+) -> float:
+    """Scaled RMS norm of the embedded error estimate ``h Σ_j e_j stages[j]``."""
+    kernel = error_norm_parallel if y.shape[0] >= PARALLEL_THRESHOLD else error_norm_serial
+    return float(kernel(y, y_new, h, error_weights, stages, rtol, atol))
+
+
+def all_finite(values: NDArray[np.float64]) -> bool:
+    """Whether every entry of the 1-D array is finite."""
+    kernel = all_finite_parallel if values.shape[0] >= PARALLEL_THRESHOLD else all_finite_serial
+    return bool(kernel(values))

@@ -1,0 +1,107 @@
+"""The ODE contract: systems, steppers and what a step reports.
+
+How to add an integrator
+------------------------
+Subclass :class:`Stepper`, set ``name``, ``order`` and ``adaptive``, and implement
+:meth:`Stepper.step`. A step reads the state vector ``y`` (1-D, float64), calls
+``system.derivative(t, y_stage, out)`` as often as it needs, and returns the new state
+with a :class:`StepInfo`. Keep stage buffers on the instance between steps and count
+every derivative evaluation in ``StepInfo.nfev``. If the stepper caches a derivative
+from the end of the previous step (FSAL), :meth:`Stepper.reset` must drop it: drivers
+call ``reset`` whenever the state was changed between steps (collisions, emission).
+Then add the class to :data:`motes.ode.registry.METHODS`; the generic tests in
+``tests/ode`` pick it up from there.
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from dataclasses import dataclass
+from typing import ClassVar, Protocol, runtime_checkable
+
+import numpy as np
+from numpy.typing import NDArray
+
+__all__ = ["OdeSystem", "StateSystem", "StepInfo", "Stepper"]
+
+
+@runtime_checkable
+class OdeSystem(Protocol):
+    """Anything with a derivative: y' = f(t, y)."""
+
+    def derivative(self, t: float, y: NDArray[np.float64], out: NDArray[np.float64]) -> None:
+        """Write f(t, y) into ``out`` (same shape as ``y``)."""
+
+
+@runtime_checkable
+class StateSystem(OdeSystem, Protocol):
+    """An ODE system that also owns its state (Witkin & Baraff's get/set state)."""
+
+    def state(self) -> NDArray[np.float64]:
+        """The current state vector, 1-D; a view where possible."""
+
+    def set_state(self, y: NDArray[np.float64]) -> None:
+        """Replace the current state by ``y``."""
+
+
+@dataclass(frozen=True, slots=True)
+class StepInfo:
+    """What one attempted step did.
+
+    Attributes
+    ----------
+    accepted : bool
+        False when an adaptive stepper rejected the step (the state is unchanged).
+    nfev : int
+        Derivative evaluations spent on this attempt.
+    error : float or None
+        Scaled error norm of an adaptive step (≤ 1 means accepted).
+    dt_next : float or None
+        Step size proposed for the next attempt (adaptive steppers).
+    """
+
+    accepted: bool
+    nfev: int
+    error: float | None = None
+    dt_next: float | None = None
+
+
+class Stepper(ABC):
+    """Advances an :class:`OdeSystem` by one step. See the module docstring for the contract."""
+
+    name: ClassVar[str]
+    order: ClassVar[int]
+    adaptive: ClassVar[bool] = False
+    second_order: ClassVar[bool] = False
+    """True for methods that need the state split into positions then velocities."""
+
+    @abstractmethod
+    def step(
+        self, system: OdeSystem, t: float, y: NDArray[np.float64], dt: float
+    ) -> tuple[NDArray[np.float64], StepInfo]:
+        """Take one step of size ``dt`` from ``(t, y)``.
+
+        Parameters
+        ----------
+        system : OdeSystem
+            Provides ``derivative(t, y, out)``.
+        t : float
+            Current time.
+        y : ndarray, shape (N,)
+            Current state, float64, C-contiguous. Not modified.
+        dt : float
+            Step size (> 0).
+
+        Returns
+        -------
+        y_new : ndarray, shape (N,)
+            The new state, in a buffer owned by the stepper that the next call overwrites.
+            A rejected adaptive step returns ``y`` itself.
+        info : StepInfo
+        """
+
+    def reset(self) -> None:  # noqa: B027 - optional hook, empty by default
+        """Forget anything cached from the previous step (the state was changed outside)."""
+
+    def __repr__(self) -> str:
+        return f"{type(self).__name__}()"

@@ -1,0 +1,1 @@
+"""Rendering: plots of studies and frames of scenes."""

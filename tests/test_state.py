@@ -1,0 +1,64 @@
+"""Particles: the state block, views, growth, removal and stable ids."""
+
+import numpy as np
+import pytest
+
+from motes.state import FieldSpec, Particles
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_views_share_memory_with_the_state_block(dim):
+    particles = Particles(dim, capacity=2)
+    particles.add(np.ones((5, dim)), np.full((5, dim), 2.0))
+    state = particles.state()
+    assert state.shape == (2 * 5 * dim,)
+    assert np.shares_memory(state, particles.position)
+    assert np.shares_memory(state, particles.velocity)
+    np.testing.assert_array_equal(state[: 5 * dim], 1.0)
+    np.testing.assert_array_equal(state[5 * dim :], 2.0)
+    particles.position[0, 0] = 7.0
+    assert state[0] == 7.0
+
+
+def test_growth_keeps_data_and_ids():
+    particles = Particles(2, capacity=1, fields={"age": FieldSpec(default=0.5)})
+    first = particles.add([[0.0, 0.0]], [[1.0, 1.0]], mass=2.0)
+    second = particles.add(np.arange(20.0).reshape(10, 2), age=3.0)
+    assert particles.capacity >= 11
+    np.testing.assert_array_equal(particles.id, np.concatenate([first, second]))
+    np.testing.assert_array_equal(particles.velocity[0], [1.0, 1.0])
+    assert particles.mass[0] == 2.0
+    assert particles.field("age")[0] == 0.5
+    np.testing.assert_array_equal(particles.field("age")[1:], 3.0)
+
+
+def test_remove_keeps_order_and_never_reuses_ids():
+    particles = Particles(3)
+    particles.add(np.arange(30.0).reshape(10, 3), np.arange(30.0).reshape(10, 3) * 10)
+    dead = np.zeros(10, dtype=bool)
+    dead[[1, 4, 5]] = True
+    assert particles.remove(dead) == 3
+    np.testing.assert_array_equal(particles.id, [0, 2, 3, 6, 7, 8, 9])
+    np.testing.assert_array_equal(particles.position[:, 0], [0, 6, 9, 18, 21, 24, 27])
+    np.testing.assert_array_equal(particles.velocity[:, 0], [0, 60, 90, 180, 210, 240, 270])
+    new = particles.add([[0.0, 0.0, 0.0]])
+    assert new[0] == 10
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "error"),
+    [
+        ({"position": [[0.0, 0.0]], "mass": -1.0}, ValueError),
+        ({"position": [[0.0, 0.0]], "mass": 0.0}, ValueError),
+        ({"position": [[0.0, 0.0, 0.0]]}, ValueError),
+        ({"position": [[0.0, 0.0]], "unknown": 1.0}, KeyError),
+    ],
+)
+def test_bad_particles_are_refused(kwargs, error):
+    with pytest.raises(error):
+        Particles(2).add(**kwargs)
+
+
+def test_dimension_must_be_two_or_three():
+    with pytest.raises(ValueError, match="dim"):
+        Particles(4)
