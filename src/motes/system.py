@@ -4,16 +4,23 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any, cast
 
 import numpy as np
 from numpy.typing import NDArray
 
+from motes._fused_rk import fused_rk_kernel
 from motes.collide import Collider
 from motes.forces.base import ConservativeForce, Force, ForceContext
 from motes.forces.fields import Gravity
+from motes.forces.pointwise import PointwiseForce, chain_kernels, pack_parameters
+from motes.ode.tableau import ButcherTableau
 from motes.state import Particles
 
 __all__ = ["ParticleSystem"]
+
+PointwisePlan = tuple[tuple[Any, ...], NDArray[np.float64], NDArray[np.int64]]
+"""Kernels, packed parameters and offsets of a system whose forces are all pointwise."""
 
 
 @dataclass(kw_only=True)
@@ -46,6 +53,14 @@ class ParticleSystem:
         for force in self.forces:
             if not isinstance(force, Force):
                 raise TypeError(f"{force!r} has no accumulate(ctx, out) method")
+        self._pointwise: PointwisePlan | None = None
+        if all(isinstance(force, PointwiseForce) for force in self.forces):
+            pointwise = cast(list[PointwiseForce], self.forces)
+            params, offsets = pack_parameters(pointwise)
+            # Read the kernel off the class: a Numba dispatcher read through an instance binds
+            # to it like a method, and a new object each time defeats the kernel cache.
+            kernels = tuple(type(f).pointwise_kernel for f in pointwise)
+            self._pointwise = (kernels, params, offsets)
 
     @property
     def dim(self) -> int:
@@ -87,6 +102,28 @@ class ParticleSystem:
         accumulator = out[size : 2 * size].reshape(n, d)
         self.forces_at(t, y, accumulator)
         accumulator /= self.particles.mass[:, None]
+
+    def explicit_rk_step(
+        self,
+        tableau: ButcherTableau,
+        t: float,
+        y: NDArray[np.float64],
+        dt: float,
+        out: NDArray[np.float64],
+    ) -> bool:
+        """Take a whole explicit Runge–Kutta step in one fused kernel, if possible.
+
+        Possible when every force is pointwise (:mod:`motes.forces.pointwise`): then
+        ``y + dt Σ b_i k_i`` is written into ``out`` and True returned; otherwise nothing
+        is done and False returned, and the stepper evaluates stage by stage.
+        """
+        if self._pointwise is None:
+            return False
+        kernels, params, offsets = self._pointwise
+        kernel = fused_rk_kernel(chain_kernels(kernels))
+        kernel(y, self.particles.n, self.particles.dim, t, dt, tableau.a, tableau.b, tableau.c,
+               self.particles.mass, params, offsets, out)
+        return True
 
     def post_step(self, t: float, dt: float) -> bool:
         """Resolve collisions after a step; return True if any particle was touched."""

@@ -80,3 +80,18 @@ def add_damped_springs(
             sign = 1.0 if a == i else -1.0
             for k in range(dim):
                 out[i, k] += sign * force[k]
+
+
+@nb.njit(inline="always")
+def uniform_acceleration_pointwise(t, x, v, m, base, d, params, acc):  # type: ignore[no-untyped-def]
+    """Pointwise gravity: ``a += g`` with ``params = g``."""
+    for k in range(d):
+        acc[base + k] += params[k]
+
+
+@nb.njit(inline="always")
+def linear_drag_pointwise(t, x, v, m, base, d, params, acc):  # type: ignore[no-untyped-def]
+    """Pointwise drag: ``a −= (k_d/m) v`` with ``params = (k_d,)``."""
+    rate = params[0] / m
+    for k in range(d):
+        acc[base + k] -= rate * v[base + k]

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from typing import Any, ClassVar
 
 import numpy as np
 from numpy.typing import NDArray
@@ -26,6 +27,7 @@ class Gravity:
 
     acceleration: Sequence[float]
     _g: NDArray[np.float64] = field(init=False, repr=False)
+    pointwise_kernel: ClassVar[Any] = _kernels.uniform_acceleration_pointwise
 
     def __post_init__(self) -> None:
         g = np.asarray(self.acceleration, dtype=np.float64)
@@ -40,6 +42,9 @@ class Gravity:
     def accumulate(self, ctx: ForceContext, out: NDArray[np.float64]) -> None:
         self._check(ctx)
         _kernels.add_uniform_acceleration(ctx.mass, self._g, out)
+
+    def pointwise_parameters(self) -> NDArray[np.float64]:
+        return self._g
 
     def energy(self, ctx: ForceContext) -> float:
         """``E = −Σ_i m_i g·x_i``."""
@@ -58,6 +63,7 @@ class LinearDrag:
     """
 
     coefficient: float
+    pointwise_kernel: ClassVar[Any] = _kernels.linear_drag_pointwise
 
     def __post_init__(self) -> None:
         if not self.coefficient >= 0:
@@ -65,3 +71,6 @@ class LinearDrag:
 
     def accumulate(self, ctx: ForceContext, out: NDArray[np.float64]) -> None:
         _kernels.add_linear_drag(ctx.velocity, float(self.coefficient), out)
+
+    def pointwise_parameters(self) -> NDArray[np.float64]:
+        return np.array([self.coefficient], dtype=np.float64)

@@ -17,12 +17,12 @@ from __future__ import annotations
 
 from abc import ABC, abstractmethod
 from dataclasses import dataclass
-from typing import ClassVar, Protocol, runtime_checkable
+from typing import Any, ClassVar, Protocol, runtime_checkable
 
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["OdeSystem", "StateSystem", "StepInfo", "Stepper"]
+__all__ = ["FusedRKSystem", "OdeSystem", "StateSystem", "StepInfo", "Stepper"]
 
 
 @runtime_checkable
@@ -42,6 +42,26 @@ class StateSystem(OdeSystem, Protocol):
 
     def set_state(self, y: NDArray[np.float64]) -> None:
         """Replace the current state by ``y``."""
+
+
+@runtime_checkable
+class FusedRKSystem(OdeSystem, Protocol):
+    """A system that can evaluate a whole explicit Runge–Kutta step itself.
+
+    Systems whose derivative decouples into independent pieces (particles under
+    pointwise forces) can run all stages of a piece while it is in cache. The result
+    must equal the stage-by-stage step to round-off; the generic tests check that.
+    """
+
+    def explicit_rk_step(
+        self,
+        tableau: Any,
+        t: float,
+        y: NDArray[np.float64],
+        dt: float,
+        out: NDArray[np.float64],
+    ) -> bool:
+        """Write the step's result into ``out`` and return True, or return False untouched."""
 
 
 @dataclass(frozen=True, slots=True)

@@ -8,7 +8,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from motes.ode import _kernels
-from motes.ode.base import OdeSystem, StepInfo, Stepper
+from motes.ode.base import FusedRKSystem, OdeSystem, StepInfo, Stepper
 from motes.ode.tableau import EULER, HEUN, MIDPOINT, RK4, ButcherTableau
 
 __all__ = ["Euler", "ExplicitRK", "Heun", "Midpoint", "RungeKutta4"]
@@ -70,6 +70,10 @@ class ExplicitRK(Stepper):
     ) -> tuple[NDArray[np.float64], StepInfo]:
         buf = self._buffers
         buf.ensure(y.shape[0])
+        if isinstance(system, FusedRKSystem) and system.explicit_rk_step(
+            self.tableau, t, y, dt, buf.out
+        ):
+            return buf.out, StepInfo(accepted=True, nfev=self.tableau.stages)
         self._stages(system, t, y, dt)
         _kernels.lincomb(y, dt, self.tableau.b, buf.k, self.tableau.stages, buf.out)
         return buf.out, StepInfo(accepted=True, nfev=self.tableau.stages)
