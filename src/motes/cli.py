@@ -8,6 +8,8 @@ from __future__ import annotations
 
 import json
 import sys
+from collections.abc import Iterator
+from contextlib import contextmanager
 from enum import StrEnum
 from pathlib import Path
 from typing import Annotated, Any, NoReturn
@@ -172,42 +174,321 @@ def lab_field(
     Console().print(table)
 
 
+class MovieFormat(StrEnum):
+    mp4 = "mp4"
+    gif = "gif"
+    png = "png"
+    none = "none"
+
+
+SetOption = Annotated[
+    list[str] | None,
+    typer.Option("--set", help="Override a scene value: key.path=value (TOML syntax)."),
+]
+
+
+@contextmanager
+def _user_errors() -> Iterator[None]:
+    """Turn the exceptions that mean "your input is wrong" into one line and exit code 2."""
+    from motes.scene.load import SceneError
+    from motes.simulation import SimulationError
+
+    try:
+        yield
+    except SceneError as error:
+        fail(str(error))
+    except SimulationError as error:
+        fail(str(error), code=1)
+    except (ValueError, KeyError, FileNotFoundError) as error:
+        fail(str(error).strip("'\""))
+    except OSError as error:
+        where = f" {error.filename}" if error.filename else ""
+        fail(f"cannot write{where}: {error.strerror or error}")
+
+
+def _load(scene: str, overrides: list[str] | None, seed: int | None = None) -> Any:
+    from motes.scene.load import load_scene
+
+    if seed is not None and seed < 0:
+        fail(f"--seed must be ≥ 0, got {seed}")
+    return load_scene(scene, tuple(overrides or ()), seed=seed)
+
+
+def _progress_printer(quiet: bool) -> Any:
+    """A per-frame callback: a rich bar on a terminal, plain lines elsewhere, nothing if quiet."""
+    if quiet:
+        return None, None
+    import time
+
+    from rich.console import Console
+
+    console = Console(stderr=True)
+    started = time.perf_counter()
+    if console.is_terminal:
+        from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
+
+        bar = Progress(TextColumn("frame {task.completed}/{task.total}"), BarColumn(),
+                       TextColumn("t={task.fields[t]:.3f} s  {task.fields[rate]:.0f} steps/s"),
+                       TimeRemainingColumn(), console=console, transient=True)
+        task = bar.add_task("run", total=1, t=0.0, rate=0.0)
+        bar.start()
+
+        def update(sim: Any, total: int) -> None:
+            elapsed = max(time.perf_counter() - started, 1e-9)
+            bar.update(task, completed=sim.frame, total=total, t=sim.t, rate=sim.steps / elapsed)
+
+        return update, bar.stop
+    last = [0.0]
+
+    def plain(sim: Any, total: int) -> None:
+        now = time.perf_counter()
+        if now - last[0] >= 2.0 or sim.frame == total:
+            last[0] = now
+            rate = sim.steps / max(now - started, 1e-9)
+            console.print(f"frame {sim.frame}/{total}  t={sim.t:.4g} s  steps={sim.steps}  "
+                          f"{rate:.0f} steps/s", highlight=False)
+
+    return plain, None
+
+
+def _finish(out: Path, render: MovieFormat, export: str | None, quiet: bool,
+            render_settings: dict[str, Any]) -> None:
+    """Render and export after a run or resume."""
+    if render is not MovieFormat.none:
+        from motes.render.movie import MovieSettings, render_run
+
+        path = render_run(out, MovieSettings.from_scene(render_settings), render.value)
+        if not quiet:
+            typer.echo(f"wrote {path}")
+    if export:
+        from motes.io.export import export_run
+
+        for path in export_run(out, tuple(f.strip() for f in export.split(",") if f.strip())):
+            if not quiet:
+                typer.echo(f"wrote {path}")
+
+
+def _check_threads(threads: int | None) -> None:
+    if threads is None:
+        return
+    import numba
+
+    limit = int(numba.config.NUMBA_NUM_THREADS)  # type: ignore[attr-defined]
+    if not 1 <= threads <= limit:
+        fail(f"--threads must be between 1 and {limit}, got {threads}")
+    numba.set_num_threads(threads)
+
+
+def _check_export(export: str | None) -> None:
+    if export:
+        from motes.io.export import EXPORT_FORMATS
+        from motes.io.export_usd import usd_available
+
+        for kind in (f.strip() for f in export.split(",") if f.strip()):
+            if kind not in EXPORT_FORMATS:
+                fail(f"--export: unknown format {kind!r}; allowed: {', '.join(EXPORT_FORMATS)}")
+            if kind == "usd" and not usd_available():
+                fail("--export usd needs usd-core: pip install 'motes[usd]'")
+
+
+@app.command("run")
+def run(
+    scene: Annotated[str, typer.Argument(help="Scene file or built-in scene name.")],
+    output: Annotated[Path | None, typer.Option("-o", "--output",
+                                                help="Output folder [motes-out/<scene>].")] = None,
+    overrides: SetOption = None,
+    seed: Annotated[int | None, typer.Option(help="Random seed (overrides the scene's).")] = None,
+    frames: Annotated[int | None, typer.Option(help="Frames to simulate.")] = None,
+    duration: Annotated[float | None, typer.Option(help="Simulated seconds.")] = None,
+    render: Annotated[MovieFormat, typer.Option(help="Movie format.")] = MovieFormat.mp4,
+    export: Annotated[str | None, typer.Option(help="Comma list of ply, vtu, usd.")] = None,
+    threads: Annotated[int | None, typer.Option(help="Numba threads.")] = None,
+    quiet: Annotated[bool, typer.Option("--quiet", help="No progress output.")] = False,
+) -> None:
+    """Simulate a scene: run.h5, diagnostics.csv, checkpoint.h5 and a movie in OUTPUT."""
+    from motes.runner import RunInterruptedError, run_scene
+
+    if frames is not None and duration is not None:
+        fail("give --frames or --duration, not both")
+    if frames is not None and not 1 <= frames <= 1_000_000:
+        fail(f"--frames must be between 1 and 1000000, got {frames}")
+    if duration is not None and not 0 < duration < 1e7:
+        fail(f"--duration must be a positive number of seconds, got {duration}")
+    _check_threads(threads)
+    _check_export(export)
+    with _user_errors():
+        loaded = _load(scene, overrides, seed)
+        out = output or Path("motes-out") / loaded.scene.name
+        count = frames
+        if duration is not None:
+            count = max(1, round(duration * loaded.scene.simulation.fps))
+        progress, stop = _progress_printer(quiet)
+        try:
+            result = run_scene(loaded, out, frames=count, progress=progress)
+        except RunInterruptedError as note:
+            fail(str(note), code=130)
+        finally:
+            if stop is not None:
+                stop()
+        if not quiet:
+            typer.echo(f"simulated {result.frames} frames ({result.steps} steps) in "
+                       f"{result.seconds:.1f} s into {out}")
+        _finish(out, render, export, quiet, loaded.scene.render.model_dump(mode="json"))
+
+
+@app.command("resume")
+def resume(
+    output: Annotated[Path, typer.Argument(help="Run folder with a checkpoint.h5.")],
+    frames: Annotated[int | None, typer.Option(help="Total frames to reach.")] = None,
+    render: Annotated[MovieFormat, typer.Option(help="Movie format.")] = MovieFormat.mp4,
+    export: Annotated[str | None, typer.Option(help="Comma list of ply, vtu, usd.")] = None,
+    threads: Annotated[int | None, typer.Option(help="Numba threads.")] = None,
+    quiet: Annotated[bool, typer.Option("--quiet", help="No progress output.")] = False,
+) -> None:
+    """Continue a run from its checkpoint, bit for bit."""
+    from motes.runner import RunInterruptedError, resume_run
+    from motes.scene.load import parse_scene
+
+    _check_threads(threads)
+    _check_export(export)
+    with _user_errors():
+        progress, stop = _progress_printer(quiet)
+        try:
+            result = resume_run(output, frames=frames, progress=progress)
+        except RunInterruptedError as note:
+            fail(str(note), code=130)
+        finally:
+            if stop is not None:
+                stop()
+        if not quiet:
+            typer.echo(f"resumed to frame {result.frames} in {result.seconds:.1f} s")
+        from motes.io.runfile import run_info
+
+        scene = parse_scene(str(run_info(output)["scene"]), "run.h5").scene
+        _finish(output, render, export, quiet, scene.render.model_dump(mode="json"))
+
+
+@app.command("render")
+def render_command(
+    output: Annotated[Path, typer.Argument(help="Run folder with a run.h5.")],
+    movie: Annotated[
+        Path | None, typer.Option("-o", "--movie", help="Movie file to write.")
+    ] = None,
+    format: Annotated[MovieFormat, typer.Option(help="Movie format.")] = MovieFormat.mp4,
+    mode: Annotated[str | None, typer.Option(help="shaded, additive or alpha.")] = None,
+    width: Annotated[int | None, typer.Option(help="Width in pixels (even).")] = None,
+    height: Annotated[int | None, typer.Option(help="Height in pixels (even).")] = None,
+    color_by: Annotated[str | None, typer.Option(help="color, speed or a field name.")] = None,
+    colormap: Annotated[str | None, typer.Option(help="A matplotlib colormap.")] = None,
+    radius_scale: Annotated[float | None, typer.Option(help="Sprite size factor.")] = None,
+    exposure: Annotated[float | None, typer.Option(help="Brightness factor.")] = None,
+    projection: Annotated[str | None, typer.Option(help="perspective or orthographic.")] = None,
+    fov: Annotated[float | None, typer.Option(help="Vertical field of view, degrees.")] = None,
+) -> None:
+    """Re-render a run from its run.h5 without simulating."""
+    from motes.io.runfile import run_info
+    from motes.render.movie import MovieSettings, render_run
+    from motes.scene.load import parse_scene
+
+    if format is MovieFormat.none:
+        fail("--format none renders nothing; choose mp4, gif or png")
+    for name, value in (("width", width), ("height", height)):
+        if value is not None and (value < 16 or value > 8192 or value % 2):
+            fail(f"--{name} must be an even number between 16 and 8192, got {value}")
+    if mode is not None and mode not in ("shaded", "additive", "alpha"):
+        fail(f"--mode must be shaded, additive or alpha, got {mode!r}")
+    if projection is not None and projection not in ("perspective", "orthographic"):
+        fail(f"--projection must be perspective or orthographic, got {projection!r}")
+    with _user_errors():
+        if not (output / "run.h5").exists():
+            raise FileNotFoundError(f"{output}: no run.h5 (run a scene there first)")
+        scene = parse_scene(str(run_info(output)["scene"]), "run.h5").scene
+        if colormap is not None:
+            from matplotlib import colormaps
+
+            if colormap not in colormaps:
+                fail(f"--colormap: unknown colormap {colormap!r}")
+        settings = MovieSettings.from_scene(
+            scene.render.model_dump(mode="json"), mode=mode, width=width, height=height,
+            color_by=color_by, colormap=colormap, radius_scale=radius_scale,
+            exposure=exposure, projection=projection, fov=fov)
+        if movie is not None:
+            _writable_file(movie)
+        path = render_run(output, settings, format.value, path=movie)
+        typer.echo(f"wrote {path}")
+
+
+@app.command("export")
+def export_command(
+    output: Annotated[Path, typer.Argument(help="Run folder with a run.h5.")],
+    format: Annotated[str, typer.Option("--format", help="Comma list of ply, vtu, usd.")],
+) -> None:
+    """Export a run's frames as PLY, VTU (+ PVD) or USD into OUTPUT/export."""
+    from motes.io.export import export_run
+
+    _check_export(format)
+    with _user_errors():
+        if not (output / "run.h5").exists():
+            raise FileNotFoundError(f"{output}: no run.h5 (run a scene there first)")
+        for path in export_run(output, tuple(f.strip() for f in format.split(",") if f.strip())):
+            typer.echo(f"wrote {path}")
+
+
+@app.command("scenes")
+def scenes() -> None:
+    """List the built-in scenes."""
+    from motes.scene.load import builtin_scenes
+
+    for name, description in builtin_scenes().items():
+        typer.echo(f"{name:<12} {description}")
+
+
+@app.command("validate")
+def validate(
+    scene: Annotated[str, typer.Argument(help="Scene file or built-in scene name.")],
+    overrides: SetOption = None,
+) -> None:
+    """Check a scene file; print 'ok' or one line naming the problem."""
+    with _user_errors():
+        loaded = _load(scene, overrides)
+        count = getattr(loaded.scene, "particle_count", lambda: 0)()
+        typer.echo(f"ok: {loaded.origin}: {loaded.scene.name}, {count} particles")
+
+
+@app.command("show")
+def show(
+    scene: Annotated[str, typer.Argument(help="Scene file or built-in scene name.")],
+    overrides: SetOption = None,
+) -> None:
+    """Print the resolved scene (every default filled in) as TOML."""
+    with _user_errors():
+        typer.echo(_load(scene, overrides).resolved_toml(), nl=False)
+
+
+@app.command("schema")
+def schema() -> None:
+    """Print the JSON Schema of scene files."""
+    from motes.scene.schema import SCENE_MODELS
+
+    schemas = {name: model.model_json_schema() for name, model in SCENE_MODELS.items()}
+    _print_json(schemas if len(schemas) > 1 else next(iter(schemas.values())))
+
+
 @app.command("demo")
 def demo(
     output: Annotated[Path, typer.Option("-o", "--output", help="Output folder.")] = Path(
         "motes-out/demo"
     ),
-    frames: Annotated[int, typer.Option(help="Frames to simulate (30 fps).")] = 150,
-    seed: Annotated[int, typer.Option(help="Random seed.")] = 1,
+    frames: Annotated[int | None, typer.Option(help="Frames to simulate.")] = None,
+    quiet: Annotated[bool, typer.Option("--quiet", help="No progress output.")] = False,
 ) -> None:
-    """Simulate the built-in demo (jelly blocks in a box) and render it to OUTPUT/movie.gif."""
-    if frames < 1 or frames > 100_000:
-        fail(f"--frames must be between 1 and 100000, got {frames}")
-    try:
-        output.mkdir(parents=True, exist_ok=True)
-    except OSError as error:
-        fail(f"cannot create output folder {output}: {error.strerror}")
-    import numpy as np
+    """Run the best built-in scene and render OUTPUT/movie.mp4."""
+    run(scene=DEMO_SCENE, output=output, overrides=None, seed=None, frames=frames,
+        duration=None, render=MovieFormat.mp4, export=None, threads=None, quiet=quiet)
 
-    from motes.demo import build_jelly_box
-    from motes.render.mpl import FrameRecorder, write_gif
-    from motes.simulation import SimulationError
 
-    simulation, springs = build_jelly_box(seed=seed)
-    recorder = FrameRecorder()
-    simulation.observers = [recorder]
-    typer.echo(f"simulating {frames} frames of {simulation.system.particles.n} particles ...")
-    try:
-        simulation.run(frames=frames)
-    except SimulationError as error:
-        fail(str(error), code=1)
-    movie = output / "movie.gif"
-    typer.echo(f"rendering {movie} ...")
-    particles = simulation.system.particles
-    write_gif(movie, recorder.positions, bounds=(0.0, 2.0, 0.0, 1.6),
-              colors=np.asarray(particles.field("color")), pairs=springs.index_pairs,
-              fps=simulation.fps)
-    typer.echo(f"wrote {movie}")
+DEMO_SCENE = "bounce"
+"""The built-in scene ``motes demo`` runs; keep it the best-looking one."""
 
 
 @app.command("version")

@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
 from motes.ode.base import Stepper
 from motes.ode.driver import NonFiniteStateError, StepSizeCollapseError, advance
@@ -127,6 +128,25 @@ class Simulation:
         self.nfev += stats.nfev
         self._dt_next = stats.dt_next
         self._notify()
+
+    def get_state(self) -> dict[str, Any]:
+        """Counters and stepper memory at a frame boundary, for checkpoints."""
+        return {
+            "t": self.t, "frame": self.frame, "steps": self.steps, "rejected": self.rejected,
+            "nfev": self.nfev, "dt_next": self._dt_next, "started": self._started,
+            "stepper": self._stepper.get_state(),
+        }
+
+    def set_state(self, state: dict[str, Any]) -> None:
+        """Restore :meth:`get_state` (the system's particles are restored separately)."""
+        self.t = float(state["t"])
+        self.frame = int(state["frame"])
+        self.steps = int(state["steps"])
+        self.rejected = int(state["rejected"])
+        self.nfev = int(state["nfev"])
+        self._dt_next = None if state["dt_next"] is None else float(state["dt_next"])
+        self._started = bool(state["started"])
+        self._stepper.set_state(state["stepper"])
 
     def run(self, *, frames: int | None = None, duration: float | None = None) -> None:
         """Simulate a number of frames, or for a duration in seconds (rounded to frames)."""

@@ -233,6 +233,31 @@ class Particles:
             self._fields[name][: self.n] = values
         return removed
 
+    def snapshot(self) -> dict[str, NDArray[np.generic]]:
+        """Copies of every live array plus the id counter, for checkpoints."""
+        data: dict[str, NDArray[np.generic]] = {
+            "position": self.position.copy(), "velocity": self.velocity.copy(),
+            "mass": self.mass.copy(), "id": self.id.copy(),
+            "next_id": np.array(self._next_id, dtype=np.int64),
+        }
+        for name in self._specs:
+            data[f"field/{name}"] = self.field(name).copy()
+        return data
+
+    def restore(self, data: dict[str, NDArray[np.generic]]) -> None:
+        """Replace every particle by those of a :meth:`snapshot` (same fields)."""
+        position = np.asarray(data["position"], dtype=np.float64)
+        n = position.shape[0]
+        self.n = 0
+        self._grow(n)
+        self.n = n
+        self._write_live(position, np.asarray(data["velocity"], dtype=np.float64))
+        self._mass[:n] = data["mass"]
+        self._id[:n] = data["id"]
+        self._next_id = int(np.asarray(data["next_id"]))
+        for name in self._specs:
+            self._fields[name][:n] = data[f"field/{name}"]
+
     @property
     def next_id(self) -> int:
         """The id the next particle will get."""

@@ -31,6 +31,11 @@ def _lincomb(
         out[i] = y[i] + h * acc
 
 
+_NORM_CHUNK = 4096
+"""Partial sums of the error norm run over fixed chunks, so the total does not depend on
+the number of threads (a plain parallel reduction would, in its last bits)."""
+
+
 def _error_norm(
     y: NDArray[np.float64],
     y_new: NDArray[np.float64],
@@ -41,15 +46,23 @@ def _error_norm(
     atol: float,
 ) -> float:
     # RMS of the scaled local error estimate (Hairer, Nørsett & Wanner I, eq. II.4.11).
+    size = y.shape[0]
+    chunks = (size + _NORM_CHUNK - 1) // _NORM_CHUNK
+    partial = np.zeros(chunks)
+    for chunk in nb.prange(chunks):
+        total = 0.0
+        for i in range(chunk * _NORM_CHUNK, min(size, (chunk + 1) * _NORM_CHUNK)):
+            err = 0.0
+            for j in range(stages.shape[0]):
+                err += error_weights[j] * stages[j, i]
+            scale = atol + rtol * max(abs(y[i]), abs(y_new[i]))
+            ratio = h * err / scale
+            total += ratio * ratio
+        partial[chunk] = total
     total = 0.0
-    for i in nb.prange(y.shape[0]):
-        err = 0.0
-        for j in range(stages.shape[0]):
-            err += error_weights[j] * stages[j, i]
-        scale = atol + rtol * max(abs(y[i]), abs(y_new[i]))
-        ratio = h * err / scale
-        total += ratio * ratio
-    return float(np.sqrt(total / max(y.shape[0], 1)))
+    for chunk in range(chunks):
+        total += partial[chunk]
+    return float(np.sqrt(total / max(size, 1)))
 
 
 def _all_finite(values: NDArray[np.float64]) -> bool:

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import ClassVar
+from typing import Any, ClassVar
 
 import numpy as np
 from numpy.typing import NDArray
@@ -110,6 +110,22 @@ class EmbeddedRK(ExplicitRK):
     def reset(self) -> None:
         self._first_stage_valid = False
         self.controller.reset()
+
+    def get_state(self) -> dict[str, Any]:
+        return {
+            "first_stage": self._buffers.k[0].copy() if self._first_stage_valid else None,
+            "previous_error": self.controller._previous_error,
+            "rejected": self.controller._rejected,
+        }
+
+    def set_state(self, state: dict[str, Any]) -> None:
+        first = state.get("first_stage")
+        if first is not None:
+            self._buffers.ensure(np.asarray(first).shape[0])
+            self._buffers.k[0] = first
+        self._first_stage_valid = first is not None
+        self.controller._previous_error = float(state["previous_error"])
+        self.controller._rejected = bool(state["rejected"])
 
     def step(
         self, system: OdeSystem, t: float, y: NDArray[np.float64], dt: float

@@ -123,5 +123,15 @@ class Stepper(ABC):
     def reset(self) -> None:  # noqa: B027 - optional hook, empty by default
         """Forget anything cached from the previous step (the state was changed outside)."""
 
+    def get_state(self) -> dict[str, Any]:
+        """What the stepper carries between steps (caches, controller memory), for checkpoints.
+
+        Restoring it with :meth:`set_state` makes a resumed run continue bit for bit.
+        """
+        return {}
+
+    def set_state(self, state: dict[str, Any]) -> None:  # noqa: B027 - nothing by default
+        """Restore what :meth:`get_state` returned."""
+
     def __repr__(self) -> str:
         return f"{type(self).__name__}()"

@@ -7,7 +7,7 @@ The derivative's second half is the acceleration; its first half is not used.
 
 from __future__ import annotations
 
-from typing import ClassVar
+from typing import Any, ClassVar
 
 import numpy as np
 from numpy.typing import NDArray
@@ -80,6 +80,19 @@ class VelocityVerlet(Stepper):
 
     def reset(self) -> None:
         self._cached_time = None
+
+    def get_state(self) -> dict[str, Any]:
+        if self._cached_time is None:
+            return {"cached_time": None}
+        return {"cached_time": self._cached_time, "derivative": self._derivative.copy()}
+
+    def set_state(self, state: dict[str, Any]) -> None:
+        self._cached_time = state.get("cached_time")
+        if self._cached_time is not None:
+            derivative = np.asarray(state["derivative"], dtype=np.float64)
+            self._derivative = derivative.copy()
+            self._stage = np.empty_like(derivative)
+            self._out = np.empty_like(derivative)
 
     def step(
         self, system: OdeSystem, t: float, y: NDArray[np.float64], dt: float

@@ -1,0 +1,1 @@
+"""Output of runs: the run file, checkpoints, diagnostics and exporters."""

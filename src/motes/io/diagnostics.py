@@ -1,0 +1,46 @@
+"""``OUT/diagnostics.csv``: one row of observables per frame, rewritten atomically."""
+
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+from motes.io.atomic import atomic_path
+
+__all__ = ["DiagnosticsWriter"]
+
+
+class DiagnosticsWriter:
+    """Collects one row per frame and keeps ``diagnostics.csv`` complete after every frame.
+
+    Parameters
+    ----------
+    path : Path
+    keep_frames : int
+        Rows of an existing file to keep (resume): those with ``frame < keep_frames``.
+    """
+
+    def __init__(self, path: Path, keep_frames: int = 0) -> None:
+        self.path = Path(path)
+        self.rows: list[dict[str, float | int]] = []
+        self.columns: list[str] = []
+        if keep_frames and self.path.exists():
+            with self.path.open(newline="") as file:
+                reader = csv.DictReader(file)
+                self.columns = list(reader.fieldnames or [])
+                for row in reader:
+                    if int(row["frame"]) < keep_frames:
+                        self.rows.append({k: float(v) if "." in v or "e" in v.lower() else int(v)
+                                          for k, v in row.items()})
+
+    def add(self, row: dict[str, float | int]) -> None:
+        """Append a row and rewrite the file."""
+        if not self.columns:
+            self.columns = list(row)
+        self.rows.append(row)
+        with atomic_path(self.path) as temporary, temporary.open("w", newline="") as file:
+            writer = csv.DictWriter(file, fieldnames=self.columns)
+            writer.writeheader()
+            for item in self.rows:
+                writer.writerow({k: repr(v) if isinstance(v, float) else v
+                                 for k, v in item.items()})

@@ -1,0 +1,102 @@
+"""The run file ``OUT/run.h5``: attributes of the run and one group per finished frame.
+
+Each frame is written to its own file ``OUT/frames/NNNNNN.h5`` (temporary name, then
+rename) and ``run.h5`` is rewritten, also atomically, as a small index whose group
+``frames/NNNNNN`` is an HDF5 external link to that file. h5py follows the links
+transparently, and a run killed at any instant (even by SIGKILL) leaves a ``run.h5``
+that opens and lists every frame that was finished.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import h5py
+import numpy as np
+from numpy.typing import NDArray
+
+from motes.io.atomic import atomic_path
+from motes.state import Particles
+
+__all__ = ["FrameData", "RunFileWriter", "frame_name", "read_frame", "run_info"]
+
+
+def frame_name(index: int) -> str:
+    """``frames/NNNNNN`` group name of a frame index."""
+    return f"{index:06d}"
+
+
+@dataclass(frozen=True)
+class FrameData:
+    """One frame read back: time and per-particle arrays (``position``, ``id``, fields)."""
+
+    index: int
+    time: float
+    arrays: dict[str, NDArray[Any]]
+
+
+class RunFileWriter:
+    """Observer that stores every frame of a simulation.
+
+    Parameters
+    ----------
+    out : Path
+        Run folder.
+    attributes : dict
+        Root attributes (``motes_version``, ``scene``, ``seed``, ``dim``).
+    keep_frames : int
+        Frames already on disk that stay (when resuming from frame ``keep_frames - 1``).
+    """
+
+    def __init__(self, out: Path, attributes: dict[str, Any], keep_frames: int = 0) -> None:
+        self.out = Path(out)
+        self.attributes = attributes
+        self.frames_dir = self.out / "frames"
+        self.frames_dir.mkdir(parents=True, exist_ok=True)
+        self.count = keep_frames
+        for stale in self.frames_dir.glob("*.h5"):
+            if stale.stem.isdigit() and int(stale.stem) >= keep_frames:
+                stale.unlink()
+
+    def write(self, index: int, time: float, particles: Particles, step: int) -> None:
+        """Write frame ``index`` and publish it in the index."""
+        path = self.frames_dir / f"{frame_name(index)}.h5"
+        with atomic_path(path) as temporary, h5py.File(temporary, "w") as file:
+            group = file.create_group("frame")
+            group.attrs["time"] = time
+            group.attrs["step"] = step
+            group.create_dataset("position", data=particles.position)
+            group.create_dataset("velocity", data=particles.velocity)
+            group.create_dataset("mass", data=particles.mass)
+            group.create_dataset("id", data=particles.id)
+            for name in particles.field_names:
+                group.create_dataset(name, data=particles.field(name))
+        self.count = index + 1
+        self._write_index()
+
+    def _write_index(self) -> None:
+        with atomic_path(self.out / "run.h5") as temporary, h5py.File(temporary, "w") as file:
+            for key, value in self.attributes.items():
+                file.attrs[key] = value
+            file.attrs["frame_count"] = self.count
+            frames = file.create_group("frames")
+            for index in range(self.count):
+                name = frame_name(index)
+                frames[name] = h5py.ExternalLink(f"frames/{name}.h5", "/frame")
+
+
+def run_info(out: Path) -> dict[str, Any]:
+    """Root attributes of ``OUT/run.h5`` (raises FileNotFoundError/OSError if unreadable)."""
+    with h5py.File(Path(out) / "run.h5", "r") as file:
+        return {key: (value.item() if isinstance(value, np.generic) else value)
+                for key, value in file.attrs.items()}
+
+
+def read_frame(out: Path, index: int) -> FrameData:
+    """Read frame ``index`` of a run."""
+    with h5py.File(Path(out) / "run.h5", "r") as file:
+        group = file["frames"][frame_name(index)]
+        arrays = {name: np.asarray(group[name]) for name in group}
+        return FrameData(index=index, time=float(group.attrs["time"]), arrays=arrays)

@@ -1,0 +1,130 @@
+"""Render a finished (or partial) run from ``run.h5`` into a movie, without simulating."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from motes.io.runfile import FrameData, read_frame, run_info
+from motes.render.camera import Camera, frame_bounds
+from motes.render.frames import FrameStyle, Props, colors_from_field, render_frame
+from motes.render.video import open_sink
+
+__all__ = ["MovieSettings", "frame_colors", "render_run"]
+
+
+@dataclass(frozen=True, kw_only=True)
+class MovieSettings:
+    """Everything ``motes render`` can set; None keeps the scene's ``[render]`` value."""
+
+    mode: str = "shaded"
+    width: int = 960
+    height: int = 540
+    background: tuple[float, float, float] = (0.05, 0.06, 0.08)
+    color_by: str = "color"
+    colormap: str = "viridis"
+    radius_scale: float = 1.0
+    exposure: float = 1.0
+    projection: str | None = None
+    position: tuple[float, float, float] | None = None
+    target: tuple[float, float, float] | None = None
+    up: tuple[float, float, float] | None = None
+    fov: float = 40.0
+
+    @classmethod
+    def from_scene(cls, render: dict[str, Any], **overrides: Any) -> MovieSettings:
+        """From a scene's ``[render]`` table (as a dict), with non-None overrides applied."""
+        camera = render.get("camera", {})
+        values: dict[str, Any] = {
+            "mode": render.get("mode", "shaded"), "width": render.get("width", 960),
+            "height": render.get("height", 540),
+            "background": tuple(render.get("background", (0.05, 0.06, 0.08))),
+            "color_by": render.get("color_by", "color"),
+            "colormap": render.get("colormap", "viridis"),
+            "radius_scale": render.get("radius_scale", 1.0),
+            "exposure": render.get("exposure", 1.0),
+            "projection": camera.get("projection"), "fov": camera.get("fov", 40.0),
+            "position": _tuple(camera.get("position")), "target": _tuple(camera.get("target")),
+            "up": _tuple(camera.get("up")),
+        }
+        values.update({k: v for k, v in overrides.items() if v is not None})
+        return cls(**values)
+
+
+def _tuple(value: Any) -> tuple[float, float, float] | None:
+    return None if value is None else (float(value[0]), float(value[1]), float(value[2]))
+
+
+def frame_colors(frame: FrameData, color_by: str, colormap: str,
+                 limits: tuple[float, float] | None = None) -> NDArray[np.float64]:
+    """Per-particle RGB: the ``color`` field, or any field (or ``speed``) through a colormap."""
+    arrays = frame.arrays
+    n = arrays["position"].shape[0]
+    if color_by == "color":
+        if "color" in arrays:
+            return np.asarray(arrays["color"], dtype=np.float64)
+        return np.full((n, 3), 0.85)
+    if color_by == "speed":
+        values = np.linalg.norm(arrays["velocity"], axis=1)
+    elif color_by in arrays and arrays[color_by].ndim == 1:
+        values = np.asarray(arrays[color_by], dtype=np.float64)
+    else:
+        scalar = sorted(k for k, v in arrays.items() if v.ndim == 1 and k != "id")
+        raise ValueError(f"cannot colour by {color_by!r}; choose color, speed or one of "
+                         f"{', '.join(scalar)}")
+    return colors_from_field(values, colormap, limits)
+
+
+def make_camera(settings: MovieSettings, bounds: NDArray[np.float64], dim: int) -> Camera:
+    """The camera of the settings, framed from ``bounds`` where not given."""
+    return frame_bounds(
+        bounds, dim, settings.width, settings.height, fov=settings.fov,
+        projection=settings.projection,
+        position=None if settings.position is None else np.array(settings.position),
+        target=None if settings.target is None else np.array(settings.target),
+        up=None if settings.up is None else np.array(settings.up),
+    )
+
+
+def render_run(out: Path, settings: MovieSettings, kind: str, *, path: Path | None = None,
+               progress: Callable[[int, int], None] | None = None) -> Path:
+    """Render every frame in ``OUT/run.h5`` to ``OUT/movie.<kind>`` (or ``path``)."""
+    info = run_info(out)
+    count = int(info["frame_count"])
+    if count == 0:
+        raise ValueError(f"{out}/run.h5 has no frames to render")
+    bounds = np.asarray(info["bounds"], dtype=np.float64)
+    camera = make_camera(settings, bounds, int(info["dim"]))
+    style = FrameStyle(mode=settings.mode, background=settings.background,
+                       radius_scale=settings.radius_scale, exposure=settings.exposure)
+    props = Props(spheres=np.asarray(info.get("spheres", np.zeros((0, 4)))).reshape(-1, 4),
+                  segments=np.asarray(info.get("segments", np.zeros((0, 2, 3)))).reshape(-1, 2, 3))
+    sink = open_sink(out, kind, float(info["fps"]))
+    if path is not None:
+        sink = type(sink)(path, kind, float(info["fps"]))
+    limits = None
+    try:
+        for index in range(count):
+            frame = read_frame(out, index)
+            if limits is None and settings.color_by != "color":
+                first = frame_colors(frame, settings.color_by, settings.colormap)  # validates
+                del first
+                values = (np.linalg.norm(frame.arrays["velocity"], axis=1)
+                          if settings.color_by == "speed" else frame.arrays[settings.color_by])
+                limits = (float(np.min(values)), float(np.max(values)))
+            colors = frame_colors(frame, settings.color_by, settings.colormap, limits)
+            radius = frame.arrays.get("radius", np.full(colors.shape[0], 0.01))
+            image = render_frame(frame.arrays["position"], colors, radius, camera, style,
+                                 alpha=frame.arrays.get("alpha"), props=props)
+            sink.add(image)
+            if progress is not None:
+                progress(index + 1, count)
+        return sink.close()
+    except BaseException:
+        sink.abort()
+        raise

@@ -1,0 +1,205 @@
+"""Build the objects a scene describes: the same ones a Python script would make."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from itertools import product
+
+import numpy as np
+from numpy.typing import NDArray
+
+from motes.collide import Box, Collider, Plane, Sphere
+from motes.forces import DampedSprings, Gravity, LinearDrag
+from motes.forces.base import Force
+from motes.scene.schema import (
+    BoxGroup,
+    BoxSpec,
+    DragSpec,
+    GravitySpec,
+    LatticeGroup,
+    ParticleScene,
+    PlaneSpec,
+    PointsGroup,
+    SceneBase,
+    SphereSpec,
+    SpringsSpec,
+)
+from motes.simulation import Simulation
+from motes.state import FieldSpec, Particles
+from motes.system import ParticleSystem
+
+__all__ = ["SCENE_BUILDERS", "BuiltScene", "build_scene", "lattice_pairs"]
+
+
+@dataclass
+class BuiltScene:
+    """A scene ready to run.
+
+    Attributes
+    ----------
+    simulation : Simulation
+    bounds : ndarray, shape (2, 3)
+        Lower and upper corner of the region worth framing (z = 0 for 2-D scenes).
+    spheres : ndarray, shape (k, 4)
+        Solid sphere colliders (centre, radius) for the renderer.
+    segments : ndarray, shape (m, 2, 3)
+        Edges of box colliders for the renderer.
+    """
+
+    simulation: Simulation
+    bounds: NDArray[np.float64]
+    spheres: NDArray[np.float64]
+    segments: NDArray[np.float64]
+
+
+def lattice_pairs(counts: tuple[int, ...]) -> NDArray[np.int64]:
+    """Neighbour pairs of a lattice: axis neighbours and face diagonals, shape (m, 2).
+
+    Node ``(i, j[, k])`` has the C-order index of ``np.arange(prod(counts)).reshape(counts)``.
+    """
+    index = np.arange(int(np.prod(counts))).reshape(counts)
+    dim = len(counts)
+    pairs = []
+    for offset in product((-1, 0, 1), repeat=dim):
+        squared = sum(o * o for o in offset)
+        # Each undirected offset once: the first non-zero component positive.
+        if squared == 0 or squared > 2 or next(o for o in offset if o != 0) < 0:
+            continue
+        shifts = list(zip(offset, counts, strict=True))
+        source = tuple(slice(max(0, -o), n - max(0, o)) for o, n in shifts)
+        target = tuple(slice(max(0, o), n - max(0, -o)) for o, n in shifts)
+        pairs.append(np.column_stack([index[source].ravel(), index[target].ravel()]))
+    return np.concatenate(pairs).astype(np.int64) if pairs else np.zeros((0, 2), np.int64)
+
+
+def _rotation_z(degrees: float, dim: int) -> NDArray[np.float64]:
+    angle = np.radians(degrees)
+    c, s = np.cos(angle), np.sin(angle)
+    rotation = np.eye(dim)
+    rotation[:2, :2] = [[c, -s], [s, c]]
+    return rotation
+
+
+def _add_group(particles: Particles, group: BoxGroup | LatticeGroup | PointsGroup,
+               rng: np.random.Generator) -> NDArray[np.int64] | None:
+    """Add one group's particles; return the spring pairs (global indices) it brings."""
+    dim = particles.dim
+    offset = particles.n
+    if isinstance(group, BoxGroup):
+        lower, upper = np.array(group.lower), np.array(group.upper)
+        position = rng.uniform(lower, upper, (group.count, dim))
+        velocity = np.broadcast_to(np.array(group.velocity or [0.0] * dim), (group.count, dim))
+        velocity = velocity + rng.normal(0.0, group.speed_spread, (group.count, dim))
+        color = np.clip(np.array(group.color) * (
+            1.0 + group.color_spread * rng.uniform(-1.0, 1.0, (group.count, 1))), 0.0, 1.0)
+        particles.add(position, velocity, group.mass, color=color, radius=group.radius)
+        return None
+    if isinstance(group, LatticeGroup):
+        counts = tuple(group.counts)
+        grid = np.stack(np.meshgrid(*[np.arange(n) for n in counts], indexing="ij"), axis=-1)
+        local = (grid.reshape(-1, dim) - (np.array(counts) - 1) / 2.0) * group.spacing
+        local = local @ _rotation_z(group.rotation, dim).T
+        velocity = np.broadcast_to(np.array(group.velocity or [0.0] * dim), local.shape).copy()
+        velocity[:, 0] -= group.spin * local[:, 1]
+        velocity[:, 1] += group.spin * local[:, 0]
+        particles.add(np.array(group.center) + local, velocity, group.mass,
+                      color=np.array(group.color), radius=group.radius)
+        return None if group.springs is None else lattice_pairs(counts) + offset
+    position = np.array(group.position, dtype=np.float64)
+    given = None if group.velocity is None else np.array(group.velocity, dtype=np.float64)
+    particles.add(position, given, group.mass, color=np.array(group.color),
+                  radius=group.radius)
+    return None
+
+
+def _collider(spec: PlaneSpec | SphereSpec | BoxSpec) -> Collider:
+    if isinstance(spec, PlaneSpec):
+        return Plane(point=spec.point, normal=spec.normal, restitution=spec.restitution,
+                     friction=spec.friction)
+    if isinstance(spec, SphereSpec):
+        return Sphere(center=spec.center, radius=spec.radius, inside=spec.inside,
+                      restitution=spec.restitution, friction=spec.friction)
+    return Box(lower=spec.lower, upper=spec.upper, inside=spec.inside,
+               restitution=spec.restitution, friction=spec.friction)
+
+
+def _bounds(scene: ParticleScene, particles: Particles) -> NDArray[np.float64]:
+    boxes = [c for c in scene.colliders if isinstance(c, BoxSpec) and c.inside]
+    if boxes:
+        lower, upper = np.array(boxes[0].lower), np.array(boxes[0].upper)
+    else:
+        lower, upper = particles.position.min(axis=0), particles.position.max(axis=0)
+        pad = 0.1 * max(float(np.max(upper - lower)), 1e-3)
+        lower, upper = lower - pad, upper + pad
+    bounds = np.zeros((2, 3))
+    bounds[0, : scene.dim], bounds[1, : scene.dim] = lower, upper
+    return bounds
+
+
+def _props(scene: ParticleScene) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Collider geometry to draw: solid spheres and the edges of boxes (3-D coordinates)."""
+    spheres = [[*s.center, *([0.0] if scene.dim == 2 else []), s.radius]
+               for s in scene.colliders if isinstance(s, SphereSpec) and not s.inside]
+    segments = []
+    for box in scene.colliders:
+        if not isinstance(box, BoxSpec):
+            continue
+        lower = np.zeros(3)
+        upper = np.zeros(3)
+        lower[: scene.dim], upper[: scene.dim] = box.lower, box.upper
+        corners = np.array(list(product(*zip(lower, upper, strict=True))))
+        for a, b in product(range(len(corners)), repeat=2):
+            if a < b and np.count_nonzero(corners[a] != corners[b]) == 1:
+                segments.append([corners[a], corners[b]])
+    return (np.array(spheres, dtype=np.float64).reshape(-1, 4),
+            np.array(segments, dtype=np.float64).reshape(-1, 2, 3))
+
+
+def build_particle_scene(scene: SceneBase) -> BuiltScene:
+    """Particles, forces and colliders of a ``model = "particles"`` scene."""
+    assert isinstance(scene, ParticleScene)
+    rng = np.random.default_rng(scene.seed)
+    particles = Particles(scene.dim, capacity=scene.particle_count(), fields={
+        "color": FieldSpec(shape=(3,), default=0.9), "radius": FieldSpec(default=0.01)})
+    spring_sets = []
+    for group in scene.particles:
+        spring_pairs = _add_group(particles, group, rng)
+        if spring_pairs is not None and isinstance(group, LatticeGroup) and group.springs:
+            spring_sets.append(DampedSprings.from_positions(
+                spring_pairs, particles.position, stiffness=group.springs.stiffness,
+                damping=group.springs.damping))
+    forces: list[Force] = []
+    for spec in scene.forces:
+        if isinstance(spec, GravitySpec):
+            forces.append(Gravity(acceleration=spec.acceleration))
+        elif isinstance(spec, DragSpec):
+            forces.append(LinearDrag(coefficient=spec.coefficient))
+        elif isinstance(spec, SpringsSpec):
+            if spec.rest_length is None:
+                forces.append(DampedSprings.from_positions(
+                    spec.pairs, particles.position, stiffness=spec.stiffness,
+                    damping=spec.damping))
+            else:
+                forces.append(DampedSprings(pairs=spec.pairs, rest_length=spec.rest_length,
+                                            stiffness=spec.stiffness, damping=spec.damping))
+    forces.extend(spring_sets)
+    system = ParticleSystem(particles=particles, forces=forces,
+                            colliders=[_collider(c) for c in scene.colliders])
+    settings = scene.simulation
+    simulation = Simulation(system=system, method=settings.method, dt=settings.dt,
+                            rtol=settings.rtol, atol=settings.atol, fps=settings.fps)
+    spheres, segments = _props(scene)
+    return BuiltScene(simulation=simulation, bounds=_bounds(scene, particles), spheres=spheres,
+                      segments=segments)
+
+
+SCENE_BUILDERS: dict[str, Callable[[SceneBase], BuiltScene]] = {
+    "particles": build_particle_scene,
+}
+"""Builders by scene model name, beside :data:`motes.scene.schema.SCENE_MODELS`."""
+
+
+def build_scene(scene: SceneBase) -> BuiltScene:
+    """Build any registered scene model."""
+    return SCENE_BUILDERS[scene.model](scene)

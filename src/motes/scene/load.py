@@ -1,0 +1,183 @@
+"""Load scenes: built-in names or files, ``--set`` overrides, one-line errors."""
+
+from __future__ import annotations
+
+import tomllib
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+from pydantic import ValidationError
+
+from motes.scene.schema import SCENE_MODELS, SceneBase
+from motes.scene.toml_text import dumps, locate
+
+__all__ = ["LoadedScene", "SceneError", "apply_override", "builtin_scenes", "load_scene",
+           "parse_scene"]
+
+
+class SceneError(ValueError):
+    """A scene cannot be loaded; the message is one line naming the file, line and key."""
+
+
+@dataclass(frozen=True)
+class LoadedScene:
+    """A validated scene and where it came from."""
+
+    scene: SceneBase
+    origin: str
+
+    def resolved_toml(self) -> str:
+        """The scene with every default filled in, as TOML."""
+        return dumps(self.scene.model_dump(mode="json"))
+
+
+def builtin_scenes() -> dict[str, str]:
+    """Built-in scene names and their one-line descriptions."""
+    folder = resources.files("motes.scene") / "builtin"
+    scenes = {}
+    for entry in sorted(folder.iterdir(), key=lambda e: e.name):
+        if entry.name.endswith(".toml"):
+            data = tomllib.loads(entry.read_text(encoding="utf-8"))
+            scenes[entry.name.removesuffix(".toml")] = str(data.get("description", ""))
+    return scenes
+
+
+def _read_source(source: str | Path) -> tuple[str, str]:
+    """Text and display name of a scene file or built-in name."""
+    path = Path(source)
+    if path.suffix == ".toml" or path.exists() or "/" in str(source):
+        if not path.exists():
+            raise SceneError(f"{path}: no such scene file")
+        if path.is_dir():
+            raise SceneError(f"{path}: is a folder, not a scene file")
+        try:
+            return path.read_text(encoding="utf-8"), str(path)
+        except (OSError, UnicodeDecodeError) as error:
+            raise SceneError(f"{path}: cannot read: {error}") from None
+    name = str(source)
+    entry = resources.files("motes.scene") / "builtin" / f"{name}.toml"
+    if not entry.is_file():
+        known = ", ".join(builtin_scenes())
+        raise SceneError(f"{name}: no such scene file or built-in scene (built-ins: {known})")
+    return entry.read_text(encoding="utf-8"), f"{name} (built-in)"
+
+
+def _parse_path(path: str) -> list[str | int]:
+    parts: list[str | int] = []
+    for piece in path.replace("[", ".").replace("]", "").split("."):
+        if piece == "":
+            raise SceneError(f"--set {path}: empty part in the key path")
+        parts.append(int(piece) if piece.isdigit() else piece)
+    return parts
+
+
+def _parse_value(text: str) -> Any:
+    try:
+        return tomllib.loads(f"value = {text}")["value"]
+    except tomllib.TOMLDecodeError:
+        return text  # a bare word is a string: --set simulation.method=rk45
+
+
+def apply_override(data: dict[str, Any], assignment: str) -> None:
+    """Apply ``key.path=value`` to raw scene data (``value`` is read as TOML)."""
+    key, sep, text = assignment.partition("=")
+    if not sep or not key.strip():
+        raise SceneError(f"--set {assignment!r}: expected key.path=value")
+    parts = _parse_path(key.strip())
+    target: Any = data
+    for depth, part in enumerate(parts[:-1]):
+        where = ".".join(str(p) for p in parts[: depth + 1])
+        if isinstance(part, int):
+            if not isinstance(target, list) or part >= len(target):
+                raise SceneError(f"--set {key}: {where} does not exist")
+            target = target[part]
+        else:
+            if not isinstance(target, dict):
+                raise SceneError(f"--set {key}: {where} is not a table")
+            target = target.setdefault(part, {})
+    last = parts[-1]
+    value = _parse_value(text.strip())
+    if isinstance(last, int):
+        if not isinstance(target, list) or last >= len(target):
+            raise SceneError(f"--set {key}: index {last} does not exist")
+        target[last] = value
+    elif isinstance(target, dict):
+        target[last] = value
+    else:
+        raise SceneError(f"--set {key}: parent is not a table")
+
+
+def _describe(error: dict[str, Any]) -> str:
+    message = str(error["msg"]).removeprefix("Value error, ")
+    if error["type"] == "extra_forbidden":
+        return "unknown key"
+    if error["type"] == "union_tag_invalid":
+        expected = error.get("ctx", {}).get("expected_tags", "")
+        return f"unknown type {error.get('input')!r}; allowed: {expected}"
+    if error["type"] == "literal_error":
+        return f"{message} (got {error.get('input')!r})"
+    if "input" in error and not isinstance(error["input"], dict | list):
+        return f"{message} (got {error['input']!r})"
+    return message
+
+
+def _allowed_keys(model: type[SceneBase], path: tuple[str | int, ...]) -> list[str]:
+    """Keys allowed in the table containing ``path`` (best effort, for unknown-key errors)."""
+    current: Any = model
+    for part in path[:-1]:
+        if isinstance(part, int):
+            continue
+        fields = getattr(current, "model_fields", {})
+        if part not in fields:
+            return []
+        annotation = fields[part].annotation
+        current = getattr(annotation, "__args__", (annotation,))[0] if not hasattr(
+            annotation, "model_fields") else annotation
+        if not hasattr(current, "model_fields"):
+            return []
+    return sorted(getattr(current, "model_fields", {}))
+
+
+def parse_scene(text: str, origin: str, overrides: tuple[str, ...] = ()) -> LoadedScene:
+    """Validate scene TOML text (with overrides applied) into its scene model."""
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as error:
+        raise SceneError(f"{origin}: malformed TOML: {error}") from None
+    for assignment in overrides:
+        apply_override(data, assignment)
+    model_name = data.get("model", "particles")
+    if model_name not in SCENE_MODELS:
+        line = locate(text, ("model",))
+        where = f"{origin}:{line}" if line else origin
+        raise SceneError(f"{where}: model: unknown model {model_name!r}; allowed: "
+                         f"{', '.join(SCENE_MODELS)}")
+    model = SCENE_MODELS[model_name]
+    try:
+        scene = model.model_validate(data)
+    except ValidationError as error:
+        first = error.errors()[0]
+        loc = tuple(p for p in first["loc"] if not (isinstance(p, str) and p in {
+            "box", "lattice", "points", "gravity", "drag", "springs", "plane", "sphere"}))
+        line = locate(text, loc)
+        where = f"{origin}:{line}" if line else origin
+        path = "".join(f"[{p}]" if isinstance(p, int) else f".{p}" for p in loc).lstrip(".")
+        detail = _describe(dict(first))
+        if first["type"] == "extra_forbidden":
+            allowed = _allowed_keys(model, loc)
+            if allowed:
+                detail += f"; allowed: {', '.join(allowed)}"
+        more = error.error_count() - 1
+        suffix = f" (and {more} more problem{'s' if more > 1 else ''})" if more else ""
+        raise SceneError(f"{where}: {path or 'scene'}: {detail}{suffix}") from None
+    return LoadedScene(scene=scene, origin=origin)
+
+
+def load_scene(source: str | Path, overrides: tuple[str, ...] = (),
+               seed: int | None = None) -> LoadedScene:
+    """Load a scene file or built-in scene by name, apply ``--set`` overrides and a seed."""
+    text, origin = _read_source(source)
+    extra = (*overrides, f"seed={seed}") if seed is not None else overrides
+    return parse_scene(text, origin, tuple(extra))

@@ -1,0 +1,321 @@
+"""Scene files: pydantic models of everything a TOML scene may say.
+
+Every table forbids unknown keys, numbers must be finite, and ranges are checked here,
+so a scene that validates can be built. Each kind of model registers its own scene
+class in :data:`SCENE_MODELS` under the value of the top-level ``model`` key.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, ClassVar, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+from motes.ode.registry import METHODS
+
+__all__ = [
+    "SCENE_MODELS",
+    "CameraSettings",
+    "ColliderSpec",
+    "ForceSpec",
+    "GroupSpec",
+    "ParticleScene",
+    "RenderSettings",
+    "SceneBase",
+    "SimulationSettings",
+]
+
+PARTICLE_BUDGET_BYTES = 8 * 2**30
+"""Largest state a scene may ask for (8 GiB): a count above this is refused up front."""
+
+BYTES_PER_PARTICLE = 8 * (2 * 3 + 1 + 3 + 1) + 8
+"""Position, velocity, mass, colour, size (float64) and id (int64)."""
+
+
+class Strict(BaseModel):
+    """Base of every scene table: unknown keys and non-finite numbers are errors."""
+
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False, frozen=True)
+
+
+Vector = Annotated[list[float], Field(min_length=2, max_length=3)]
+"""A point or direction with one entry per axis (the scene's ``dim``)."""
+Color = Annotated[list[Annotated[float, Field(ge=0.0, le=1.0)]], Field(min_length=3, max_length=3)]
+"""Linear RGB in [0, 1]."""
+Positive = Annotated[float, Field(gt=0.0)]
+NonNegative = Annotated[float, Field(ge=0.0)]
+Unit = Annotated[float, Field(ge=0.0, le=1.0)]
+
+
+class SimulationSettings(Strict):
+    """``[simulation]``: the integrator and the frame schedule."""
+
+    method: str = Field("rk4", description="Integrator name: " + ", ".join(METHODS))
+    dt: Positive | None = Field(None, description="Step size, s (first step for rk45/bs23).")
+    rtol: Positive = Field(1e-6, description="Relative tolerance of adaptive methods.")
+    atol: Positive = Field(1e-9, description="Absolute tolerance of adaptive methods.")
+    fps: Annotated[float, Field(gt=0.0, le=1000.0)] = Field(30.0, description="Frames per second.")
+    frames: Annotated[int, Field(ge=1, le=1_000_000)] = Field(90, description="Frames to run.")
+    checkpoint_every: Annotated[int, Field(ge=1)] = Field(
+        30, description="Write checkpoint.h5 every this many frames (and at the end)."
+    )
+
+    @model_validator(mode="after")
+    def _method_and_step(self) -> SimulationSettings:
+        if self.method not in METHODS:
+            raise ValueError(f"unknown method {self.method!r}; allowed: {', '.join(METHODS)}")
+        if self.dt is None and not METHODS[self.method].adaptive:
+            raise ValueError(f"method {self.method!r} is fixed-step and needs dt")
+        return self
+
+
+class CameraSettings(Strict):
+    """``[render.camera]``: omitted values are framed from the scene's bounds."""
+
+    projection: Literal["perspective", "orthographic"] | None = Field(
+        None, description="Default: orthographic for 2-D scenes, perspective for 3-D."
+    )
+    position: Vector | None = None
+    target: Vector | None = None
+    up: Vector | None = None
+    fov: Annotated[float, Field(gt=1.0, lt=179.0)] = Field(40.0, description="Vertical, degrees.")
+
+
+class RenderSettings(Strict):
+    """``[render]``: how frames look."""
+
+    mode: Literal["shaded", "additive", "alpha"] = "shaded"
+    width: Annotated[int, Field(ge=16, le=8192, multiple_of=2)] = 960
+    height: Annotated[int, Field(ge=16, le=8192, multiple_of=2)] = 540
+    background: Color = Field(default_factory=lambda: [0.05, 0.06, 0.08])
+    color_by: str = Field("color", description="'color' or the name of a per-particle field.")
+    colormap: str = "viridis"
+    radius_scale: Positive = 1.0
+    exposure: Positive = 1.0
+    camera: CameraSettings = CameraSettings()
+
+
+class SpringSettings(Strict):
+    """Springs joining a lattice group's neighbours (structural and shear)."""
+
+    stiffness: Positive
+    damping: NonNegative = 0.0
+
+
+class BoxGroup(Strict):
+    """``[[particles]] kind = "box"``: particles uniformly at random in a box."""
+
+    vector_fields: ClassVar[tuple[str, ...]] = ("lower", "upper", "velocity")
+
+    kind: Literal["box"]
+    count: Annotated[int, Field(ge=1)]
+    lower: Vector
+    upper: Vector
+    mass: Positive = 1.0
+    velocity: Vector | None = None
+    speed_spread: NonNegative = 0.0
+    color: Color = Field(default_factory=lambda: [0.9, 0.9, 0.9])
+    color_spread: Unit = 0.0
+    radius: Positive = 0.01
+
+    def particle_count(self) -> int:
+        return self.count
+
+
+class LatticeGroup(Strict):
+    """``[[particles]] kind = "lattice"``: a regular block, optionally a spring body."""
+
+    vector_fields: ClassVar[tuple[str, ...]] = ("center", "velocity")
+
+    kind: Literal["lattice"]
+    counts: Annotated[list[Annotated[int, Field(ge=1, le=100_000)]], Field(min_length=2,
+                                                                          max_length=3)]
+    spacing: Positive
+    center: Vector
+    rotation: float = Field(0.0, description="Rotation about the z axis, degrees.")
+    mass: Positive = 1.0
+    velocity: Vector | None = None
+    spin: float = Field(0.0, description="Angular velocity about the z axis, rad/s.")
+    color: Color = Field(default_factory=lambda: [0.9, 0.9, 0.9])
+    radius: Positive = 0.01
+    springs: SpringSettings | None = None
+
+    def particle_count(self) -> int:
+        total = 1
+        for count in self.counts:
+            total *= count
+        return total
+
+
+class PointsGroup(Strict):
+    """``[[particles]] kind = "points"``: explicit positions (and velocities)."""
+
+    vector_fields: ClassVar[tuple[str, ...]] = ()
+
+    kind: Literal["points"]
+    position: Annotated[list[Vector], Field(min_length=1)]
+    velocity: list[Vector] | None = None
+    mass: Positive = 1.0
+    color: Color = Field(default_factory=lambda: [0.9, 0.9, 0.9])
+    radius: Positive = 0.01
+
+    def particle_count(self) -> int:
+        return len(self.position)
+
+
+GroupSpec = Annotated[BoxGroup | LatticeGroup | PointsGroup, Field(discriminator="kind")]
+
+
+class GravitySpec(Strict):
+    vector_fields: ClassVar[tuple[str, ...]] = ("acceleration",)
+
+    type: Literal["gravity"]
+    acceleration: Vector
+
+
+class DragSpec(Strict):
+    vector_fields: ClassVar[tuple[str, ...]] = ()
+
+    type: Literal["drag"]
+    coefficient: NonNegative
+
+
+class SpringsSpec(Strict):
+    """Explicit springs between particle indices (counted over all groups in order)."""
+
+    vector_fields: ClassVar[tuple[str, ...]] = ()
+
+    type: Literal["springs"]
+    pairs: list[Annotated[list[Annotated[int, Field(ge=0)]], Field(min_length=2, max_length=2)]]
+    rest_length: NonNegative | None = Field(None, description="Default: the initial length.")
+    stiffness: Positive
+    damping: NonNegative = 0.0
+
+
+ForceSpec = Annotated[GravitySpec | DragSpec | SpringsSpec, Field(discriminator="type")]
+
+
+class PlaneSpec(Strict):
+    vector_fields: ClassVar[tuple[str, ...]] = ("point", "normal")
+
+    type: Literal["plane"]
+    point: Vector
+    normal: Vector
+    restitution: Unit = 0.5
+    friction: NonNegative = 0.0
+
+
+class SphereSpec(Strict):
+    vector_fields: ClassVar[tuple[str, ...]] = ("center",)
+
+    type: Literal["sphere"]
+    center: Vector
+    radius: Positive
+    inside: bool = False
+    restitution: Unit = 0.5
+    friction: NonNegative = 0.0
+
+
+class BoxSpec(Strict):
+    vector_fields: ClassVar[tuple[str, ...]] = ("lower", "upper")
+
+    type: Literal["box"]
+    lower: Vector
+    upper: Vector
+    inside: bool = True
+    restitution: Unit = 0.5
+    friction: NonNegative = 0.0
+
+
+ColliderSpec = Annotated[PlaneSpec | SphereSpec | BoxSpec, Field(discriminator="type")]
+
+
+class SceneBase(Strict):
+    """Keys every scene has."""
+
+    model: str = "particles"
+    name: str = Field("scene", min_length=1, max_length=80, pattern=r"^[A-Za-z0-9_.-]+$")
+    description: str = ""
+    seed: Annotated[int, Field(ge=0, lt=2**63)] = 0
+    simulation: SimulationSettings = SimulationSettings(dt=0.01)
+    render: RenderSettings = RenderSettings()
+
+
+class ParticleScene(SceneBase):
+    """``model = "particles"``: particle groups, forces and colliders (the foundation)."""
+
+    model: Literal["particles"] = "particles"
+    dim: Literal[2, 3] = 3
+    particles: Annotated[list[GroupSpec], Field(min_length=1)]
+    forces: list[ForceSpec] = Field(default_factory=list)
+    colliders: list[ColliderSpec] = Field(default_factory=list)
+
+    def _vectors(self) -> list[tuple[str, list[float]]]:
+        """Every per-axis vector of the scene with its key path."""
+        found: list[tuple[str, list[float]]] = []
+        for table, items in (("particles", self.particles), ("forces", self.forces),
+                             ("colliders", self.colliders)):
+            for index, item in enumerate(items):
+                for name in item.vector_fields:
+                    value = getattr(item, name)
+                    if value is not None:
+                        found.append((f"{table}[{index}].{name}", value))
+                if isinstance(item, PointsGroup):
+                    for key in ("position", "velocity"):
+                        for row, vector in enumerate(getattr(item, key) or []):
+                            found.append((f"{table}[{index}].{key}[{row}]", vector))
+        return found
+
+    def particle_count(self) -> int:
+        """Particles over all groups."""
+        return sum(group.particle_count() for group in self.particles)
+
+    @model_validator(mode="after")
+    def _consistent(self) -> ParticleScene:
+        for path, vector in self._vectors():
+            if len(vector) != self.dim:
+                raise ValueError(f"{path} must have {self.dim} components (dim = {self.dim}), "
+                                 f"got {len(vector)}")
+        for name in ("position", "target", "up"):
+            vector = getattr(self.render.camera, name)
+            if vector is not None and len(vector) != 3:
+                raise ValueError(f"render.camera.{name} must have 3 components")
+        for index, group in enumerate(self.particles):
+            if isinstance(group, LatticeGroup) and len(group.counts) != self.dim:
+                raise ValueError(f"particles[{index}].counts must have {self.dim} entries")
+            if isinstance(group, BoxGroup) and any(
+                lo >= hi for lo, hi in zip(group.lower, group.upper, strict=True)
+            ):
+                raise ValueError(f"particles[{index}]: lower must be below upper on every axis")
+            if isinstance(group, PointsGroup) and group.velocity is not None \
+                    and len(group.velocity) != len(group.position):
+                raise ValueError(f"particles[{index}].velocity needs one entry per position")
+        count = self.particle_count()
+        if count * BYTES_PER_PARTICLE > PARTICLE_BUDGET_BYTES:
+            raise ValueError(
+                f"{count} particles need {count * BYTES_PER_PARTICLE / 2**30:.1f} GiB, over the "
+                f"{PARTICLE_BUDGET_BYTES / 2**30:.0f} GiB budget"
+            )
+        for index, force in enumerate(self.forces):
+            if isinstance(force, SpringsSpec):
+                for pair_index, (a, b) in enumerate(force.pairs):
+                    if a >= count or b >= count:
+                        raise ValueError(
+                            f"forces[{index}].pairs[{pair_index}] = [{a}, {b}]: index out of "
+                            f"range for {count} particles"
+                        )
+                    if a == b:
+                        raise ValueError(f"forces[{index}].pairs[{pair_index}] joins a particle "
+                                         "to itself")
+        for index, collider in enumerate(self.colliders):
+            if isinstance(collider, BoxSpec) and any(
+                lo >= hi for lo, hi in zip(collider.lower, collider.upper, strict=True)
+            ):
+                raise ValueError(f"colliders[{index}]: lower must be below upper on every axis")
+            if isinstance(collider, PlaneSpec) and not any(collider.normal):
+                raise ValueError(f"colliders[{index}].normal must not be zero")
+        return self
+
+
+SCENE_MODELS: dict[str, type[SceneBase]] = {"particles": ParticleScene}
+"""Scene classes by the value of the top-level ``model`` key; later models add theirs."""

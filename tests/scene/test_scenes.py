@@ -1,0 +1,80 @@
+"""Scene files: round trip, every built-in validates and runs, overrides, the schema."""
+
+import json
+
+import numpy as np
+import pytest
+
+from motes.scene import builtin_scenes, load_scene, parse_scene
+from motes.scene.build import build_scene, lattice_pairs
+from motes.scene.load import SceneError
+
+BUILTINS = sorted(builtin_scenes())
+
+
+@pytest.mark.parametrize("name", BUILTINS)
+def test_shown_scene_loads_back_to_the_same_scene(name):
+    loaded = load_scene(name)
+    again = parse_scene(loaded.resolved_toml(), "shown")
+    assert again.scene == loaded.scene
+    assert again.resolved_toml() == loaded.resolved_toml()
+
+
+@pytest.mark.parametrize("name", BUILTINS)
+def test_every_builtin_runs_three_frames_and_keeps_particles_in_their_box(name):
+    loaded = load_scene(name, ("simulation.frames=3",))
+    built = build_scene(loaded.scene)
+    system = built.simulation.system
+    energy = system.kinetic_energy() + system.potential_energy()
+    built.simulation.run(frames=3)
+    position = system.particles.position
+    lower, upper = built.bounds[0, : position.shape[1]], built.bounds[1, : position.shape[1]]
+    assert np.all(position >= lower - 1e-12)
+    assert np.all(position <= upper + 1e-12)
+    # Only dissipative forces and inelastic colliders: energy cannot grow.
+    assert system.kinetic_energy() + system.potential_energy() <= energy * (1 + 1e-9) + 1e-12
+
+
+def test_overrides_reach_nested_keys_and_list_items():
+    loaded = load_scene("jelly", ("simulation.method=rk45", "colliders[0].restitution=0.9",
+                                  "particles.1.mass=0.5", "seed=12"))
+    scene = loaded.scene
+    assert scene.simulation.method == "rk45"
+    assert scene.colliders[0].restitution == 0.9
+    assert scene.particles[1].mass == 0.5
+    assert scene.seed == 12
+
+
+def test_same_seed_builds_the_same_particles_and_another_seed_does_not():
+    a = build_scene(load_scene("bounce", seed=5).scene).simulation.system.particles
+    b = build_scene(load_scene("bounce", seed=5).scene).simulation.system.particles
+    c = build_scene(load_scene("bounce", seed=6).scene).simulation.system.particles
+    np.testing.assert_array_equal(a.position, b.position)
+    assert not np.array_equal(a.position, c.position)
+
+
+def test_lattice_pairs_are_axis_neighbours_and_face_diagonals():
+    pairs = lattice_pairs((3, 3, 3))
+    # 3 axes × 18 axis neighbours + 3 planes × 3 layers × 8 diagonals
+    assert len(pairs) == 54 + 72
+    assert len({tuple(sorted(p)) for p in pairs.tolist()}) == len(pairs)
+
+
+def test_schema_is_json_schema_with_descriptions():
+    from motes.scene.schema import ParticleScene
+
+    schema = ParticleScene.model_json_schema()
+    json.dumps(schema)
+    assert schema["properties"]["particles"]["minItems"] == 1
+    assert "additionalProperties" in json.dumps(schema)
+
+
+def test_error_names_the_file_line_and_key(tmp_path):
+    path = tmp_path / "bad.toml"
+    path.write_text('name = "x"\n[simulation]\ndt = 0.01\n\n[[particles]]\nkind = "box"\n'
+                    'count = 10\nlower = [0, 0, 0]\nupper = [1, 1, 1]\nmass = -2\n')
+    with pytest.raises(SceneError) as error:
+        load_scene(path)
+    message = str(error.value)
+    assert f"{path}:10: particles[0].mass" in message
+    assert "\n" not in message
