@@ -95,3 +95,35 @@ def test_sigkill_leaves_every_finished_frame_readable(tmp_path):
          "--render", "none", "--quiet"], capture_output=True, text=True, timeout=300)
     assert result.returncode == 0, result.stderr
     assert int(run_info(out)["frame_count"]) == count + 3
+
+
+def test_ctrl_c_stops_at_a_frame_boundary_with_a_checkpoint(tmp_path):
+    out = tmp_path / "interrupted"
+    process = subprocess.Popen(
+        [sys.executable, "-m", "motes", "run", "jelly", "-o", str(out), "--render", "none",
+         "--set", "simulation.frames=3000", "--set", "simulation.checkpoint_every=1000"],
+        stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    try:
+        deadline = time.monotonic() + 240
+        while time.monotonic() < deadline:
+            time.sleep(0.2)
+            if (out / "frames").exists() and len(list((out / "frames").glob("0*.h5"))) >= 3:
+                break
+        process.send_signal(signal.SIGINT)
+        _, stderr = process.communicate(timeout=60)
+    finally:
+        if process.poll() is None:
+            process.kill()
+    assert process.returncode == 130
+    assert "motes resume" in stderr and "Traceback" not in stderr
+    frames = int(run_info(out)["frame_count"])
+    assert frames < 3001
+    state = h5py.File(out / "checkpoint.h5", "r")
+    with state:
+        assert json_frame(state) == frames - 1
+
+
+def json_frame(checkpoint):
+    import json
+
+    return int(json.loads(checkpoint["simulation"].attrs["frame"]))

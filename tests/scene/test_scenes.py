@@ -78,3 +78,13 @@ def test_error_names_the_file_line_and_key(tmp_path):
     message = str(error.value)
     assert f"{path}:10: particles[0].mass" in message
     assert "\n" not in message
+
+
+def test_docs_scenes_md_is_generated_from_the_current_schema():
+    from pathlib import Path
+
+    from motes.scene.docs import scene_reference
+
+    committed = Path(__file__).parents[2] / "docs" / "scenes.md"
+    assert committed.read_text() == scene_reference(), (
+        "regenerate with: python -m motes.scene.docs > docs/scenes.md")

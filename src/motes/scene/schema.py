@@ -35,7 +35,9 @@ BYTES_PER_PARTICLE = 8 * (2 * 3 + 1 + 3 + 1) + 8
 class Strict(BaseModel):
     """Base of every scene table: unknown keys and non-finite numbers are errors."""
 
-    model_config = ConfigDict(extra="forbid", allow_inf_nan=False, frozen=True)
+    model_config = ConfigDict(
+        extra="forbid", allow_inf_nan=False, frozen=True, use_attribute_docstrings=True
+    )
 
 
 Vector = Annotated[list[float], Field(min_length=2, max_length=3)]
@@ -85,13 +87,20 @@ class RenderSettings(Strict):
     """``[render]``: how frames look."""
 
     mode: Literal["shaded", "additive", "alpha"] = "shaded"
+    """shaded: lit spheres; additive: Reeves' point lights; alpha: smoke."""
     width: Annotated[int, Field(ge=16, le=8192, multiple_of=2)] = 960
+    """Image width, pixels (even, for H.264)."""
     height: Annotated[int, Field(ge=16, le=8192, multiple_of=2)] = 540
+    """Image height, pixels (even)."""
     background: Color = Field(default_factory=lambda: [0.05, 0.06, 0.08])
+    """Linear RGB in [0, 1]."""
     color_by: str = Field("color", description="'color' or the name of a per-particle field.")
     colormap: str = "viridis"
+    """Matplotlib colormap for color_by fields."""
     radius_scale: Positive = 1.0
+    """Multiplies every particle's radius."""
     exposure: Positive = 1.0
+    """Brightness factor before clamping."""
     camera: CameraSettings = CameraSettings()
 
 
@@ -99,7 +108,9 @@ class SpringSettings(Strict):
     """Springs joining a lattice group's neighbours (structural and shear)."""
 
     stiffness: Positive
+    """k_s, N/m."""
     damping: NonNegative = 0.0
+    """k_d, kg/s."""
 
 
 class BoxGroup(Strict):
@@ -109,14 +120,23 @@ class BoxGroup(Strict):
 
     kind: Literal["box"]
     count: Annotated[int, Field(ge=1)]
+    """Number of particles."""
     lower: Vector
+    """Lower corner of the box they start in, m."""
     upper: Vector
+    """Upper corner, m."""
     mass: Positive = 1.0
+    """Mass of each particle, kg."""
     velocity: Vector | None = None
+    """Mean initial velocity, m/s (zero when omitted)."""
     speed_spread: NonNegative = 0.0
+    """Standard deviation of each velocity component, m/s."""
     color: Color = Field(default_factory=lambda: [0.9, 0.9, 0.9])
+    """Linear RGB in [0, 1]."""
     color_spread: Unit = 0.0
+    """Random brightness variation, fraction."""
     radius: Positive = 0.01
+    """Drawn radius, m."""
 
     def particle_count(self) -> int:
         return self.count
@@ -131,14 +151,21 @@ class LatticeGroup(Strict):
     counts: Annotated[list[Annotated[int, Field(ge=1, le=100_000)]], Field(min_length=2,
                                                                           max_length=3)]
     spacing: Positive
+    """Distance between neighbours, m."""
     center: Vector
+    """Centre of the block, m."""
     rotation: float = Field(0.0, description="Rotation about the z axis, degrees.")
     mass: Positive = 1.0
+    """Mass of each particle, kg."""
     velocity: Vector | None = None
+    """Initial velocity of the block, m/s."""
     spin: float = Field(0.0, description="Angular velocity about the z axis, rad/s.")
     color: Color = Field(default_factory=lambda: [0.9, 0.9, 0.9])
+    """Linear RGB in [0, 1]."""
     radius: Positive = 0.01
+    """Drawn radius, m."""
     springs: SpringSettings | None = None
+    """Join neighbours (axis and face diagonals) by damped springs."""
 
     def particle_count(self) -> int:
         total = 1
@@ -154,7 +181,9 @@ class PointsGroup(Strict):
 
     kind: Literal["points"]
     position: Annotated[list[Vector], Field(min_length=1)]
+    """One position per particle, m."""
     velocity: list[Vector] | None = None
+    """One velocity per particle, m/s."""
     mass: Positive = 1.0
     color: Color = Field(default_factory=lambda: [0.9, 0.9, 0.9])
     radius: Positive = 0.01
@@ -171,6 +200,7 @@ class GravitySpec(Strict):
 
     type: Literal["gravity"]
     acceleration: Vector
+    """g, m/s² (one component per axis)."""
 
 
 class DragSpec(Strict):
@@ -178,6 +208,7 @@ class DragSpec(Strict):
 
     type: Literal["drag"]
     coefficient: NonNegative
+    """k_d in f = -k_d v, kg/s."""
 
 
 class SpringsSpec(Strict):
@@ -187,9 +218,12 @@ class SpringsSpec(Strict):
 
     type: Literal["springs"]
     pairs: list[Annotated[list[Annotated[int, Field(ge=0)]], Field(min_length=2, max_length=2)]]
+    """Particle index pairs."""
     rest_length: NonNegative | None = Field(None, description="Default: the initial length.")
     stiffness: Positive
+    """k_s, N/m."""
     damping: NonNegative = 0.0
+    """k_d, kg/s."""
 
 
 ForceSpec = Annotated[GravitySpec | DragSpec | SpringsSpec, Field(discriminator="type")]
@@ -200,9 +234,13 @@ class PlaneSpec(Strict):
 
     type: Literal["plane"]
     point: Vector
+    """A point on the plane, m."""
     normal: Vector
+    """Towards the side particles stay on."""
     restitution: Unit = 0.5
+    """Coefficient of restitution in [0, 1]."""
     friction: NonNegative = 0.0
+    """Coulomb friction coefficient."""
 
 
 class SphereSpec(Strict):
@@ -212,8 +250,11 @@ class SphereSpec(Strict):
     center: Vector
     radius: Positive
     inside: bool = False
+    """Keep particles inside (a container) instead of outside."""
     restitution: Unit = 0.5
+    """Coefficient of restitution in [0, 1]."""
     friction: NonNegative = 0.0
+    """Coulomb friction coefficient."""
 
 
 class BoxSpec(Strict):
@@ -223,8 +264,11 @@ class BoxSpec(Strict):
     lower: Vector
     upper: Vector
     inside: bool = True
+    """Keep particles inside (a container) instead of outside (an obstacle)."""
     restitution: Unit = 0.5
+    """Coefficient of restitution in [0, 1]."""
     friction: NonNegative = 0.0
+    """Coulomb friction coefficient."""
 
 
 ColliderSpec = Annotated[PlaneSpec | SphereSpec | BoxSpec, Field(discriminator="type")]
@@ -234,9 +278,13 @@ class SceneBase(Strict):
     """Keys every scene has."""
 
     model: str = "particles"
+    """Which kind of scene this is."""
     name: str = Field("scene", min_length=1, max_length=80, pattern=r"^[A-Za-z0-9_.-]+$")
+    """Used for the default output folder motes-out/<name>."""
     description: str = ""
+    """One line, shown by motes scenes."""
     seed: Annotated[int, Field(ge=0, lt=2**63)] = 0
+    """Seed of the random generator used when particles are created."""
     simulation: SimulationSettings = SimulationSettings(dt=0.01)
     render: RenderSettings = RenderSettings()
 
@@ -246,9 +294,13 @@ class ParticleScene(SceneBase):
 
     model: Literal["particles"] = "particles"
     dim: Literal[2, 3] = 3
+    """Spatial dimension, 2 or 3."""
     particles: Annotated[list[GroupSpec], Field(min_length=1)]
+    """Particle groups, added in order (indices count across groups)."""
     forces: list[ForceSpec] = Field(default_factory=list)
+    """Forces acting on every particle."""
     colliders: list[ColliderSpec] = Field(default_factory=list)
+    """Shapes particles bounce off."""
 
     def _vectors(self) -> list[tuple[str, list[float]]]:
         """Every per-axis vector of the scene with its key path."""
