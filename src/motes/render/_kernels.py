@@ -35,6 +35,17 @@ def project(points, radius, basis, eye, focal, width, height, orthographic, out)
         out[i, 3] = scale * radius[i]
 
 
+@nb.njit(cache=True, inline="always")
+def _tile_range(screen, i, extent, tiles_x, tiles_y):  # type: ignore[no-untyped-def]
+    """First and last tile column and row touched by particle ``i`` (clipped to the image)."""
+    r = max(screen[i, 3] * extent, 0.75)
+    x0 = max(int((screen[i, 0] - r) // TILE), 0)
+    x1 = min(int((screen[i, 0] + r) // TILE), tiles_x - 1)
+    y0 = max(int((screen[i, 1] - r) // TILE), 0)
+    y1 = min(int((screen[i, 1] + r) // TILE), tiles_y - 1)
+    return x0, x1, y0, y1
+
+
 @nb.njit(cache=True)
 def bin_tiles(screen, order, width, height, extent):  # type: ignore[no-untyped-def]
     """CSR lists of the particles (in ``order``) touching each tile; ``extent`` scales radius."""
@@ -45,11 +56,9 @@ def bin_tiles(screen, order, width, height, extent):  # type: ignore[no-untyped-
         i = order[q]
         if np.isnan(screen[i, 0]):
             continue
-        r = max(screen[i, 3] * extent, 0.75)
-        x0, x1 = int((screen[i, 0] - r) // TILE), int((screen[i, 0] + r) // TILE)
-        y0, y1 = int((screen[i, 1] - r) // TILE), int((screen[i, 1] + r) // TILE)
-        for ty in range(max(y0, 0), min(y1, tiles_y - 1) + 1):
-            for tx in range(max(x0, 0), min(x1, tiles_x - 1) + 1):
+        x0, x1, y0, y1 = _tile_range(screen, i, extent, tiles_x, tiles_y)
+        for ty in range(y0, y1 + 1):
+            for tx in range(x0, x1 + 1):
                 counts[ty * tiles_x + tx + 1] += 1
     offsets = np.cumsum(counts)
     fill = offsets[:-1].copy()
@@ -58,11 +67,9 @@ def bin_tiles(screen, order, width, height, extent):  # type: ignore[no-untyped-
         i = order[q]
         if np.isnan(screen[i, 0]):
             continue
-        r = max(screen[i, 3] * extent, 0.75)
-        x0, x1 = int((screen[i, 0] - r) // TILE), int((screen[i, 0] + r) // TILE)
-        y0, y1 = int((screen[i, 1] - r) // TILE), int((screen[i, 1] + r) // TILE)
-        for ty in range(max(y0, 0), min(y1, tiles_y - 1) + 1):
-            for tx in range(max(x0, 0), min(x1, tiles_x - 1) + 1):
+        x0, x1, y0, y1 = _tile_range(screen, i, extent, tiles_x, tiles_y)
+        for ty in range(y0, y1 + 1):
+            for tx in range(x0, x1 + 1):
                 t = ty * tiles_x + tx
                 items[fill[t]] = i
                 fill[t] += 1
