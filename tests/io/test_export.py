@@ -97,3 +97,26 @@ def test_usd_read_by_pxr(run_folder):
 def test_unknown_format_is_refused(run_folder):
     with pytest.raises(ValueError, match="unknown export format"):
         export_run(run_folder, ("obj",))
+
+
+@pytest.mark.skipif(not usd_available(), reason="usd-core not installed")
+def test_usd_handles_a_particle_count_that_changes_between_frames(tmp_path):
+    from pxr import Usd, UsdGeom
+
+    from motes.io.export_usd import write_usd
+    from motes.io.runfile import FrameData
+
+    rng = np.random.default_rng(1)
+    frames = []
+    for index, n in enumerate([5, 9, 2]):
+        ids = np.sort(rng.choice(100, n, replace=False)).astype(np.int64)
+        frames.append(FrameData(index=index, time=index / 24, arrays={
+            "position": rng.normal(size=(n, 3)), "velocity": rng.normal(size=(n, 3)),
+            "id": ids, "radius": np.full(n, 0.1), "color": rng.uniform(size=(n, 3))}))
+    path = tmp_path / "varying.usdc"
+    write_usd(path, frames, fps=24.0, dim=3)
+    points = UsdGeom.Points(Usd.Stage.Open(str(path)).GetPrimAtPath("/motes/particles"))
+    for frame in frames:
+        time = Usd.TimeCode(frame.index)
+        assert len(points.GetPointsAttr().Get(time)) == frame.arrays["id"].shape[0]
+        np.testing.assert_array_equal(np.array(points.GetIdsAttr().Get(time)), frame.arrays["id"])
