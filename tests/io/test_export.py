@@ -115,7 +115,8 @@ def test_usd_handles_a_particle_count_that_changes_between_frames(tmp_path):
             "id": ids, "radius": np.full(n, 0.1), "color": rng.uniform(size=(n, 3))}))
     path = tmp_path / "varying.usdc"
     write_usd(path, frames, fps=24.0, dim=3)
-    points = UsdGeom.Points(Usd.Stage.Open(str(path)).GetPrimAtPath("/motes/particles"))
+    stage = Usd.Stage.Open(str(path))  # keep the stage alive while its prims are used
+    points = UsdGeom.Points(stage.GetPrimAtPath("/motes/particles"))
     for frame in frames:
         time = Usd.TimeCode(frame.index)
         assert len(points.GetPointsAttr().Get(time)) == frame.arrays["id"].shape[0]
