@@ -31,7 +31,7 @@ def fused_rk_kernel(accelerate: Callable[..., None]) -> Any:
     """
 
     @nb.njit(parallel=True, fastmath=True, error_model="numpy")
-    def kernel(y, n, d, t, dt, a, b, c, mass, params, offsets, out):  # type: ignore[no-untyped-def]
+    def kernel(y, n, d, t, dt, a, b, c, mass, params, offsets, out):
         size = n * d
         stages = b.shape[0]
         chunks = (n + CHUNK - 1) // CHUNK

@@ -319,12 +319,9 @@ def run(
     with _user_errors():
         loaded = _load(scene, overrides, seed)
         out = output or Path("motes-out") / loaded.scene.name
-        count = frames
-        if duration is not None:
-            count = max(1, round(duration * loaded.scene.simulation.fps))
         progress, stop = _progress_printer(quiet)
         try:
-            result = run_scene(loaded, out, frames=count, progress=progress)
+            result = run_scene(loaded, out, frames=frames, duration=duration, progress=progress)
         except RunInterruptedError as note:
             fail(str(note), code=130)
         finally:
@@ -468,7 +465,7 @@ def show(
 @app.command("schema")
 def schema() -> None:
     """Print the JSON Schema of scene files."""
-    from motes.scene.schema import SCENE_MODELS
+    from motes.scene.models import SCENE_MODELS
 
     schemas = {name: model.model_json_schema() for name, model in SCENE_MODELS.items()}
     _print_json(schemas if len(schemas) > 1 else next(iter(schemas.values())))

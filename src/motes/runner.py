@@ -81,7 +81,9 @@ def _diagnostics(simulation: Simulation) -> dict[str, float | int]:
 
 
 def _drive(built: BuiltScene, scene_text: str, seed: int, out: Path, total_frames: int,
-           checkpoint_every: int, keep_frames: int, progress: Progress | None) -> RunResult:
+           keep_frames: int, progress: Progress | None) -> RunResult:
+    checkpoint_every = built.checkpoint_every
+    rows = built.observables or _diagnostics
     simulation = built.simulation
     particles = simulation.system.particles
     attributes: dict[str, Any] = {
@@ -95,7 +97,7 @@ def _drive(built: BuiltScene, scene_text: str, seed: int, out: Path, total_frame
 
     def observe(sim: Simulation) -> None:
         writer.write(sim.frame, sim.t, particles, sim.steps)
-        diagnostics.add(_diagnostics(sim))
+        diagnostics.add(rows(sim))
         if sim.frame % checkpoint_every == 0 or sim.frame == total_frames:
             write_checkpoint(checkpoint, sim, scene_text)
         if progress is not None:
@@ -115,15 +117,22 @@ def _drive(built: BuiltScene, scene_text: str, seed: int, out: Path, total_frame
 
 
 def run_scene(loaded: LoadedScene, out: Path, *, frames: int | None = None,
-              progress: Progress | None = None) -> RunResult:
-    """Simulate a scene from the start into ``out`` (run.h5, diagnostics.csv, checkpoint.h5)."""
+              duration: float | None = None, progress: Progress | None = None) -> RunResult:
+    """Simulate a scene from the start into ``out`` (run.h5, diagnostics.csv, checkpoint.h5).
+
+    ``frames`` or ``duration`` (simulated seconds, rounded to frames) override the scene's
+    own length.
+    """
     scene = loaded.scene
-    total = frames if frames is not None else scene.simulation.frames
     prepare_output(out)
     built = build_scene(scene)
+    total = built.frames
+    if frames is not None:
+        total = frames
+    elif duration is not None:
+        total = max(1, round(duration * built.simulation.fps))
     text = loaded.resolved_toml()
-    return _drive(built, text, scene.seed, out, total, scene.simulation.checkpoint_every,
-                  keep_frames=0, progress=progress)
+    return _drive(built, text, scene.seed, out, total, keep_frames=0, progress=progress)
 
 
 def resume_run(out: Path, *, frames: int | None = None,
@@ -144,11 +153,11 @@ def resume_run(out: Path, *, frames: int | None = None,
     built.simulation.system.particles.restore(state["particles"])
     built.simulation.set_state(state["simulation"])
     done = built.simulation.frame
-    total = frames if frames is not None else max(scene.simulation.frames, done)
+    total = frames if frames is not None else max(built.frames, done)
     if total < done:
         raise ValueError(f"the run already has {done} frames; ask for more than that")
-    return _drive(built, state["scene"], scene.seed, out, total,
-                  scene.simulation.checkpoint_every, keep_frames=done + 1, progress=progress)
+    return _drive(built, state["scene"], scene.seed, out, total, keep_frames=done + 1,
+                  progress=progress)
 
 
 def frames_in(out: Path) -> int:

@@ -14,6 +14,7 @@ from motes.collide import Collider
 from motes.forces.base import ConservativeForce, Force, ForceContext
 from motes.forces.fields import Gravity
 from motes.forces.pointwise import PointwiseForce, chain_kernels, pack_parameters
+from motes.neighbors.grid import NeighborSearch
 from motes.ode.tableau import ButcherTableau
 from motes.state import Particles
 
@@ -36,6 +37,9 @@ class ParticleSystem:
     particles : Particles
     forces : sequence of Force
     colliders : sequence of Collider
+    neighbors : NeighborSearch, optional
+        Shared by every spatial force; its domain's periodic axes wrap positions after
+        each step.
 
     Notes
     -----
@@ -46,6 +50,7 @@ class ParticleSystem:
     particles: Particles
     forces: Sequence[Force] = ()
     colliders: Sequence[Collider] = ()
+    neighbors: NeighborSearch | None = None
 
     def __post_init__(self) -> None:
         self.forces = list(self.forces)
@@ -85,6 +90,7 @@ class ParticleSystem:
             velocity=y[size : 2 * size].reshape(n, d),
             mass=self.particles.mass,
             particles=self.particles,
+            search=self.neighbors,
         )
 
     def forces_at(self, t: float, y: NDArray[np.float64], out: NDArray[np.float64]) -> None:
@@ -126,7 +132,13 @@ class ParticleSystem:
         return True
 
     def post_step(self, t: float, dt: float) -> bool:
-        """Resolve collisions after a step; return True if any particle was touched."""
+        """Wrap periodic axes and resolve collisions after a step.
+
+        Returns True if a collider touched a particle (wrapping changes no physics, so it
+        does not invalidate a stepper's cached derivative).
+        """
+        if self.neighbors is not None and self.neighbors.domain is not None:
+            self.neighbors.domain.wrap(self.particles.position)
         if not self.colliders:
             return False
         gravity = sum(
@@ -148,6 +160,11 @@ class ParticleSystem:
         """Sum of the conservative forces' energies, J."""
         ctx = self.context(t, self.state())
         return float(sum(f.energy(ctx) for f in self.forces if isinstance(f, ConservativeForce)))
+
+    def virial(self, t: float = 0.0) -> float:
+        """``W = Σ_pairs r_ij·f_ij`` of the forces that report one (pair forces), J."""
+        ctx = self.context(t, self.state())
+        return float(sum(f.virial(ctx) for f in self.forces if hasattr(f, "virial")))
 
     def momentum(self) -> NDArray[np.float64]:
         """Total linear momentum, shape (d,), kg·m/s."""

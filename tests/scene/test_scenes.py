@@ -20,19 +20,31 @@ def test_shown_scene_loads_back_to_the_same_scene(name):
     assert again.resolved_toml() == loaded.resolved_toml()
 
 
+SHORT = {"particles": ("simulation.frames=3",),
+         "md": ("steps=6", "thermo_every=2", "lattice.cells=4")}
+"""Overrides that make each model's built-in scenes run three frames quickly."""
+
+
 @pytest.mark.parametrize("name", BUILTINS)
-def test_every_builtin_runs_three_frames_and_keeps_particles_in_their_box(name):
-    loaded = load_scene(name, ("simulation.frames=3",))
-    built = build_scene(loaded.scene)
+def test_every_builtin_runs_three_frames_and_stays_physical(name):
+    model = load_scene(name).scene.model
+    built = build_scene(load_scene(name, SHORT[model]).scene)
     system = built.simulation.system
     energy = system.kinetic_energy() + system.potential_energy()
-    built.simulation.run(frames=3)
+    built.simulation.run(frames=built.frames)
+    assert built.simulation.frame == 3
     position = system.particles.position
     lower, upper = built.bounds[0, : position.shape[1]], built.bounds[1, : position.shape[1]]
+    # Inside the container (or, for periodic boxes, wrapped into it).
     assert np.all(position >= lower - 1e-12)
     assert np.all(position <= upper + 1e-12)
-    # Only dissipative forces and inelastic colliders: energy cannot grow.
-    assert system.kinetic_energy() + system.potential_energy() <= energy * (1 + 1e-9) + 1e-12
+    final = system.kinetic_energy() + system.potential_energy()
+    if model == "md":
+        # NVE: energy conserved to the integrator's O(dt²) fluctuation.
+        assert abs(final - energy) / system.particles.n < 5e-3
+    else:
+        # Dissipative forces and inelastic colliders only: energy cannot grow.
+        assert final <= energy * (1 + 1e-9) + 1e-12
 
 
 def test_overrides_reach_nested_keys_and_list_items():

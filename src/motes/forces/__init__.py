@@ -2,6 +2,7 @@
 
 from motes.forces.base import ConservativeForce, Force, ForceContext
 from motes.forces.fields import Gravity, LinearDrag
+from motes.forces.pair import LennardJones, SoftRepulsion
 from motes.forces.springs import DampedSprings
 from motes.forces.user import CallableForce
 
@@ -12,5 +13,7 @@ __all__ = [
     "Force",
     "ForceContext",
     "Gravity",
+    "LennardJones",
     "LinearDrag",
+    "SoftRepulsion",
 ]

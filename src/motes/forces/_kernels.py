@@ -83,14 +83,14 @@ def add_damped_springs(
 
 
 @nb.njit(inline="always")
-def uniform_acceleration_pointwise(t, x, v, m, base, d, params, acc):  # type: ignore[no-untyped-def]
+def uniform_acceleration_pointwise(t, x, v, m, base, d, params, acc):
     """Pointwise gravity: ``a += g`` with ``params = g``."""
     for k in range(d):
         acc[base + k] += params[k]
 
 
 @nb.njit(inline="always")
-def linear_drag_pointwise(t, x, v, m, base, d, params, acc):  # type: ignore[no-untyped-def]
+def linear_drag_pointwise(t, x, v, m, base, d, params, acc):
     """Pointwise drag: ``a −= (k_d/m) v`` with ``params = (k_d,)``."""
     rate = params[0] / m
     for k in range(d):

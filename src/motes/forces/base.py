@@ -23,6 +23,7 @@ from typing import Protocol, runtime_checkable
 import numpy as np
 from numpy.typing import NDArray
 
+from motes.neighbors.grid import NeighborList, NeighborSearch
 from motes.state import Particles
 
 __all__ = ["ConservativeForce", "Force", "ForceContext"]
@@ -41,6 +42,8 @@ class ForceContext:
     mass : ndarray, shape (n,)
     particles : Particles
         For per-particle fields other than position and velocity.
+    search : NeighborSearch, optional
+        The system's shared neighbour search (spatial forces call :meth:`neighbors`).
     """
 
     t: float
@@ -48,6 +51,18 @@ class ForceContext:
     velocity: NDArray[np.float64]
     mass: NDArray[np.float64]
     particles: Particles
+    search: NeighborSearch | None = None
+
+    def neighbors(self, radius: float) -> NeighborList:
+        """Neighbour lists complete for ``radius`` at this context's positions.
+
+        Every spatial force of one evaluation shares the system's search, which rebuilds
+        only when its Verlet skin is used up.
+        """
+        if self.search is None:
+            raise ValueError("this force needs neighbours: give the ParticleSystem a "
+                             "NeighborSearch (neighbors=...)")
+        return self.search.query(self.position, radius)
 
     @property
     def n(self) -> int:

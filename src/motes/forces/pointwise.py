@@ -39,13 +39,13 @@ class PointwiseForce(Protocol):
 
 
 @nb.njit(inline="always")
-def _no_force(t, x, v, m, base, d, params, offsets, acc):  # type: ignore[no-untyped-def]
+def _no_force(t, x, v, m, base, d, params, offsets, acc):
     return None
 
 
 def _bind(kernel: Callable[..., None], index: int, rest: Callable[..., None]) -> Any:
     @nb.njit(inline="always")
-    def bound(t, x, v, m, base, d, params, offsets, acc):  # type: ignore[no-untyped-def]
+    def bound(t, x, v, m, base, d, params, offsets, acc):
         kernel(t, x, v, m, base, d, params[offsets[index] : offsets[index + 1]], acc)
         rest(t, x, v, m, base, d, params, offsets, acc)
 

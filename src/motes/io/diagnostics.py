@@ -17,7 +17,7 @@ class DiagnosticsWriter:
     ----------
     path : Path
     keep_frames : int
-        Rows of an existing file to keep (resume): those with ``frame < keep_frames``.
+        Rows of an existing file to keep (resume): the first ``keep_frames``, one per frame.
     """
 
     def __init__(self, path: Path, keep_frames: int = 0) -> None:
@@ -28,8 +28,8 @@ class DiagnosticsWriter:
             with self.path.open(newline="") as file:
                 reader = csv.DictReader(file)
                 self.columns = list(reader.fieldnames or [])
-                for row in reader:
-                    if int(row["frame"]) < keep_frames:
+                for index, row in enumerate(reader):
+                    if index < keep_frames:
                         self.rows.append({k: float(v) if "." in v or "e" in v.lower() else int(v)
                                           for k, v in row.items()})
 

@@ -14,7 +14,7 @@ TILE = 32
 
 
 @nb.njit(parallel=True, cache=True, fastmath=True)
-def project(points, radius, basis, eye, focal, width, height, orthographic, out):  # type: ignore[no-untyped-def]
+def project(points, radius, basis, eye, focal, width, height, orthographic, out):
     """Screen x, y, depth and pixel radius of each point into ``out`` (n, 4); x = NaN: hidden."""
     cx, cy = 0.5 * width, 0.5 * height
     for i in nb.prange(points.shape[0]):
@@ -36,7 +36,7 @@ def project(points, radius, basis, eye, focal, width, height, orthographic, out)
 
 
 @nb.njit(cache=True, inline="always")
-def _tile_range(screen, i, extent, tiles_x, tiles_y):  # type: ignore[no-untyped-def]
+def _tile_range(screen, i, extent, tiles_x, tiles_y):
     """First and last tile column and row touched by particle ``i`` (clipped to the image)."""
     r = max(screen[i, 3] * extent, 0.75)
     x0 = max(int((screen[i, 0] - r) // TILE), 0)
@@ -47,7 +47,7 @@ def _tile_range(screen, i, extent, tiles_x, tiles_y):  # type: ignore[no-untyped
 
 
 @nb.njit(cache=True)
-def bin_tiles(screen, order, width, height, extent):  # type: ignore[no-untyped-def]
+def bin_tiles(screen, order, width, height, extent):
     """CSR lists of the particles (in ``order``) touching each tile; ``extent`` scales radius."""
     tiles_x = (width + TILE - 1) // TILE
     tiles_y = (height + TILE - 1) // TILE
@@ -77,7 +77,7 @@ def bin_tiles(screen, order, width, height, extent):  # type: ignore[no-untyped-
 
 
 @nb.njit(parallel=True, cache=True, fastmath=True)
-def splat_shaded(screen, colors, radius, offsets, items, width, height, light, image):  # type: ignore[no-untyped-def]
+def splat_shaded(screen, colors, radius, offsets, items, width, height, light, image):
     """Lit spheres with a depth buffer (Lambert + ambient + Blinn specular), antialiased rims."""
     tiles_x = (width + TILE - 1) // TILE
     tiles = offsets.shape[0] - 1
@@ -114,7 +114,7 @@ def splat_shaded(screen, colors, radius, offsets, items, width, height, light, i
 
 
 @nb.njit(parallel=True, cache=True, fastmath=True)
-def splat_additive(screen, colors, intensity, offsets, items, width, height, image):  # type: ignore[no-untyped-def]
+def splat_additive(screen, colors, intensity, offsets, items, width, height, image):
     """Soft point lights added per channel (Reeves 1983); clamping happens afterwards."""
     tiles_x = (width + TILE - 1) // TILE
     tiles = offsets.shape[0] - 1
@@ -142,7 +142,7 @@ def splat_additive(screen, colors, intensity, offsets, items, width, height, ima
 
 
 @nb.njit(parallel=True, cache=True, fastmath=True)
-def splat_alpha(screen, colors, alpha, offsets, items, width, height, image):  # type: ignore[no-untyped-def]
+def splat_alpha(screen, colors, alpha, offsets, items, width, height, image):
     """Soft discs composited back to front with the over operator, sorted per tile."""
     tiles_x = (width + TILE - 1) // TILE
     tiles = offsets.shape[0] - 1
@@ -172,7 +172,7 @@ def splat_alpha(screen, colors, alpha, offsets, items, width, height, image):  #
 
 
 @nb.njit(parallel=True, cache=True)
-def to_uint8(image, out):  # type: ignore[no-untyped-def]
+def to_uint8(image, out):
     """Clamp each channel to [0, 1] and quantise to 8 bits (rounding to nearest)."""
     for y in nb.prange(image.shape[0]):
         for x in range(image.shape[1]):
@@ -182,7 +182,7 @@ def to_uint8(image, out):  # type: ignore[no-untyped-def]
 
 
 @nb.njit(cache=True)
-def draw_segments(  # type: ignore[no-untyped-def]
+def draw_segments(
     segments, basis, eye, focal, width, height, orthographic, color, opacity, image
 ):
     """Thin lines between projected world points (``segments`` (m, 2, 3)), blended in."""

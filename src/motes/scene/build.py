@@ -3,25 +3,29 @@
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
 from itertools import product
 
 import numpy as np
 from numpy.typing import NDArray
 
 from motes.collide import Box, Collider, Plane, Sphere
-from motes.forces import DampedSprings, Gravity, LinearDrag
+from motes.forces import DampedSprings, Gravity, LennardJones, LinearDrag, SoftRepulsion
 from motes.forces.base import Force
+from motes.neighbors.grid import NeighborSearch
+from motes.scene.build_md import build_md_scene
+from motes.scene.built import BuiltScene
 from motes.scene.schema import (
     BoxGroup,
     BoxSpec,
     DragSpec,
     GravitySpec,
     LatticeGroup,
+    LennardJonesSpec,
     ParticleScene,
     PlaneSpec,
     PointsGroup,
     SceneBase,
+    SoftRepulsionSpec,
     SphereSpec,
     SpringsSpec,
 )
@@ -30,27 +34,6 @@ from motes.state import FieldSpec, Particles
 from motes.system import ParticleSystem
 
 __all__ = ["SCENE_BUILDERS", "BuiltScene", "build_scene", "lattice_pairs"]
-
-
-@dataclass
-class BuiltScene:
-    """A scene ready to run.
-
-    Attributes
-    ----------
-    simulation : Simulation
-    bounds : ndarray, shape (2, 3)
-        Lower and upper corner of the region worth framing (z = 0 for 2-D scenes).
-    spheres : ndarray, shape (k, 4)
-        Solid sphere colliders (centre, radius) for the renderer.
-    segments : ndarray, shape (m, 2, 3)
-        Edges of box colliders for the renderer.
-    """
-
-    simulation: Simulation
-    bounds: NDArray[np.float64]
-    spheres: NDArray[np.float64]
-    segments: NDArray[np.float64]
 
 
 def lattice_pairs(counts: tuple[int, ...]) -> NDArray[np.int64]:
@@ -183,19 +166,28 @@ def build_particle_scene(scene: SceneBase) -> BuiltScene:
             else:
                 forces.append(DampedSprings(pairs=spec.pairs, rest_length=spec.rest_length,
                                             stiffness=spec.stiffness, damping=spec.damping))
+        elif isinstance(spec, LennardJonesSpec):
+            forces.append(LennardJones(epsilon=spec.epsilon, sigma=spec.sigma,
+                                       cutoff=spec.cutoff, shift=spec.shift))
+        elif isinstance(spec, SoftRepulsionSpec):
+            forces.append(SoftRepulsion(stiffness=spec.stiffness, radius=spec.radius))
     forces.extend(spring_sets)
-    system = ParticleSystem(particles=particles, forces=forces,
-                            colliders=[_collider(c) for c in scene.colliders])
+    spatial = any(isinstance(f, LennardJonesSpec | SoftRepulsionSpec) for f in scene.forces)
+    system = ParticleSystem(
+        particles=particles, forces=forces, colliders=[_collider(c) for c in scene.colliders],
+        neighbors=NeighborSearch(skin=scene.neighbor_skin) if spatial else None)
     settings = scene.simulation
     simulation = Simulation(system=system, method=settings.method, dt=settings.dt,
                             rtol=settings.rtol, atol=settings.atol, fps=settings.fps)
     spheres, segments = _props(scene)
     return BuiltScene(simulation=simulation, bounds=_bounds(scene, particles), spheres=spheres,
-                      segments=segments)
+                      segments=segments, frames=settings.frames,
+                      checkpoint_every=settings.checkpoint_every)
 
 
 SCENE_BUILDERS: dict[str, Callable[[SceneBase], BuiltScene]] = {
     "particles": build_particle_scene,
+    "md": build_md_scene,
 }
 """Builders by scene model name, beside :data:`motes.scene.schema.SCENE_MODELS`."""
 

@@ -6,7 +6,7 @@ import json
 import sys
 from typing import Any
 
-from motes.scene.schema import SCENE_MODELS
+from motes.scene.models import SCENE_MODELS
 
 __all__ = ["scene_reference"]
 

@@ -10,7 +10,8 @@ from typing import Any
 
 from pydantic import ValidationError
 
-from motes.scene.schema import SCENE_MODELS, SceneBase
+from motes.scene.models import SCENE_MODELS
+from motes.scene.schema import SceneBase
 from motes.scene.toml_text import dumps, locate
 
 __all__ = ["LoadedScene", "SceneError", "apply_override", "builtin_scenes", "load_scene",
@@ -140,6 +141,21 @@ def _allowed_keys(model: type[SceneBase], path: tuple[str | int, ...]) -> list[s
     return sorted(getattr(current, "model_fields", {}))
 
 
+_TAGS = {"box", "lattice", "points", "gravity", "drag", "springs", "plane", "sphere",
+         "lennard_jones", "soft_repulsion"}
+"""Variant names pydantic puts into error locations of tagged unions."""
+
+
+def _strip_tags(loc: tuple[str | int, ...]) -> tuple[str | int, ...]:
+    """Drop the union tag that follows a list index: (particles, 0, box, count) → (…, 0, count)."""
+    kept: list[str | int] = []
+    for index, part in enumerate(loc):
+        if index and isinstance(loc[index - 1], int) and part in _TAGS:
+            continue
+        kept.append(part)
+    return tuple(kept)
+
+
 def parse_scene(text: str, origin: str, overrides: tuple[str, ...] = ()) -> LoadedScene:
     """Validate scene TOML text (with overrides applied) into its scene model."""
     try:
@@ -159,8 +175,7 @@ def parse_scene(text: str, origin: str, overrides: tuple[str, ...] = ()) -> Load
         scene = model.model_validate(data)
     except ValidationError as error:
         first = error.errors()[0]
-        loc = tuple(p for p in first["loc"] if not (isinstance(p, str) and p in {
-            "box", "lattice", "points", "gravity", "drag", "springs", "plane", "sphere"}))
+        loc = _strip_tags(tuple(first["loc"]))
         line = locate(text, loc)
         where = f"{origin}:{line}" if line else origin
         path = "".join(f"[{p}]" if isinstance(p, int) else f".{p}" for p in loc).lstrip(".")

@@ -1,8 +1,8 @@
 """Scene files: pydantic models of everything a TOML scene may say.
 
 Every table forbids unknown keys, numbers must be finite, and ranges are checked here,
-so a scene that validates can be built. Each kind of model registers its own scene
-class in :data:`SCENE_MODELS` under the value of the top-level ``model`` key.
+so a scene that validates can be built. Each kind of model has its own scene class,
+listed in :data:`motes.scene.models.SCENE_MODELS` under the top-level ``model`` key.
 """
 
 from __future__ import annotations
@@ -14,7 +14,6 @@ from pydantic import BaseModel, ConfigDict, Field, model_validator
 from motes.ode.registry import METHODS
 
 __all__ = [
-    "SCENE_MODELS",
     "CameraSettings",
     "ColliderSpec",
     "ForceSpec",
@@ -226,7 +225,36 @@ class SpringsSpec(Strict):
     """k_d, kg/s."""
 
 
-ForceSpec = Annotated[GravitySpec | DragSpec | SpringsSpec, Field(discriminator="type")]
+class LennardJonesSpec(Strict):
+    """Lennard-Jones pair force between every two particles closer than ``cutoff``."""
+
+    type: Literal["lennard_jones"]
+    vector_fields: ClassVar[tuple[str, ...]] = ()
+    epsilon: Positive = 1.0
+    """Well depth ε, J."""
+    sigma: Positive = 1.0
+    """Zero crossing σ, m (minimum at 2^(1/6) σ)."""
+    cutoff: Positive = 2.5
+    """Pairs farther apart than this do not interact, m."""
+    shift: bool = False
+    """Shift the energy to zero at the cutoff."""
+
+
+class SoftRepulsionSpec(Strict):
+    """A soft linear repulsion f = k (1 − r/R) between particles closer than ``radius``."""
+
+    type: Literal["soft_repulsion"]
+    vector_fields: ClassVar[tuple[str, ...]] = ()
+    stiffness: Positive
+    """k, N: the force at full overlap."""
+    radius: Positive
+    """Interaction range R, m."""
+
+
+ForceSpec = Annotated[
+    GravitySpec | DragSpec | SpringsSpec | LennardJonesSpec | SoftRepulsionSpec,
+    Field(discriminator="type"),
+]
 
 
 class PlaneSpec(Strict):
@@ -285,7 +313,6 @@ class SceneBase(Strict):
     """One line, shown by motes scenes."""
     seed: Annotated[int, Field(ge=0, lt=2**63)] = 0
     """Seed of the random generator used when particles are created."""
-    simulation: SimulationSettings = SimulationSettings(dt=0.01)
     render: RenderSettings = RenderSettings()
 
 
@@ -293,6 +320,8 @@ class ParticleScene(SceneBase):
     """``model = "particles"``: particle groups, forces and colliders (the foundation)."""
 
     model: Literal["particles"] = "particles"
+    simulation: SimulationSettings = SimulationSettings(dt=0.01)
+    """Integrator and frame schedule."""
     dim: Literal[2, 3] = 3
     """Spatial dimension, 2 or 3."""
     particles: Annotated[list[GroupSpec], Field(min_length=1)]
@@ -301,6 +330,8 @@ class ParticleScene(SceneBase):
     """Forces acting on every particle."""
     colliders: list[ColliderSpec] = Field(default_factory=list)
     """Shapes particles bounce off."""
+    neighbor_skin: NonNegative = 0.3
+    """Verlet skin of the neighbour search used by pair forces, m."""
 
     def _vectors(self) -> list[tuple[str, list[float]]]:
         """Every per-axis vector of the scene with its key path."""
@@ -368,6 +399,3 @@ class ParticleScene(SceneBase):
                 raise ValueError(f"colliders[{index}].normal must not be zero")
         return self
 
-
-SCENE_MODELS: dict[str, type[SceneBase]] = {"particles": ParticleScene}
-"""Scene classes by the value of the top-level ``model`` key; later models add theirs."""

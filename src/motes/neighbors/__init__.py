@@ -1,0 +1,6 @@
+"""Neighbour search shared by every spatial force, boids and SPH."""
+
+from motes.neighbors.brute import brute_force_pairs
+from motes.neighbors.grid import Domain, NeighborList, NeighborSearch
+
+__all__ = ["Domain", "NeighborList", "NeighborSearch", "brute_force_pairs"]

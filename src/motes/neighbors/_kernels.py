@@ -1,0 +1,210 @@
+"""Numba kernels of the cell-list neighbour search.
+
+Particles are sorted into cells of side ≥ the search radius with a counting sort; each
+particle then gathers the candidates of its 3^d surrounding cells, so every list is built
+by one thread without write races and in a fixed order.
+"""
+
+from __future__ import annotations
+
+import numba as nb
+import numpy as np
+
+
+@nb.njit(cache=True, inline="always")
+def _nearest_image(value, length):
+    """Minimum-image displacement along a periodic axis for |value| < 1.5 length.
+
+    Positions are wrapped into the box after every step, so one conditional shift suffices
+    and avoids a floor per pair in the hottest loops.
+    """
+    if value > 0.5 * length:
+        return value - length
+    if value < -0.5 * length:
+        return value + length
+    return value
+
+
+@nb.njit(cache=True, inline="always")
+def _wrap(value, length):
+    """Minimum-image displacement along a periodic axis, for any separation."""
+    return value - length * np.floor(value / length + 0.5)
+
+
+@nb.njit(cache=True)
+def cell_sort(position, lower, cell_size, cells, periodic, box):
+    """Counting sort of particles by cell: (cell of each particle, cell offsets, order).
+
+    Along periodic axes positions are wrapped into the box first; along open axes they are
+    clamped into the first or last cell.
+    """
+    n, dim = position.shape
+    total = 1
+    for k in range(dim):
+        total *= cells[k]
+    cell_of = np.empty(n, dtype=np.int64)
+    counts = np.zeros(total + 1, dtype=np.int64)
+    for i in range(n):
+        index = 0
+        for k in range(dim):
+            offset = position[i, k] - lower[k]
+            if periodic[k]:
+                offset -= box[k] * np.floor(offset / box[k])
+            c = int(np.floor(offset / cell_size[k]))
+            c = min(max(c, 0), cells[k] - 1)
+            index = index * cells[k] + c
+        cell_of[i] = index
+        counts[index + 1] += 1
+    offsets = np.cumsum(counts)
+    fill = offsets[:-1].copy()
+    order = np.empty(n, dtype=np.int64)
+    for i in range(n):
+        order[fill[cell_of[i]]] = i
+        fill[cell_of[i]] += 1
+    return cell_of, offsets, order
+
+
+@nb.njit(cache=True)
+def neighbour_cells(cells, periodic, reach):
+    """For every cell, the distinct cells within ``reach`` cells per axis (−1 pads).
+
+    Shape (cells, (2·reach + 1)^d). Cells of side ≥ r/reach make this block complete.
+    """
+    dim = cells.shape[0]
+    total = 1
+    for k in range(dim):
+        total *= cells[k]
+    width = 2 * reach + 1
+    span = width**dim
+    repeats = False
+    for k in range(dim):
+        if periodic[k] and cells[k] < width:
+            repeats = True
+    table = np.full((total, span), -1, dtype=np.int64)
+    coords = np.empty(dim, dtype=np.int64)
+    for home in range(total):
+        rest = home
+        for k in range(dim - 1, -1, -1):
+            coords[k] = rest % cells[k]
+            rest //= cells[k]
+        used = 0
+        for combo in range(span):
+            code = combo
+            index = 0
+            valid = True
+            for k in range(dim):
+                c = coords[k] + code % width - reach
+                code //= width
+                if c < 0 or c >= cells[k]:
+                    if not periodic[k]:
+                        valid = False
+                        break
+                    c %= cells[k]
+                index = index * cells[k] + c
+            if not valid:
+                continue
+            # With few cells along a periodic axis, neighbour cells repeat.
+            duplicate = False
+            for s in range(used if repeats else 0):
+                if table[home, s] == index:
+                    duplicate = True
+            if not duplicate:
+                table[home, used] = index
+                used += 1
+    return table
+
+
+@nb.njit(cache=True, inline="always")
+def _visit(p, sorted_position, cell_of_sorted, offsets, order, table, periodic, box, radius_sq,
+           out, count, write, limit):
+    """Count (write=False) or store (write=True) the neighbours of the ``p``-th sorted particle.
+
+    With ``limit`` > 0 at most ``limit`` entries are written (the count goes on).
+
+    Positions are read in cell order, so each candidate cell is a contiguous block of memory.
+    """
+    dim = sorted_position.shape[1]
+    found = 0
+    x0 = sorted_position[p, 0]
+    x1 = sorted_position[p, 1]
+    x2 = sorted_position[p, 2] if dim == 3 else 0.0
+    for slot in range(table.shape[1]):
+        cell = table[cell_of_sorted[p], slot]
+        if cell < 0:
+            break
+        for q in range(offsets[cell], offsets[cell + 1]):
+            if q == p:
+                continue
+            d0 = x0 - sorted_position[q, 0]
+            d1 = x1 - sorted_position[q, 1]
+            d2 = x2 - sorted_position[q, 2] if dim == 3 else 0.0
+            if periodic[0]:
+                d0 = _nearest_image(d0, box[0])
+            if periodic[1]:
+                d1 = _nearest_image(d1, box[1])
+            if dim == 3 and periodic[2]:
+                d2 = _nearest_image(d2, box[2])
+            if d0 * d0 + d1 * d1 + d2 * d2 < radius_sq:
+                if write and (limit == 0 or found < limit):
+                    out[count + found] = order[q]
+                found += 1
+    return found
+
+
+@nb.njit(parallel=True, fastmath=True, cache=True)
+def build_lists(position, cell_of, offsets, order, cells, periodic, box, radius, reach,
+                capacity):
+    """CSR neighbour lists: ``(starts (n+1,), neighbours)``, each list in cell order.
+
+    With ``capacity`` > 0 (the expected maximum list length) the candidates are visited
+    once into fixed-size rows and compacted; if any row overflows, or without a capacity,
+    a counting pass sizes the lists exactly first.
+    """
+    n = position.shape[0]
+    radius_sq = radius * radius
+    table = neighbour_cells(cells, periodic, reach)
+    sorted_position = np.empty_like(position)
+    cell_of_sorted = np.empty(n, dtype=np.int64)
+    for p in nb.prange(n):
+        sorted_position[p] = position[order[p]]
+        cell_of_sorted[p] = cell_of[order[p]]
+    counts = np.zeros(n + 1, dtype=np.int64)
+    if capacity > 0:
+        rows = np.empty(n * capacity, dtype=np.int64)
+        for p in nb.prange(n):
+            counts[order[p] + 1] = _visit(p, sorted_position, cell_of_sorted, offsets, order,
+                                          table, periodic, box, radius_sq, rows,
+                                          order[p] * capacity, True, capacity)
+        if counts.max() <= capacity:
+            starts = np.cumsum(counts)
+            neighbours = np.empty(starts[-1], dtype=np.int64)
+            for i in nb.prange(n):
+                for q in range(starts[i + 1] - starts[i]):
+                    neighbours[starts[i] + q] = rows[i * capacity + q]
+            return starts, neighbours
+    dummy = np.empty(0, dtype=np.int64)
+    for p in nb.prange(n):
+        counts[order[p] + 1] = _visit(p, sorted_position, cell_of_sorted, offsets, order, table,
+                                      periodic, box, radius_sq, dummy, 0, False, 0)
+    starts = np.cumsum(counts)
+    neighbours = np.empty(starts[-1], dtype=np.int64)
+    for p in nb.prange(n):
+        _visit(p, sorted_position, cell_of_sorted, offsets, order, table, periodic, box,
+               radius_sq, neighbours, starts[order[p]], True, 0)
+    return starts, neighbours
+
+
+@nb.njit(parallel=True, cache=True)
+def max_displacement_sq(position, reference, periodic, box):
+    """Largest squared displacement since the lists were built (minimum image)."""
+    n, dim = position.shape
+    worst = np.zeros(n)
+    for i in nb.prange(n):
+        total = 0.0
+        for k in range(dim):
+            d = position[i, k] - reference[i, k]
+            if periodic[k]:
+                d = _wrap(d, box[k])
+            total += d * d
+        worst[i] = total
+    return worst.max() if n else 0.0

@@ -1,0 +1,179 @@
+"""Neighbour search: a uniform-grid cell list with counting sort and an optional Verlet skin.
+
+Lists are plain data (CSR arrays, as in jax-md): particle ``i``'s neighbours are
+``indices[starts[i]:starts[i+1]]``, every pair listed from both sides, so a force kernel
+gathers into ``i`` alone. With a skin the lists are built for ``radius + skin`` and kept
+until some particle has moved more than ``skin/2`` since the build (then no pair within
+``radius`` can be missing).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from motes.neighbors import _kernels
+
+__all__ = ["Domain", "NeighborList", "NeighborSearch"]
+
+
+@dataclass(frozen=True, kw_only=True)
+class Domain:
+    """The simulation box: periodic along some axes, open along the others.
+
+    Parameters
+    ----------
+    lower, upper : sequence of float
+        Corners of the box, m; used along periodic axes (open axes take the particles'
+        extent).
+    periodic : sequence of bool
+        Per axis.
+    """
+
+    lower: ArrayLike
+    upper: ArrayLike
+    periodic: Sequence[bool]
+
+    def __post_init__(self) -> None:
+        lower, upper = np.asarray(self.lower, float), np.asarray(self.upper, float)
+        if lower.shape != upper.shape or len(self.periodic) != lower.shape[0]:
+            raise ValueError("domain lower, upper and periodic need one entry per axis")
+        if np.any(upper <= lower):
+            raise ValueError("domain upper must exceed lower on every axis")
+
+    @property
+    def lengths(self) -> NDArray[np.float64]:
+        """Box edge lengths, shape (d,)."""
+        return np.asarray(self.upper, float) - np.asarray(self.lower, float)
+
+    @property
+    def volume(self) -> float:
+        """Box volume (area in 2-D)."""
+        return float(np.prod(self.lengths))
+
+    def wrap(self, position: NDArray[np.float64]) -> None:
+        """Move positions back into the box along periodic axes, in place."""
+        lower, lengths = np.asarray(self.lower, float), self.lengths
+        for k, periodic in enumerate(self.periodic):
+            if periodic:
+                position[:, k] = lower[k] + np.mod(position[:, k] - lower[k], lengths[k])
+
+    def displacement(self, a: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.float64]:
+        """``a − b`` with the minimum-image convention along periodic axes."""
+        d = np.asarray(a - b, dtype=np.float64)
+        lengths = self.lengths
+        for k, periodic in enumerate(self.periodic):
+            if periodic:
+                d[..., k] -= lengths[k] * np.floor(d[..., k] / lengths[k] + 0.5)
+        return d
+
+
+@dataclass(frozen=True)
+class NeighborList:
+    """CSR neighbour lists for a search radius.
+
+    Attributes
+    ----------
+    starts : ndarray of int64, shape (n + 1,)
+    indices : ndarray of int64, shape (pairs × 2,)
+    radius : float
+        The radius the lists are complete for (may be exceeded by listed pairs).
+    """
+
+    starts: NDArray[np.int64]
+    indices: NDArray[np.int64]
+    radius: float
+
+    def pairs(self) -> set[tuple[int, int]]:
+        """Unordered pairs ``(i, j)``, ``i < j`` (for tests)."""
+        result = set()
+        for i in range(self.starts.shape[0] - 1):
+            for j in self.indices[self.starts[i] : self.starts[i + 1]]:
+                result.add((min(i, int(j)), max(i, int(j))))
+        return result
+
+
+@dataclass(kw_only=True)
+class NeighborSearch:
+    """Shared, reusable neighbour search for every spatial force of a system.
+
+    Parameters
+    ----------
+    domain : Domain, optional
+        Periodic box; None means open along every axis.
+    skin : float
+        Verlet skin, m; 0 rebuilds at every query.
+    """
+
+    domain: Domain | None = None
+    skin: float = 0.0
+    builds: int = 0
+    _lists: NeighborList | None = field(default=None, repr=False)
+    _reference: NDArray[np.float64] | None = field(default=None, repr=False)
+    _capacity: int = field(default=0, repr=False)
+
+    def __post_init__(self) -> None:
+        if self.skin < 0:
+            raise ValueError(f"skin must be ≥ 0, got {self.skin}")
+
+    def _arrays(self, dim: int) -> tuple[NDArray[np.bool_], NDArray[np.float64]]:
+        if self.domain is None:
+            return np.zeros(dim, dtype=np.bool_), np.ones(dim)
+        return np.asarray(self.domain.periodic, dtype=np.bool_), self.domain.lengths
+
+    def query(self, position: NDArray[np.float64], radius: float) -> NeighborList:
+        """Neighbour lists complete for ``radius`` at ``position`` (n, d)."""
+        if not radius > 0:
+            raise ValueError(f"search radius must be > 0, got {radius}")
+        periodic, box = self._arrays(position.shape[1])
+        lists, reference = self._lists, self._reference
+        if (lists is not None and reference is not None and lists.radius >= radius
+                and reference.shape == position.shape and self.skin > 0):
+            moved = _kernels.max_displacement_sq(position, reference, periodic, box)
+            if np.sqrt(moved) <= 0.5 * (lists.radius - radius):
+                return lists
+        self._lists = self.build(position, radius + self.skin)
+        self._reference = position.copy()
+        return self._lists
+
+    def build(self, position: NDArray[np.float64], radius: float) -> NeighborList:
+        """Fresh lists of every pair closer than ``radius``."""
+        n, dim = position.shape
+        periodic, box = self._arrays(dim)
+        if self.domain is not None and periodic.any():
+            # The kernels take one nearest-image shift per axis: start from wrapped positions.
+            position = position.copy()
+            self.domain.wrap(position)
+        if self.domain is not None:
+            lower = np.asarray(self.domain.lower, float).copy()
+            extent = box.copy()
+        else:
+            lower = position.min(axis=0) if n else np.zeros(dim)
+            extent = (position.max(axis=0) - lower) if n else np.ones(dim)
+        for k in range(dim):
+            if not periodic[k] and n:
+                lower[k] = position[:, k].min()
+                extent[k] = max(position[:, k].max() - lower[k], radius)
+            if periodic[k] and extent[k] < 2 * radius:
+                raise ValueError(f"periodic box length {extent[k]:.4g} along axis {k} is less "
+                                 f"than twice the search radius {radius:.4g}")
+        # Cells of half the radius with a 5^d block test ~40 % fewer candidates than
+        # radius-sized cells with a 3^d block; fall back when the box is too small for it.
+        reach = 2 if np.all(extent / radius >= 10) and dim == 3 else 1
+        cells = np.maximum(1, np.floor(reach * extent / radius)).astype(np.int64)
+        # Bound the number of cells by the particle count so sparse systems stay cheap.
+        while np.prod(cells) > max(8 * n, 27):
+            cells = np.maximum(1, cells // 2)
+        cell_size = extent / cells
+        cell_of, offsets, order = _kernels.cell_sort(position, lower, cell_size, cells,
+                                                     periodic, box)
+        starts, indices = _kernels.build_lists(position, cell_of, offsets, order, cells,
+                                               periodic, box, radius, reach, self._capacity)
+        # Next time, one pass into rows a little longer than the longest list seen.
+        longest = int(np.max(np.diff(starts))) if n else 0
+        self._capacity = int(1.25 * longest) + 8
+        self.builds += 1
+        return NeighborList(starts=starts, indices=indices, radius=radius)

@@ -1,0 +1,44 @@
+"""What building a scene gives: a simulation and what the runner and renderer need."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from motes.simulation import Simulation
+
+__all__ = ["BuiltScene"]
+
+
+@dataclass
+class BuiltScene:
+    """A scene ready to run.
+
+    Attributes
+    ----------
+    simulation : Simulation
+    bounds : ndarray, shape (2, 3)
+        Lower and upper corner of the region worth framing (z = 0 for 2-D scenes).
+    spheres : ndarray, shape (k, 4)
+        Solid sphere colliders (centre, radius) for the renderer.
+    segments : ndarray, shape (m, 2, 3)
+        Edges of box colliders for the renderer.
+    frames : int
+        Frames the scene asks for.
+    checkpoint_every : int
+        Frames between checkpoints.
+    observables : callable, optional
+        ``observables(simulation) -> row`` for diagnostics.csv; the default row has frame,
+        time, step, particles and the energies.
+    """
+
+    simulation: Simulation
+    bounds: NDArray[np.float64]
+    spheres: NDArray[np.float64]
+    segments: NDArray[np.float64]
+    frames: int
+    checkpoint_every: int
+    observables: Callable[[Simulation], dict[str, float | int]] | None = None

@@ -1,0 +1,63 @@
+"""The cell list finds exactly the brute-force pairs (hypothesis), open and periodic."""
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from motes.neighbors import Domain, NeighborSearch, brute_force_pairs
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    dim=st.sampled_from([2, 3]),
+    n=st.integers(0, 120),
+    radius=st.floats(0.05, 0.45),
+    periodic=st.lists(st.booleans(), min_size=3, max_size=3),
+    seed=st.integers(0, 2**32 - 1),
+    lengths=st.lists(st.floats(1.0, 3.0), min_size=3, max_size=3),
+)
+def test_cell_list_equals_brute_force(dim, n, radius, periodic, seed, lengths):
+    rng = np.random.default_rng(seed)
+    lower = np.zeros(dim)
+    upper = np.array(lengths[:dim])
+    position = rng.uniform(lower, upper, (n, dim))
+    # Some particles a little outside the box, as between rewraps.
+    if n:
+        position[: n // 5] += rng.normal(0, 0.1, (n // 5, dim))
+    domain = Domain(lower=lower, upper=upper, periodic=periodic[:dim])
+    lists = NeighborSearch(domain=domain).build(position, radius)
+    assert lists.pairs() == brute_force_pairs(position, radius, domain)
+    # Every pair appears from both sides.
+    assert lists.indices.shape[0] == 2 * len(lists.pairs())
+
+
+@settings(max_examples=30, deadline=None)
+@given(n=st.integers(1, 200), radius=st.floats(0.01, 2.0), seed=st.integers(0, 2**32 - 1))
+def test_open_boundaries_with_any_spread(n, radius, seed):
+    rng = np.random.default_rng(seed)
+    position = rng.normal(0, rng.uniform(0.1, 5.0), (n, 3))
+    lists = NeighborSearch().build(position, radius)
+    assert lists.pairs() == brute_force_pairs(position, radius)
+
+
+def test_verlet_skin_reuses_lists_until_particles_move_half_the_skin():
+    rng = np.random.default_rng(0)
+    domain = Domain(lower=(0, 0, 0), upper=(5, 5, 5), periodic=(True, True, True))
+    search = NeighborSearch(domain=domain, skin=0.4)
+    position = rng.uniform(0, 5, (400, 3))
+    first = search.query(position, 1.0)
+    moved = position + 0.19 / np.sqrt(3)  # 0.19 < skin/2
+    assert search.query(moved, 1.0) is first
+    # Still complete for the true radius at the moved positions.
+    listed = search.query(moved, 1.0).pairs()
+    assert brute_force_pairs(moved, 1.0, domain) <= listed
+    further = position + 0.25 / np.sqrt(3)
+    assert search.query(further, 1.0) is not first
+    assert search.builds == 2
+
+
+def test_periodic_box_must_hold_twice_the_radius():
+    domain = Domain(lower=(0, 0), upper=(1, 1), periodic=(True, True))
+    with pytest.raises(ValueError, match="twice the search radius"):
+        NeighborSearch(domain=domain).build(np.zeros((3, 2)), 0.6)
