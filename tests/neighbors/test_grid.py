@@ -26,10 +26,14 @@ def test_cell_list_equals_brute_force(dim, n, radius, periodic, seed, lengths):
     if n:
         position[: n // 5] += rng.normal(0, 0.1, (n // 5, dim))
     domain = Domain(lower=lower, upper=upper, periodic=periodic[:dim])
-    lists = NeighborSearch(domain=domain).build(position, radius)
-    assert lists.pairs() == brute_force_pairs(position, radius, domain)
-    # Every pair appears from both sides.
-    assert lists.indices.shape[0] == 2 * len(lists.pairs())
+    search = NeighborSearch(domain=domain)
+    expected = brute_force_pairs(position, radius, domain)
+    # The first build counts exactly; later ones take the one-pass path with row capacity.
+    for _ in range(2):
+        lists = search.build(position, radius)
+        assert lists.pairs() == expected
+        # Every pair appears from both sides.
+        assert lists.indices.shape[0] == 2 * len(expected)
 
 
 @settings(max_examples=30, deadline=None)
@@ -37,8 +41,10 @@ def test_cell_list_equals_brute_force(dim, n, radius, periodic, seed, lengths):
 def test_open_boundaries_with_any_spread(n, radius, seed):
     rng = np.random.default_rng(seed)
     position = rng.normal(0, rng.uniform(0.1, 5.0), (n, 3))
-    lists = NeighborSearch().build(position, radius)
-    assert lists.pairs() == brute_force_pairs(position, radius)
+    search = NeighborSearch()
+    expected = brute_force_pairs(position, radius)
+    for _ in range(2):
+        assert search.build(position, radius).pairs() == expected
 
 
 def test_verlet_skin_reuses_lists_until_particles_move_half_the_skin():

@@ -208,3 +208,97 @@ def max_displacement_sq(position, reference, periodic, box):
             total += d * d
         worst[i] = total
     return worst.max() if n else 0.0
+
+
+@nb.njit(cache=True)
+def neighbour_cells_with_shifts(cells, periodic, reach, box):
+    """Like :func:`neighbour_cells`, plus the image shift of each neighbour cell.
+
+    Requires at least ``2·reach + 1`` cells along every periodic axis, so each neighbour
+    cell appears once and all of its atoms share one periodic image: ``x_j + shift``.
+    """
+    dim = cells.shape[0]
+    total = 1
+    for k in range(dim):
+        total *= cells[k]
+    width = 2 * reach + 1
+    span = width**dim
+    table = np.full((total, span), -1, dtype=np.int64)
+    shifts = np.zeros((total, span, 3))
+    coords = np.empty(dim, dtype=np.int64)
+    for home in range(total):
+        rest = home
+        for k in range(dim - 1, -1, -1):
+            coords[k] = rest % cells[k]
+            rest //= cells[k]
+        used = 0
+        for combo in range(span):
+            code = combo
+            index = 0
+            valid = True
+            shift = np.zeros(3)
+            for k in range(dim):
+                c = coords[k] + code % width - reach
+                code //= width
+                if c < 0 or c >= cells[k]:
+                    if not periodic[k]:
+                        valid = False
+                        break
+                    shift[k] = box[k] if c >= cells[k] else -box[k]
+                    c %= cells[k]
+                index = index * cells[k] + c
+            if valid:
+                table[home, used] = index
+                shifts[home, used] = shift
+                used += 1
+    return table, shifts
+
+
+@nb.njit(parallel=True, fastmath=True, cache=True)
+def build_rows_by_cell(sorted_position, offsets, order, table, shifts, radius, capacity):
+    """One pass over home cells into fixed rows; returns (counts (n+1,), rows (n·capacity,)).
+
+    Atoms of one home cell share their candidate cells, which stay in cache; periodic
+    images come from the per-cell shifts, so the inner loop has no wrapping.
+    """
+    n = sorted_position.shape[0]
+    dim = sorted_position.shape[1]
+    radius_sq = radius * radius
+    counts = np.zeros(n + 1, dtype=np.int64)
+    rows = np.empty(n * capacity, dtype=np.int64)
+    for cell in nb.prange(offsets.shape[0] - 1):
+        for p in range(offsets[cell], offsets[cell + 1]):
+            i = order[p]
+            x0 = sorted_position[p, 0]
+            x1 = sorted_position[p, 1]
+            x2 = sorted_position[p, 2] if dim == 3 else 0.0
+            found = 0
+            for slot in range(table.shape[1]):
+                other = table[cell, slot]
+                if other < 0:
+                    break
+                s0 = shifts[cell, slot, 0]
+                s1 = shifts[cell, slot, 1]
+                s2 = shifts[cell, slot, 2]
+                for q in range(offsets[other], offsets[other + 1]):
+                    d0 = x0 - sorted_position[q, 0] - s0
+                    d1 = x1 - sorted_position[q, 1] - s1
+                    d2 = (x2 - sorted_position[q, 2] - s2) if dim == 3 else 0.0
+                    if d0 * d0 + d1 * d1 + d2 * d2 < radius_sq and q != p:
+                        if found < capacity:
+                            rows[i * capacity + found] = order[q]
+                        found += 1
+            counts[i + 1] = found
+    return counts, rows
+
+
+@nb.njit(parallel=True, cache=True)
+def compact_rows(counts, rows, capacity):
+    """CSR ``(starts, neighbours)`` from fixed-size rows."""
+    n = counts.shape[0] - 1
+    starts = np.cumsum(counts)
+    neighbours = np.empty(starts[-1], dtype=np.int64)
+    for i in nb.prange(n):
+        for q in range(starts[i + 1] - starts[i]):
+            neighbours[starts[i] + q] = rows[i * capacity + q]
+    return starts, neighbours
