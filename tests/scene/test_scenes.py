@@ -25,6 +25,11 @@ SHORT = {"particles": ("simulation.frames=3",),
 """Overrides that make each model's built-in scenes run three frames quickly."""
 
 
+ENERGY = {"bounce": "dissipated", "jelly": "dissipated", "droplets": "conserved",
+          "lj-melt": "conserved"}
+"""What each built-in scene does with its total energy (a new scene must say)."""
+
+
 @pytest.mark.parametrize("name", BUILTINS)
 def test_every_builtin_runs_three_frames_and_stays_physical(name):
     model = load_scene(name).scene.model
@@ -39,12 +44,12 @@ def test_every_builtin_runs_three_frames_and_stays_physical(name):
     assert np.all(position >= lower - 1e-12)
     assert np.all(position <= upper + 1e-12)
     final = system.kinetic_energy() + system.potential_energy()
-    if model == "md":
-        # NVE: energy conserved to the integrator's O(dt²) fluctuation.
-        assert abs(final - energy) / system.particles.n < 5e-3
+    if ENERGY[name] == "conserved":
+        # Conservative forces, elastic walls, velocity Verlet: energy kept to O(dt²).
+        assert abs(final - energy) <= 1e-4 * abs(energy)
     else:
         # Dissipative forces and inelastic colliders only: energy cannot grow.
-        assert final <= energy * (1 + 1e-9) + 1e-12
+        assert final <= energy + 1e-9 * abs(energy)
 
 
 def test_overrides_reach_nested_keys_and_list_items():
