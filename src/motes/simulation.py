@@ -134,7 +134,7 @@ class Simulation:
         return {
             "t": self.t, "frame": self.frame, "steps": self.steps, "rejected": self.rejected,
             "nfev": self.nfev, "dt_next": self._dt_next, "started": self._started,
-            "stepper": self._stepper.get_state(),
+            "stepper": self._stepper.get_state(), "system": self.system.operator_state(),
         }
 
     def set_state(self, state: dict[str, Any]) -> None:
@@ -147,6 +147,7 @@ class Simulation:
         self._dt_next = None if state["dt_next"] is None else float(state["dt_next"])
         self._started = bool(state["started"])
         self._stepper.set_state(state["stepper"])
+        self.system.restore_operator_state(state.get("system", {}))
 
     def run(self, *, frames: int | None = None, duration: float | None = None) -> None:
         """Simulate a number of frames, or for a duration in seconds (rounded to frames)."""

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, DTypeLike, NDArray
@@ -116,7 +117,7 @@ class Particles:
         """Names of the extra per-particle fields."""
         return tuple(self._specs)
 
-    def field(self, name: str) -> NDArray[np.generic]:
+    def field(self, name: str) -> NDArray[Any]:
         """The live part of a named field, shape (n, *spec.shape)."""
         try:
             return self._fields[name][: self.n]

@@ -11,9 +11,11 @@ from numpy.typing import NDArray
 
 from motes._fused_rk import fused_rk_kernel
 from motes.collide import Collider
+from motes.emit import Emitter
 from motes.forces.base import ConservativeForce, Force, ForceContext
 from motes.forces.fields import Gravity
 from motes.forces.pointwise import PointwiseForce, chain_kernels, pack_parameters
+from motes.life import Life
 from motes.neighbors.grid import NeighborSearch
 from motes.ode.tableau import ButcherTableau
 from motes.state import Particles
@@ -40,6 +42,10 @@ class ParticleSystem:
     neighbors : NeighborSearch, optional
         Shared by every spatial force; its domain's periodic axes wrap positions after
         each step.
+    emitters : sequence of Emitter
+        Give birth to particles between steps (Reeves' generation).
+    life : Life, optional
+        Ages, kills and ramps particles between steps (needs the emitters' fields).
 
     Notes
     -----
@@ -51,6 +57,8 @@ class ParticleSystem:
     forces: Sequence[Force] = ()
     colliders: Sequence[Collider] = ()
     neighbors: NeighborSearch | None = None
+    emitters: Sequence[Emitter] = ()
+    life: Life | None = None
 
     def __post_init__(self) -> None:
         self.forces = list(self.forces)
@@ -140,7 +148,7 @@ class ParticleSystem:
         if self.neighbors is not None and self.neighbors.domain is not None:
             self.neighbors.domain.wrap(self.particles.position)
         if not self.colliders:
-            return False
+            return self._life_and_birth(t, dt)
         gravity = sum(
             float(np.linalg.norm(f.acceleration)) for f in self.forces if isinstance(f, Gravity)
         )
@@ -149,7 +157,28 @@ class ParticleSystem:
             contacts += collider.apply(
                 self.particles.position, self.particles.velocity, gravity * dt
             )
-        return contacts > 0
+        return self._life_and_birth(t, dt) or contacts > 0
+
+    def _life_and_birth(self, t: float, dt: float) -> bool:
+        """Reeves' per-step order: the old age and die, then the new are born."""
+        changed = False
+        if self.life is not None:
+            changed = self.life.apply(self.particles, dt)
+        for emitter in self.emitters:
+            changed = emitter.emit(self.particles, t - dt, dt) > 0 or changed
+        return changed
+
+    def operator_state(self) -> dict[str, Any]:
+        """Emitter generators and counters, for checkpoints (particles are saved apart)."""
+        return {"emitters": [e.get_state() for e in self.emitters],
+                "deaths": 0 if self.life is None else self.life.deaths}
+
+    def restore_operator_state(self, state: dict[str, Any]) -> None:
+        """Restore :meth:`operator_state`."""
+        for emitter, saved in zip(self.emitters, state.get("emitters", []), strict=True):
+            emitter.set_state(saved)
+        if self.life is not None:
+            self.life.deaths = int(state.get("deaths", 0))
 
     def kinetic_energy(self) -> float:
         """``Σ ½ m v²``, J."""

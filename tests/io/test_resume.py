@@ -46,6 +46,38 @@ def test_resume_is_bit_for_bit_with_one_and_two_threads(method, tmp_path):
             np.testing.assert_array_equal(a.arrays[name], b.arrays[name], err_msg=name)
 
 
+def test_resume_with_emitters_is_bit_for_bit(tmp_path):
+    """Emitter generators and carries are checkpointed, so births continue identically."""
+    loaded = load_scene("fountain", ("simulation.frames=8", "simulation.checkpoint_every=4",
+                                     "emitters[0].rate=3000"))
+    previous = numba.get_num_threads()
+    try:
+        numba.set_num_threads(2)
+        run_scene(loaded, tmp_path / "whole")
+        run_scene(loaded, tmp_path / "split", frames=4)
+        numba.set_num_threads(1)
+        resume_run(tmp_path / "split", frames=8)
+    finally:
+        numba.set_num_threads(previous)
+    for a, b in zip(_frames(tmp_path / "whole"), _frames(tmp_path / "split"), strict=True):
+        for name in a.arrays:
+            np.testing.assert_array_equal(a.arrays[name], b.arrays[name], err_msg=name)
+
+
+def test_ids_appear_in_one_contiguous_run_of_frames(tmp_path):
+    loaded = load_scene("fountain", ("simulation.frames=40", "emitters[0].rate=2000",
+                                     "emitters[0].lifetime=0.4",
+                                     "emitters[0].lifetime_variation=0.2"))
+    run_scene(loaded, tmp_path)
+    frames_of: dict[int, list[int]] = {}
+    for frame in _frames(tmp_path):
+        for particle in frame.arrays["id"].tolist():
+            frames_of.setdefault(particle, []).append(frame.index)
+    assert len(frames_of) > 1000
+    for seen in frames_of.values():
+        assert seen == list(range(seen[0], seen[-1] + 1))
+
+
 def test_fused_path_is_thread_count_independent(tmp_path):
     loaded = load_scene("bounce", ("simulation.frames=2", "particles[0].count=3000"))
     previous = numba.get_num_threads()

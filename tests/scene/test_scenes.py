@@ -26,7 +26,7 @@ SHORT = {"particles": ("simulation.frames=3",),
 
 
 ENERGY = {"bounce": "dissipated", "jelly": "dissipated", "droplets": "conserved",
-          "lj-melt": "conserved"}
+          "lj-melt": "conserved", "fire": "emitting", "fountain": "emitting"}
 """What each built-in scene does with its total energy (a new scene must say)."""
 
 
@@ -44,7 +44,12 @@ def test_every_builtin_runs_three_frames_and_stays_physical(name):
     assert np.all(position >= lower - 1e-12)
     assert np.all(position <= upper + 1e-12)
     final = system.kinetic_energy() + system.potential_energy()
-    if ENERGY[name] == "conserved":
+    if ENERGY[name] == "emitting":
+        # Emitters add particles (and energy): check births happened and lives are honoured.
+        particles = system.particles
+        assert particles.n > 0
+        assert np.all(particles.field("age") <= particles.field("lifetime"))
+    elif ENERGY[name] == "conserved":
         # Conservative forces, elastic walls, velocity Verlet: energy kept to O(dt²).
         assert abs(final - energy) <= 1e-4 * abs(energy)
     else:
@@ -82,7 +87,7 @@ def test_schema_is_json_schema_with_descriptions():
 
     schema = ParticleScene.model_json_schema()
     json.dumps(schema)
-    assert schema["properties"]["particles"]["minItems"] == 1
+    assert {"particles", "emitters", "forces", "colliders"} <= set(schema["properties"])
     assert "additionalProperties" in json.dumps(schema)
 
 

@@ -95,3 +95,46 @@ def linear_drag_pointwise(t, x, v, m, base, d, params, acc):
     rate = params[0] / m
     for k in range(d):
         acc[base + k] -= rate * v[base + k]
+
+
+@nb.njit(cache=True, inline="always")
+def _flow(t, x0, x1, x2, dim, params):
+    """Velocity of the divergence-free random flow (see ``CurlNoise``) at one point."""
+    modes = int(params[1])
+    u0 = 0.0
+    u1 = 0.0
+    u2 = 0.0
+    for m in range(modes):
+        base = 2 + 8 * m
+        phase = (params[base] * x0 + params[base + 1] * x1 + params[base + 2] * x2
+                 + params[base + 6] + params[base + 7] * t)
+        c = np.cos(phase)
+        u0 += c * params[base + 3]
+        u1 += c * params[base + 4]
+        u2 += c * params[base + 5]
+    return u0, u1, u2
+
+
+@nb.njit(inline="always")
+def curl_noise_pointwise(t, x, v, m, base, d, params, acc):
+    """Drag towards the flow: ``a += (c/m)(u(x, t) − v)``; ``params[0] = c``."""
+    x2 = x[base + 2] if d == 3 else 0.0
+    u0, u1, u2 = _flow(t, x[base], x[base + 1], x2, d, params)
+    rate = params[0] / m
+    acc[base] += rate * (u0 - v[base])
+    acc[base + 1] += rate * (u1 - v[base + 1])
+    if d == 3:
+        acc[base + 2] += rate * (u2 - v[base + 2])
+
+
+@nb.njit(parallel=True, cache=True)
+def add_curl_noise(t, position, velocity, mass, params, out):
+    """Array form of :func:`curl_noise_pointwise`, forces (N) into ``out``."""
+    n, d = position.shape
+    for i in nb.prange(n):
+        x2 = position[i, 2] if d == 3 else 0.0
+        u0, u1, u2 = _flow(t, position[i, 0], position[i, 1], x2, d, params)
+        out[i, 0] += params[0] * (u0 - velocity[i, 0])
+        out[i, 1] += params[0] * (u1 - velocity[i, 1])
+        if d == 3:
+            out[i, 2] += params[0] * (u2 - velocity[i, 2])

@@ -12,7 +12,7 @@ from numpy.typing import NDArray
 from motes.forces import _kernels
 from motes.forces.base import ForceContext
 
-__all__ = ["Gravity", "LinearDrag"]
+__all__ = ["Buoyancy", "CurlNoise", "Gravity", "LinearDrag"]
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -74,3 +74,106 @@ class LinearDrag:
 
     def pointwise_parameters(self) -> NDArray[np.float64]:
         return np.array([self.coefficient], dtype=np.float64)
+
+
+@dataclass(frozen=True, kw_only=True)
+class CurlNoise:
+    """Turbulence: drag towards a divergence-free random flow (curl noise, Bridson et al. 2007).
+
+    The flow is the curl of a random vector potential made of Fourier modes,
+    ``ψ(x, t) = Σ_m a_m sin(k_m·x + φ_m + ω_m t)``, so
+    ``u = ∇×ψ = Σ_m cos(k_m·x + φ_m + ω_m t) (k_m × a_m)`` and ``∇·u = 0`` exactly (in 2-D
+    a stream function: ``u = Σ_m a_m cos(…)(k_y, −k_x)``). Particles feel
+    ``f = c (u − v)``: they are carried along the swirls.
+
+    Parameters
+    ----------
+    amplitude : float
+        RMS flow speed, m/s.
+    wavelength : float
+        Typical size of the swirls, m.
+    coefficient : float
+        ``c``, kg/s: how strongly particles follow the flow.
+    modes : int
+        Number of Fourier modes.
+    frequency : float
+        Typical ω of the modes, rad/s (0: a frozen field).
+    dim : int
+        2 or 3.
+    seed : int
+        Seed of the modes.
+    """
+
+    amplitude: float
+    wavelength: float
+    coefficient: float
+    modes: int = 12
+    frequency: float = 1.0
+    dim: int = 3
+    seed: int = 0
+    _params: NDArray[np.float64] = field(init=False, repr=False)
+    pointwise_kernel: ClassVar[Any] = _kernels.curl_noise_pointwise
+
+    def __post_init__(self) -> None:
+        if not (self.amplitude >= 0 and self.wavelength > 0 and self.coefficient >= 0
+                and self.modes >= 1 and self.dim in (2, 3)):
+            raise ValueError("curl noise needs amplitude ≥ 0, wavelength > 0, coefficient ≥ 0, "
+                             "modes ≥ 1 and dim 2 or 3")
+        rng = np.random.default_rng(self.seed)
+        k = rng.normal(size=(self.modes, 3))
+        if self.dim == 2:
+            k[:, 2] = 0.0
+        k *= (2.0 * np.pi / self.wavelength) / np.linalg.norm(k, axis=1, keepdims=True)
+        if self.dim == 2:
+            # Stream function ψ = a sin(k·x + φ): u = a cos(…) (k_y, −k_x).
+            b = np.column_stack([k[:, 1], -k[:, 0], np.zeros(self.modes)])
+            b *= rng.normal(size=(self.modes, 1))
+        else:
+            b = np.cross(k, rng.normal(size=(self.modes, 3)))
+        # Scale so that the RMS speed of the flow is ``amplitude``.
+        rms = np.sqrt(0.5 * np.sum(b**2))
+        b *= self.amplitude / rms if rms > 0 else 0.0
+        phase = rng.uniform(0.0, 2.0 * np.pi, self.modes)
+        omega = rng.normal(0.0, self.frequency, self.modes)
+        table = np.column_stack([k, b, phase, omega]).ravel()
+        object.__setattr__(self, "_params", np.concatenate([[self.coefficient, self.modes],
+                                                            table]))
+
+    def velocity(self, t: float, position: NDArray[np.float64]) -> NDArray[np.float64]:
+        """The flow ``u(x, t)`` at positions (n, d)."""
+        p = self._params[2:].reshape(self.modes, 8)
+        points = np.zeros((position.shape[0], 3))
+        points[:, : position.shape[1]] = position
+        phase = points @ p[:, :3].T + p[:, 6] + p[:, 7] * t
+        return np.asarray((np.cos(phase) @ p[:, 3:6])[:, : position.shape[1]])
+
+    def pointwise_parameters(self) -> NDArray[np.float64]:
+        return self._params
+
+    def accumulate(self, ctx: ForceContext, out: NDArray[np.float64]) -> None:
+        _kernels.add_curl_noise(ctx.t, ctx.position, ctx.velocity, ctx.mass, self._params, out)
+
+
+@dataclass(frozen=True, kw_only=True)
+class Buoyancy:
+    """Hot particles rise: ``f = m g_b (1 − age/lifetime)^cooling`` (fire and smoke).
+
+    The lift is strongest at birth and fades as a particle cools with normalised age, the
+    way Reeves' Genesis fire cooled from white through red.
+
+    Parameters
+    ----------
+    acceleration : sequence of float
+        Lift at birth, m/s² (pointing up).
+    cooling : float
+        Exponent of the fade with normalised age.
+    """
+
+    acceleration: Sequence[float]
+    cooling: float = 1.0
+
+    def accumulate(self, ctx: ForceContext, out: NDArray[np.float64]) -> None:
+        particles = ctx.particles
+        heat = np.clip(1.0 - particles.field("age") / particles.field("lifetime"), 0.0, 1.0)
+        lift = np.asarray(self.acceleration, dtype=np.float64)
+        out += (ctx.mass * heat**self.cooling)[:, None] * lift[: ctx.dim]

@@ -4,23 +4,37 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from itertools import product
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from motes.collide import Box, Collider, Plane, Sphere
-from motes.forces import DampedSprings, Gravity, LennardJones, LinearDrag, SoftRepulsion
+from motes.emit import Emitter
+from motes.forces import (
+    Buoyancy,
+    CurlNoise,
+    DampedSprings,
+    Gravity,
+    LennardJones,
+    LinearDrag,
+    SoftRepulsion,
+)
 from motes.forces.base import Force
+from motes.life import Curve, Life
 from motes.neighbors.grid import NeighborSearch
 from motes.scene.build_md import build_md_scene
 from motes.scene.built import BuiltScene
 from motes.scene.schema import (
     BoxGroup,
     BoxSpec,
+    BuoyancySpec,
+    CurlNoiseSpec,
     DragSpec,
     GravitySpec,
     LatticeGroup,
     LennardJonesSpec,
+    LifeSpec,
     ParticleScene,
     PlaneSpec,
     PointsGroup,
@@ -109,10 +123,18 @@ def _collider(spec: PlaneSpec | SphereSpec | BoxSpec) -> Collider:
 
 def _bounds(scene: ParticleScene, particles: Particles) -> NDArray[np.float64]:
     boxes = [c for c in scene.colliders if isinstance(c, BoxSpec) and c.inside]
+    points = [particles.position]
+    for emitter in scene.emitters:
+        # Where emitted particles can get to: their speed times their lifetime, roughly.
+        reach = 0.5 * (emitter.speed + emitter.speed_variation) * (
+            emitter.lifetime + emitter.lifetime_variation) + max(emitter.size)
+        center = np.array(emitter.center)
+        points.append(np.array([center - reach, center + reach]))
     if boxes:
         lower, upper = np.array(boxes[0].lower), np.array(boxes[0].upper)
     else:
-        lower, upper = particles.position.min(axis=0), particles.position.max(axis=0)
+        cloud = np.concatenate(points)
+        lower, upper = cloud.min(axis=0), cloud.max(axis=0)
         pad = 0.1 * max(float(np.max(upper - lower)), 1e-3)
         lower, upper = lower - pad, upper + pad
     bounds = np.zeros((2, 3))
@@ -139,15 +161,52 @@ def _props(scene: ParticleScene) -> tuple[NDArray[np.float64], NDArray[np.float6
             np.array(segments, dtype=np.float64).reshape(-1, 2, 3))
 
 
+def _emitters(scene: ParticleScene) -> list[Emitter]:
+    """Emitters with seeds spawned from the scene seed (one independent stream each)."""
+    seeds = np.random.SeedSequence(scene.seed).spawn(len(scene.emitters) + 1)[1:]
+    emitters = []
+    for spec, seed in zip(scene.emitters, seeds, strict=True):
+        values = spec.model_dump()
+        emitters.append(Emitter(**values, seed=int(seed.generate_state(1)[0])))
+    return emitters
+
+
+def _life(spec: LifeSpec | None) -> Life:
+    if spec is None:
+        return Life()
+
+    def curve(stops: list[list[Any]] | None) -> Curve | None:
+        return None if stops is None else Curve(stops=[(float(a), v) for a, v in stops])
+
+    return Life(color=curve(spec.color), size=curve(spec.size), alpha=curve(spec.alpha),
+                min_intensity=spec.min_intensity)
+
+
+def _particle_fields(scene: ParticleScene) -> dict[str, FieldSpec]:
+    fields = {"color": FieldSpec(shape=(3,), default=0.9), "radius": FieldSpec(default=0.01)}
+    if scene.emitters:
+        fields.update({
+            "age": FieldSpec(), "lifetime": FieldSpec(default=np.inf),
+            "tint": FieldSpec(shape=(3,), default=0.9), "alpha": FieldSpec(default=1.0),
+            "alpha_birth": FieldSpec(default=1.0), "radius_birth": FieldSpec(default=0.01),
+        })
+    return fields
+
+
 def build_particle_scene(scene: SceneBase) -> BuiltScene:
-    """Particles, forces and colliders of a ``model = "particles"`` scene."""
+    """Particles, emitters, forces and colliders of a ``model = "particles"`` scene."""
     assert isinstance(scene, ParticleScene)
     rng = np.random.default_rng(scene.seed)
-    particles = Particles(scene.dim, capacity=scene.particle_count(), fields={
-        "color": FieldSpec(shape=(3,), default=0.9), "radius": FieldSpec(default=0.01)})
+    particles = Particles(scene.dim, capacity=max(scene.particle_count(), 16),
+                          fields=_particle_fields(scene))
     spring_sets = []
     for group in scene.particles:
+        start = particles.n
         spring_pairs = _add_group(particles, group, rng)
+        if scene.emitters:
+            # Placed particles keep their colour and size under the life ramps.
+            particles.field("tint")[start:] = particles.field("color")[start:]
+            particles.field("radius_birth")[start:] = particles.field("radius")[start:]
         if spring_pairs is not None and isinstance(group, LatticeGroup) and group.springs:
             spring_sets.append(DampedSprings.from_positions(
                 spring_pairs, particles.position, stiffness=group.springs.stiffness,
@@ -171,11 +230,19 @@ def build_particle_scene(scene: SceneBase) -> BuiltScene:
                                        cutoff=spec.cutoff, shift=spec.shift))
         elif isinstance(spec, SoftRepulsionSpec):
             forces.append(SoftRepulsion(stiffness=spec.stiffness, radius=spec.radius))
+        elif isinstance(spec, BuoyancySpec):
+            forces.append(Buoyancy(acceleration=spec.acceleration, cooling=spec.cooling))
+        elif isinstance(spec, CurlNoiseSpec):
+            forces.append(CurlNoise(amplitude=spec.amplitude, wavelength=spec.wavelength,
+                                    coefficient=spec.coefficient, modes=spec.modes,
+                                    frequency=spec.frequency, dim=scene.dim,
+                                    seed=scene.seed))
     forces.extend(spring_sets)
     spatial = any(isinstance(f, LennardJonesSpec | SoftRepulsionSpec) for f in scene.forces)
     system = ParticleSystem(
         particles=particles, forces=forces, colliders=[_collider(c) for c in scene.colliders],
-        neighbors=NeighborSearch(skin=scene.neighbor_skin) if spatial else None)
+        neighbors=NeighborSearch(skin=scene.neighbor_skin) if spatial else None,
+        emitters=_emitters(scene), life=_life(scene.life) if scene.emitters else None)
     settings = scene.simulation
     simulation = Simulation(system=system, method=settings.method, dt=settings.dt,
                             rtol=settings.rtol, atol=settings.atol, fps=settings.fps)

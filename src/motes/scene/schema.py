@@ -7,7 +7,7 @@ listed in :data:`motes.scene.models.SCENE_MODELS` under the top-level ``model`` 
 
 from __future__ import annotations
 
-from typing import Annotated, ClassVar, Literal
+from typing import Annotated, Any, ClassVar, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
@@ -251,10 +251,122 @@ class SoftRepulsionSpec(Strict):
     """Interaction range R, m."""
 
 
+class BuoyancySpec(Strict):
+    """Lift that fades with normalised age (hot gas rising), for emitted particles."""
+
+    type: Literal["buoyancy"]
+    vector_fields: ClassVar[tuple[str, ...]] = ("acceleration",)
+    acceleration: Vector
+    """Lift at birth, m/s²."""
+    cooling: NonNegative = 1.0
+    """Exponent of the fade with normalised age."""
+
+
+class CurlNoiseSpec(Strict):
+    """Turbulence: drag towards a divergence-free random flow."""
+
+    type: Literal["curl_noise"]
+    vector_fields: ClassVar[tuple[str, ...]] = ()
+    amplitude: NonNegative
+    """RMS flow speed, m/s."""
+    wavelength: Positive
+    """Size of the swirls, m."""
+    coefficient: NonNegative
+    """How strongly particles follow the flow, kg/s."""
+    modes: Annotated[int, Field(ge=1, le=256)] = 12
+    """Fourier modes of the flow."""
+    frequency: NonNegative = 1.0
+    """How fast the flow changes, rad/s."""
+
+
 ForceSpec = Annotated[
-    GravitySpec | DragSpec | SpringsSpec | LennardJonesSpec | SoftRepulsionSpec,
+    GravitySpec | DragSpec | SpringsSpec | LennardJonesSpec | SoftRepulsionSpec | BuoyancySpec
+    | CurlNoiseSpec,
     Field(discriminator="type"),
 ]
+
+
+class EmitterSpec(Strict):
+    """``[[emitters]]``: a Reeves particle source (rates per second, means and variations)."""
+
+    vector_fields: ClassVar[tuple[str, ...]] = ("center", "direction", "normal", "velocity")
+    rate: NonNegative
+    """Mean particles per second."""
+    rate_variation: NonNegative = 0.0
+    """Maximum variation of the rate, per second (uniform)."""
+    rate_change: float = 0.0
+    """Change of the mean rate per second."""
+    distribution: Literal["uniform", "poisson"] = "uniform"
+    """Counts per step: Reeves' mean ± uniform variation, or Poisson."""
+    start: NonNegative = 0.0
+    """First emission time, s."""
+    stop: Positive = 1e30
+    """Last emission time, s."""
+    shape: Literal["point", "sphere", "ball", "disc", "box", "line"] = "point"
+    """Generation shape."""
+    center: Vector
+    """Centre of the generation shape, m."""
+    size: list[NonNegative] = Field(default_factory=lambda: [0.0])
+    """Radius (sphere, ball, disc) or half-extents (box, line), m."""
+    normal: Vector | None = None
+    """Disc normal (defaults to the direction)."""
+    direction: Vector | None = None
+    """Ejection axis (default: up)."""
+    cone: Annotated[float, Field(ge=0.0, le=180.0)] = 0.0
+    """Half-angle of the ejection cone, degrees."""
+    speed: NonNegative = 1.0
+    """Mean initial speed, m/s."""
+    speed_variation: NonNegative = 0.0
+    """Maximum variation of the speed, m/s."""
+    lifetime: Positive = 1.0
+    """Mean lifetime, s."""
+    lifetime_variation: NonNegative = 0.0
+    """Maximum variation of the lifetime, s."""
+    radius: Positive = 0.01
+    """Drawn size at birth, m."""
+    radius_variation: NonNegative = 0.0
+    """Maximum variation of the size, m."""
+    color: list[NonNegative] = Field(default_factory=lambda: [1.0, 1.0, 1.0], min_length=3,
+                                     max_length=3)
+    """Mean colour at birth (values above 1 glow in additive mode)."""
+    color_variation: list[NonNegative] = Field(default_factory=lambda: [0.0, 0.0, 0.0],
+                                               min_length=3, max_length=3)
+    """Maximum per-channel variation of the colour."""
+    alpha: Unit = 1.0
+    """Opacity (alpha mode) or intensity factor (additive mode)."""
+    alpha_variation: Unit = 0.0
+    """Maximum variation of alpha."""
+    mass: Positive = 1.0
+    """Mass of each particle, kg."""
+    velocity: Vector | None = None
+    """The emitter's own velocity, m/s."""
+    inherit: Unit = 0.0
+    """Fraction of the emitter's velocity particles inherit."""
+
+    @model_validator(mode="after")
+    def _lifetime(self) -> EmitterSpec:
+        if self.lifetime_variation >= self.lifetime:
+            raise ValueError("lifetime_variation must be below lifetime")
+        if self.stop <= self.start:
+            raise ValueError("stop must be after start")
+        return self
+
+
+Stop = Annotated[list[Any], Field(min_length=2, max_length=2)]
+"""``[normalised age, value]``; the value is a number or an RGB triple."""
+
+
+class LifeSpec(Strict):
+    """``[life]``: ramps over normalised age and extra causes of death."""
+
+    color: list[Stop] | None = None
+    """Colour multiplier stops, e.g. [[0, [1, 1, 1]], [1, [0.2, 0, 0]]]."""
+    size: list[Stop] | None = None
+    """Radius multiplier stops."""
+    alpha: list[Stop] | None = None
+    """Alpha multiplier stops."""
+    min_intensity: NonNegative = 0.0
+    """Particles dimmer than this (alpha × brightest channel) die."""
 
 
 class PlaneSpec(Strict):
@@ -324,8 +436,12 @@ class ParticleScene(SceneBase):
     """Integrator and frame schedule."""
     dim: Literal[2, 3] = 3
     """Spatial dimension, 2 or 3."""
-    particles: Annotated[list[GroupSpec], Field(min_length=1)]
+    particles: list[GroupSpec] = Field(default_factory=list)
     """Particle groups, added in order (indices count across groups)."""
+    emitters: list[EmitterSpec] = Field(default_factory=list)
+    """Particle sources (Reeves); each gets its own generator from the scene seed."""
+    life: LifeSpec | None = None
+    """Ramps and death rules for emitted particles."""
     forces: list[ForceSpec] = Field(default_factory=list)
     """Forces acting on every particle."""
     colliders: list[ColliderSpec] = Field(default_factory=list)
@@ -337,7 +453,7 @@ class ParticleScene(SceneBase):
         """Every per-axis vector of the scene with its key path."""
         found: list[tuple[str, list[float]]] = []
         for table, items in (("particles", self.particles), ("forces", self.forces),
-                             ("colliders", self.colliders)):
+                             ("colliders", self.colliders), ("emitters", self.emitters)):
             for index, item in enumerate(items):
                 for name in item.vector_fields:
                     value = getattr(item, name)
@@ -355,6 +471,8 @@ class ParticleScene(SceneBase):
 
     @model_validator(mode="after")
     def _consistent(self) -> ParticleScene:
+        if not self.particles and not self.emitters:
+            raise ValueError("a scene needs [[particles]] or [[emitters]]")
         for path, vector in self._vectors():
             if len(vector) != self.dim:
                 raise ValueError(f"{path} must have {self.dim} components (dim = {self.dim}), "

@@ -1,0 +1,240 @@
+"""Reeves emitters: particles born at a rate from a generation shape (Reeves 1983).
+
+Per Reeves' model each emitter has a generation count (mean + variation, here per second,
+optionally changing linearly in time), a generation shape, an ejection direction with a
+cone angle, and initial attributes each given as a mean and a variation. Every random
+number is drawn when a particle is born, from the emitter's own seeded generator, so a
+run is reproducible and resumable from the generator's state (Reeves §3's rule).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from motes.state import Particles
+
+__all__ = ["LIFE_FIELDS", "Emitter", "sample_cone", "sample_shape"]
+
+LIFE_FIELDS = ("age", "lifetime", "tint", "color", "alpha", "alpha_birth", "radius",
+               "radius_birth")
+"""Per-particle fields emitters fill (``tint``, ``*_birth``: values at birth, before ramps)."""
+
+SHAPES = ("point", "sphere", "ball", "disc", "box", "line")
+
+
+def _unit(vector: NDArray[np.float64]) -> NDArray[np.float64]:
+    return vector / np.linalg.norm(vector)
+
+
+def sample_cone(axis: NDArray[np.float64], angle: float, count: int,
+                rng: np.random.Generator) -> NDArray[np.float64]:
+    """Unit vectors uniform over the spherical cap (3-D) or arc (2-D) of half-angle ``angle``.
+
+    Parameters
+    ----------
+    axis : ndarray, shape (d,)
+        Cone axis (normalised here).
+    angle : float
+        Half-angle, radians, in [0, π].
+    """
+    axis = _unit(np.asarray(axis, dtype=np.float64))
+    if axis.shape[0] == 2:
+        theta = np.arctan2(axis[1], axis[0]) + rng.uniform(-angle, angle, count)
+        return np.column_stack([np.cos(theta), np.sin(theta)])
+    # Uniform on the cap: cos θ uniform in [cos angle, 1].
+    cos_theta = rng.uniform(np.cos(angle), 1.0, count)
+    sin_theta = np.sqrt(np.maximum(0.0, 1.0 - cos_theta**2))
+    phi = rng.uniform(0.0, 2.0 * np.pi, count)
+    helper = np.array([1.0, 0.0, 0.0]) if abs(axis[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
+    u = _unit(np.cross(axis, helper))
+    v = np.cross(axis, u)
+    return np.asarray(cos_theta[:, None] * axis
+                      + sin_theta[:, None] * (np.cos(phi)[:, None] * u
+                                              + np.sin(phi)[:, None] * v))
+
+
+def sample_shape(shape: str, center: NDArray[np.float64], size: NDArray[np.float64],
+                 normal: NDArray[np.float64], count: int,
+                 rng: np.random.Generator) -> NDArray[np.float64]:
+    """Birth positions, shape (count, d), uniform over a generation shape.
+
+    ``point``: the centre. ``sphere``: the surface of radius ``size[0]``. ``ball``: its
+    volume. ``disc``: radius ``size[0]`` perpendicular to ``normal`` (a segment in 2-D).
+    ``box``: half-extents ``size``. ``line``: from ``center − size`` to ``center + size``.
+    """
+    dim = center.shape[0]
+    if shape == "point":
+        return np.broadcast_to(center, (count, dim)).copy()
+    if shape in ("sphere", "ball"):
+        direction = rng.normal(size=(count, dim))
+        direction /= np.linalg.norm(direction, axis=1, keepdims=True)
+        radius = np.full(count, size[0]) if shape == "sphere" else (
+            size[0] * rng.uniform(0.0, 1.0, count) ** (1.0 / dim))
+        return center + radius[:, None] * direction
+    if shape == "disc":
+        n = _unit(normal)
+        if dim == 2:
+            tangent = np.array([-n[1], n[0]])
+            return center + rng.uniform(-size[0], size[0], (count, 1)) * tangent
+        helper = np.array([1.0, 0.0, 0.0]) if abs(n[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
+        u = _unit(np.cross(n, helper))
+        v = np.cross(n, u)
+        r = size[0] * np.sqrt(rng.uniform(0.0, 1.0, count))
+        phi = rng.uniform(0.0, 2.0 * np.pi, count)
+        return center + (r * np.cos(phi))[:, None] * u + (r * np.sin(phi))[:, None] * v
+    if shape == "box":
+        return center + rng.uniform(-1.0, 1.0, (count, dim)) * size[:dim]
+    if shape == "line":
+        return center + rng.uniform(-1.0, 1.0, (count, 1)) * size[:dim]
+    raise ValueError(f"unknown generation shape {shape!r}; choose one of {', '.join(SHAPES)}")
+
+
+@dataclass(kw_only=True)
+class Emitter:
+    """A source of particles.
+
+    Parameters
+    ----------
+    rate : float
+        Mean particles per second (Reeves' MeanParts, per second instead of per frame).
+    rate_variation : float
+        Reeves' VarParts per second: each step's count is ``(rate + U(−1,1)·variation)·dt``
+        (fractions carried over), for ``distribution="uniform"``.
+    rate_change : float
+        DeltaMeanParts per second: the mean rate grows by this much every second.
+    distribution : {"uniform", "poisson"}
+        Reeves' uniform variation, or Poisson-distributed counts with the mean rate.
+    start, stop : float
+        Emission interval, s.
+    shape, center, size, normal
+        Generation shape (see :func:`sample_shape`).
+    direction : sequence of float
+        Ejection axis; ``cone`` is the half-angle in degrees around it.
+    speed, speed_variation : float
+        Initial speed mean and maximum variation, m/s (uniform, as Reeves' Rand()).
+    lifetime, lifetime_variation : float
+        s.
+    radius, radius_variation : float
+        Drawn size, m.
+    color, color_variation : sequence of float
+        Mean RGB and maximum per-channel variation.
+    alpha, alpha_variation : float
+        Opacity (alpha mode) or intensity factor (additive mode).
+    mass : float
+    velocity : sequence of float
+        The emitter's own velocity; ``inherit`` is the fraction particles take of it.
+    seed : int
+        Seed of this emitter's generator.
+    """
+
+    rate: float
+    center: Sequence[float]
+    rate_variation: float = 0.0
+    rate_change: float = 0.0
+    distribution: str = "uniform"
+    start: float = 0.0
+    stop: float = float("inf")
+    shape: str = "point"
+    size: Sequence[float] = (0.0,)
+    normal: Sequence[float] | None = None
+    direction: Sequence[float] | None = None
+    cone: float = 0.0
+    speed: float = 1.0
+    speed_variation: float = 0.0
+    lifetime: float = 1.0
+    lifetime_variation: float = 0.0
+    radius: float = 0.01
+    radius_variation: float = 0.0
+    color: Sequence[float] = (1.0, 1.0, 1.0)
+    color_variation: Sequence[float] = (0.0, 0.0, 0.0)
+    alpha: float = 1.0
+    alpha_variation: float = 0.0
+    mass: float = 1.0
+    velocity: Sequence[float] | None = None
+    inherit: float = 0.0
+    seed: int = 0
+    _rng: np.random.Generator = field(init=False, repr=False)
+    _carry: float = field(init=False, repr=False, default=0.0)
+
+    def __post_init__(self) -> None:
+        if self.rate < 0 or self.rate_variation < 0:
+            raise ValueError("emitter rate and rate_variation must be ≥ 0")
+        if self.distribution not in ("uniform", "poisson"):
+            raise ValueError(f"emitter distribution must be uniform or poisson, got "
+                             f"{self.distribution!r}")
+        if not 0.0 <= self.cone <= 180.0:
+            raise ValueError(f"emitter cone must be within [0, 180] degrees, got {self.cone}")
+        if self.lifetime <= 0 or not 0 <= self.lifetime_variation < self.lifetime:
+            raise ValueError("emitter lifetime must be > 0 and exceed its variation")
+        if self.shape not in SHAPES:
+            raise ValueError(f"unknown generation shape {self.shape!r}; choose one of "
+                             f"{', '.join(SHAPES)}")
+        self._rng = np.random.default_rng(self.seed)
+
+    def mean_rate(self, t: float) -> float:
+        """Mean particles per second at time ``t`` (0 outside [start, stop))."""
+        if not self.start <= t < self.stop:
+            return 0.0
+        return max(0.0, self.rate + self.rate_change * (t - self.start))
+
+    def count(self, t: float, dt: float) -> int:
+        """How many particles are born in the step ``(t, t + dt]``."""
+        mean = self.mean_rate(t) * dt
+        if mean == 0.0:
+            return 0
+        if self.distribution == "poisson":
+            return int(self._rng.poisson(mean))
+        wanted = self._carry + mean + self._rng.uniform(-1.0, 1.0) * self.rate_variation * dt
+        count = max(0, int(np.floor(wanted)))
+        self._carry = wanted - count if wanted > 0 else 0.0
+        return count
+
+    def _spread(self, mean: float, variation: float, count: int) -> NDArray[np.float64]:
+        return np.asarray(mean + self._rng.uniform(-1.0, 1.0, count) * variation)
+
+    def emit(self, particles: Particles, t: float, dt: float) -> int:
+        """Add this step's particles; return how many were born.
+
+        Births are spread uniformly over the step: a particle born a time ``τ`` before
+        ``t + dt`` starts with age ``τ`` and has already moved ``v τ``, so streams are smooth
+        whatever the step.
+        """
+        count = self.count(t, dt)
+        if count == 0:
+            return 0
+        dim = particles.dim
+        rng = self._rng
+        center = np.asarray(self.center, dtype=np.float64)
+        axis = np.asarray(self.direction if self.direction is not None
+                          else ([0.0, 1.0] if dim == 2 else [0.0, 0.0, 1.0]), dtype=np.float64)
+        normal = np.asarray(self.normal, dtype=np.float64) if self.normal is not None else axis
+        size = np.broadcast_to(np.asarray(self.size, dtype=np.float64), (dim,))
+        position = sample_shape(self.shape, center, size, normal, count, rng)
+        velocity = sample_cone(axis, np.radians(self.cone), count, rng) * self._spread(
+            self.speed, self.speed_variation, count)[:, None]
+        if self.velocity is not None and self.inherit:
+            velocity += self.inherit * np.asarray(self.velocity, dtype=np.float64)
+        age = rng.uniform(0.0, dt, count)
+        lifetime = self._spread(self.lifetime, self.lifetime_variation, count)
+        tint = np.clip(np.asarray(self.color) + rng.uniform(-1.0, 1.0, (count, 3))
+                       * np.asarray(self.color_variation), 0.0, None)
+        radius = np.maximum(self._spread(self.radius, self.radius_variation, count), 0.0)
+        alpha = np.clip(self._spread(self.alpha, self.alpha_variation, count), 0.0, 1.0)
+        particles.add(position + velocity * age[:, None], velocity, self.mass, age=age,
+                      lifetime=lifetime, tint=tint, color=tint, radius=radius, radius_birth=radius,
+                      alpha=alpha, alpha_birth=alpha)
+        return count
+
+    def get_state(self) -> dict[str, Any]:
+        """Generator state and the fractional carry, for checkpoints."""
+        return {"rng": self._rng.bit_generator.state, "carry": self._carry}
+
+    def set_state(self, state: dict[str, Any]) -> None:
+        """Restore :meth:`get_state`."""
+        self._rng.bit_generator.state = state["rng"]
+        self._carry = float(state["carry"])

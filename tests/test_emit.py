@@ -1,0 +1,182 @@
+"""Reeves emitters and particle life: statistics, cones, lifetimes, steady state, ids."""
+
+import numpy as np
+import pytest
+
+from motes.emit import LIFE_FIELDS, Emitter, sample_cone
+from motes.forces import CurlNoise, Gravity
+from motes.life import Curve, Life
+from motes.simulation import Simulation
+from motes.state import FieldSpec, Particles
+from motes.system import ParticleSystem
+
+
+def _particles(dim=3):
+    fields = {name: FieldSpec(shape=(3,) if name in ("tint", "color") else (),
+                              default=np.inf if name == "lifetime" else 1.0)
+              for name in LIFE_FIELDS}
+    return Particles(dim, fields=fields)
+
+
+def test_uniform_counts_keep_the_mean_rate_exactly_in_the_long_run():
+    emitter = Emitter(rate=1234.5, rate_variation=400.0, center=(0, 0, 0), seed=1)
+    dt = 1 / 240
+    counts = np.array([emitter.count(k * dt, dt) for k in range(24000)])
+    # Fractions are carried, so the total differs from rate·T by less than one particle
+    # plus the variation's random walk (uniform ±400/s each step).
+    spread = 400.0 * dt * np.sqrt(len(counts) / 3)
+    assert abs(counts.sum() - 1234.5 * dt * len(counts)) < 1 + 5 * spread
+
+
+def test_poisson_counts_have_mean_and_variance_equal_to_rate_dt():
+    emitter = Emitter(rate=600.0, distribution="poisson", center=(0, 0, 0), seed=2)
+    dt = 0.01
+    counts = np.array([emitter.count(0.0, dt) for _ in range(20000)])
+    standard_error = np.sqrt(6.0 / len(counts))
+    assert counts.mean() == pytest.approx(6.0, abs=5 * standard_error)
+    assert counts.var() == pytest.approx(6.0, rel=0.05)
+
+
+def test_rate_changes_linearly_and_stops():
+    emitter = Emitter(rate=100.0, rate_change=50.0, start=1.0, stop=3.0, center=(0, 0, 0))
+    assert emitter.mean_rate(0.5) == 0.0
+    assert emitter.mean_rate(2.0) == pytest.approx(150.0)
+    assert emitter.mean_rate(3.0) == 0.0
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_directions_lie_in_the_cone_and_fill_it_uniformly(dim):
+    rng = np.random.default_rng(3)
+    axis = np.array([0.3, 0.4, 0.87])[:dim]
+    angle = np.radians(25.0)
+    directions = sample_cone(axis, angle, 200000, rng)
+    cosines = directions @ (axis / np.linalg.norm(axis))
+    assert np.all(cosines >= np.cos(angle) - 1e-12)
+    np.testing.assert_allclose(np.linalg.norm(directions, axis=1), 1.0, atol=1e-12)
+    if dim == 3:
+        # Uniform on the cap: cos θ uniform on [cos α, 1].
+        assert cosines.mean() == pytest.approx((1 + np.cos(angle)) / 2, abs=1e-3)
+    else:
+        angles = np.arccos(np.clip(cosines, -1, 1))
+        assert angles.mean() == pytest.approx(angle / 2, abs=2e-3)
+
+
+def test_initial_attributes_follow_mean_and_variation():
+    particles = _particles()
+    emitter = Emitter(rate=1e6, center=(0, 0, 0), speed=3.0, speed_variation=1.0,
+                      lifetime=2.0, lifetime_variation=0.5, color=(0.8, 0.4, 0.2),
+                      color_variation=(0.1, 0.1, 0.1), seed=4)
+    emitter.emit(particles, 0.0, 0.1)
+    n = particles.n
+    assert n == 100000
+    speed = np.linalg.norm(particles.velocity, axis=1)
+    # Uniform on [mean − var, mean + var]: variance var²/3.
+    assert speed.mean() == pytest.approx(3.0, abs=0.01)
+    assert speed.var() == pytest.approx(1.0 / 3.0, rel=0.02)
+    lifetime = particles.field("lifetime")
+    assert lifetime.min() >= 1.5 and lifetime.max() <= 2.5
+    assert particles.field("tint")[:, 0].mean() == pytest.approx(0.8, abs=0.002)
+    ages = particles.field("age")
+    assert ages.min() >= 0.0 and ages.max() <= 0.1
+
+
+def _fountain(rate=2000.0, lifetime=0.5, variation=0.2, seed=0):
+    emitter = Emitter(rate=rate, center=(0, 0, 0), shape="disc", size=(0.1,), cone=20,
+                      speed=2.0, lifetime=lifetime, lifetime_variation=variation, seed=seed)
+    system = ParticleSystem(particles=_particles(), forces=[Gravity(acceleration=(0, 0, -9.8))],
+                            emitters=[emitter], life=Life())
+    return system
+
+
+def test_lifetimes_are_honoured_and_the_steady_state_is_rate_times_lifetime():
+    system = _fountain()
+    counts = []
+
+    def check(sim):
+        particles = sim.system.particles
+        assert np.all(particles.field("age") <= particles.field("lifetime"))
+        counts.append(particles.n)
+
+    Simulation(system=system, method="symplectic_euler", dt=0.002, fps=50,
+               observers=[check]).run(frames=150)
+    steady = np.array(counts[50:])
+    assert steady.mean() == pytest.approx(2000.0 * 0.5, rel=0.03)
+
+
+def test_memory_stays_flat_in_a_steady_state():
+    system = _fountain()
+    simulation = Simulation(system=system, method="symplectic_euler", dt=0.002, fps=50)
+    simulation.run(frames=150)
+    capacity = system.particles.capacity
+    simulation.run(frames=600)  # 12 more lifetimes, births = deaths
+    assert system.particles.capacity == capacity
+    assert capacity <= 4 * 2000 * 0.5  # geometric growth overshoots by at most 2×, twice
+
+
+def test_ids_are_never_reused():
+    system = _fountain(rate=500.0, lifetime=0.1, variation=0.05)
+    seen = set()
+    previous = set()
+
+    def record(sim):
+        nonlocal previous
+        ids = set(sim.system.particles.id.tolist())
+        born = ids - previous
+        assert not (born & seen)  # no new particle carries an id that lived before
+        seen.update(ids)
+        previous = ids
+
+    Simulation(system=system, method="symplectic_euler", dt=0.002, fps=50,
+               observers=[record]).run(frames=60)
+    assert len(seen) == pytest.approx(500 * 1.2, rel=0.1)  # rate × duration
+
+
+def test_same_seed_same_run():
+    runs = []
+    for _ in range(2):
+        system = _fountain(seed=9)
+        Simulation(system=system, method="symplectic_euler", dt=0.002, fps=50).run(frames=20)
+        runs.append(system.particles.position.copy())
+    np.testing.assert_array_equal(runs[0], runs[1])
+
+
+def test_ramps_interpolate_over_normalised_age():
+    curve = Curve(stops=[(0.0, (1.0, 1.0, 1.0)), (0.5, (1.0, 0.5, 0.0)), (1.0, (0.0, 0.0, 0.0))])
+    values = curve(np.array([0.0, 0.25, 0.5, 1.0]))
+    np.testing.assert_allclose(values, [[1, 1, 1], [1, 0.75, 0.5], [1, 0.5, 0], [0, 0, 0]])
+    with pytest.raises(ValueError):
+        Curve(stops=[(0.5, 1.0), (0.2, 0.0)])
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_curl_noise_flow_is_divergence_free(dim):
+    noise = CurlNoise(amplitude=0.7, wavelength=0.4, coefficient=1.0, dim=dim, seed=3)
+    rng = np.random.default_rng(0)
+    points = rng.uniform(-1, 1, (200, dim))
+    h = 1e-5
+    divergence = np.zeros(200)
+    for k in range(dim):
+        step = np.zeros(dim)
+        step[k] = h
+        divergence += (noise.velocity(0.3, points + step)[:, k]
+                       - noise.velocity(0.3, points - step)[:, k]) / (2 * h)
+    scale = 0.7 * 2 * np.pi / 0.4  # |∇u| ~ amplitude × wavenumber
+    assert np.max(np.abs(divergence)) < 1e-8 * scale
+    speed = np.linalg.norm(noise.velocity(0.0, rng.uniform(-5, 5, (20000, dim))), axis=1)
+    assert np.sqrt(np.mean(speed**2)) == pytest.approx(0.7, rel=0.1)
+
+
+def test_curl_noise_pointwise_kernel_matches_its_array_form():
+    from motes.ode import ExplicitRK, RungeKutta4
+    from motes.ode.integrate import FunctionSystem
+
+    noise = CurlNoise(amplitude=0.5, wavelength=0.3, coefficient=0.01, seed=1)
+    particles = _particles()
+    rng = np.random.default_rng(2)
+    particles.add(rng.normal(size=(3000, 3)), rng.normal(size=(3000, 3)), mass=0.002)
+    system = ParticleSystem(particles=particles, forces=[noise, Gravity(acceleration=(0, 0, -1))])
+    y = system.state().copy()
+    fused, _ = RungeKutta4().step(system, 0.7, y, 0.01)
+    fused = fused.copy()
+    generic, _ = ExplicitRK(RungeKutta4.tableau).step(FunctionSystem(system, y), 0.7, y, 0.01)
+    np.testing.assert_allclose(fused, generic, rtol=1e-12, atol=1e-14)
