@@ -484,7 +484,7 @@ def demo(
         duration=None, render=MovieFormat.mp4, export=None, threads=None, quiet=quiet)
 
 
-DEMO_SCENE = "bounce"
+DEMO_SCENE = "fire"
 """The built-in scene ``motes demo`` runs; keep it the best-looking one."""
 
 
