@@ -180,3 +180,28 @@ def test_curl_noise_pointwise_kernel_matches_its_array_form():
     fused = fused.copy()
     generic, _ = ExplicitRK(RungeKutta4.tableau).step(FunctionSystem(system, y), 0.7, y, 0.01)
     np.testing.assert_allclose(fused, generic, rtol=1e-12, atol=1e-14)
+
+
+def test_dying_shells_burst_into_sparks_that_inherit_velocity_and_colour():
+    from motes.life import Burst
+
+    particles = _particles()
+    burst = Burst(count=50, speed=2.0, lifetime=1.0, inherit=1.0, brightness=2.0, seed=3)
+    life = Life(burst=burst)
+    velocity = np.array([[1.0, 0.0, 3.0], [0.0, -2.0, 0.0]])
+    particles.add(np.array([[0.0, 0.0, 5.0], [1.0, 1.0, 1.0]]), velocity, mass=0.1,
+                  age=[0.95, 0.2], lifetime=[1.0, 1.0], tint=[[0.5, 0.2, 0.1], [0.1, 0.1, 0.1]],
+                  generation=0.0)
+    life.apply(particles, 0.1)  # the first particle dies, the second lives
+    sparks = particles.field("generation") == 1
+    assert sparks.sum() == 50 and particles.n == 51
+    # Mean spark velocity = parent velocity (isotropic kicks average out), colour × 2.
+    np.testing.assert_allclose(particles.velocity[sparks].mean(axis=0), velocity[0], atol=0.6)
+    np.testing.assert_allclose(np.linalg.norm(particles.velocity[sparks] - velocity[0], axis=1),
+                               2.0, rtol=1e-12)
+    np.testing.assert_allclose(particles.field("tint")[sparks], [[1.0, 0.4, 0.2]] * 50)
+    np.testing.assert_allclose(particles.position[sparks], [[0.0, 0.0, 5.0]] * 50)
+    # Sparks do not burst again when they die; the other shell lives on.
+    particles.field("age")[sparks] = 2.0
+    life.apply(particles, 0.1)
+    assert particles.n == 1 and particles.field("generation")[0] == 0

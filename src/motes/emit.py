@@ -21,7 +21,7 @@ from motes.state import Particles
 __all__ = ["LIFE_FIELDS", "Emitter", "sample_cone", "sample_shape"]
 
 LIFE_FIELDS = ("age", "lifetime", "tint", "color", "alpha", "alpha_birth", "radius",
-               "radius_birth")
+               "radius_birth", "generation")
 """Per-particle fields emitters fill (``tint``, ``*_birth``: values at birth, before ramps)."""
 
 SHAPES = ("point", "sphere", "ball", "disc", "box", "line")

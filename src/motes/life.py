@@ -10,7 +10,7 @@ from numpy.typing import NDArray
 
 from motes.state import Particles
 
-__all__ = ["Curve", "Life"]
+__all__ = ["Burst", "Curve", "Life"]
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -43,6 +43,74 @@ class Curve:
 
 
 @dataclass(kw_only=True)
+class Burst:
+    """``on_death`` spawning: a dying first-generation particle bursts into sparks.
+
+    Sparks start where the parent died, with ``inherit`` × its velocity plus a random
+    direction (uniform on the sphere) times a speed, and take its birth colour: a firework
+    shell bursting into sparks (Reeves' hierarchy, one level deep).
+
+    Parameters
+    ----------
+    count : int
+        Sparks per burst.
+    speed, speed_variation : float
+        m/s.
+    lifetime, lifetime_variation : float
+        s.
+    radius : float
+        m.
+    inherit : float
+        Fraction of the parent's velocity.
+    brightness : float
+        Spark colour = parent colour × brightness.
+    seed : int
+    """
+
+    count: int
+    speed: float
+    speed_variation: float = 0.0
+    lifetime: float = 1.0
+    lifetime_variation: float = 0.0
+    radius: float = 0.01
+    inherit: float = 1.0
+    brightness: float = 1.0
+    seed: int = 0
+    _rng: np.random.Generator = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        if self.count < 1 or self.lifetime <= 0 or not 0 <= self.lifetime_variation < self.lifetime:
+            raise ValueError("a burst needs count ≥ 1 and 0 ≤ lifetime_variation < lifetime")
+        self._rng = np.random.default_rng(self.seed)
+
+    def spawn(self, particles: Particles, position: NDArray[np.float64],
+              velocity: NDArray[np.float64], tint: NDArray[np.float64],
+              mass: NDArray[np.float64]) -> int:
+        """Add ``count`` sparks for each parent row; return how many were added."""
+        parents = position.shape[0]
+        if parents == 0:
+            return 0
+        rng, k, dim = self._rng, self.count, particles.dim
+        direction = rng.normal(size=(parents * k, dim))
+        direction /= np.linalg.norm(direction, axis=1, keepdims=True)
+        speed = self.speed + rng.uniform(-1.0, 1.0, parents * k) * self.speed_variation
+        lifetime = self.lifetime + rng.uniform(-1.0, 1.0, parents * k) * self.lifetime_variation
+        color = np.repeat(tint * self.brightness, k, axis=0)
+        particles.add(np.repeat(position, k, axis=0),
+                      np.repeat(velocity * self.inherit, k, axis=0) + direction * speed[:, None],
+                      np.repeat(mass, k), age=0.0, lifetime=lifetime, tint=color, color=color,
+                      radius=self.radius, radius_birth=self.radius, alpha=1.0, alpha_birth=1.0,
+                      generation=1.0)
+        return parents * k
+
+    def get_state(self) -> dict[str, object]:
+        return {"rng": self._rng.bit_generator.state}
+
+    def set_state(self, state: dict[str, object]) -> None:
+        self._rng.bit_generator.state = state["rng"]
+
+
+@dataclass(kw_only=True)
 class Life:
     """Ages particles, kills them, and applies ramps (Reeves' extinction and dynamics).
 
@@ -57,6 +125,8 @@ class Life:
         Multiplier of the birth radius.
     alpha : Curve, optional
         Multiplier of the birth alpha.
+    burst : Burst, optional
+        Sparks spawned where first-generation particles die.
     """
 
     color: Curve | None = None
@@ -64,6 +134,7 @@ class Life:
     alpha: Curve | None = None
     min_intensity: float = 0.0
     region: tuple[Sequence[float], Sequence[float]] | None = None
+    burst: Burst | None = None
     deaths: int = 0
 
     def apply(self, particles: Particles, dt: float) -> bool:
@@ -90,6 +161,13 @@ class Life:
         particles.field("color")[:] = color
         if self.size is not None:
             particles.field("radius")[:] = particles.field("radius_birth") * self.size(a)
+        parents = None
+        if self.burst is not None and dead.any():
+            dying = dead & (particles.field("generation") == 0)
+            parents = (particles.position[dying].copy(), particles.velocity[dying].copy(),
+                       particles.field("tint")[dying].copy(), particles.mass[dying].copy())
         removed = particles.remove(dead) if dead.any() else 0
         self.deaths += removed
+        if parents is not None and self.burst is not None:
+            self.burst.spawn(particles, *parents)
         return removed > 0

@@ -170,8 +170,10 @@ class ParticleSystem:
 
     def operator_state(self) -> dict[str, Any]:
         """Emitter generators and counters, for checkpoints (particles are saved apart)."""
+        burst = None if self.life is None or self.life.burst is None else self.life.burst
         return {"emitters": [e.get_state() for e in self.emitters],
-                "deaths": 0 if self.life is None else self.life.deaths}
+                "deaths": 0 if self.life is None else self.life.deaths,
+                "burst": None if burst is None else burst.get_state()}
 
     def restore_operator_state(self, state: dict[str, Any]) -> None:
         """Restore :meth:`operator_state`."""
@@ -179,6 +181,8 @@ class ParticleSystem:
             emitter.set_state(saved)
         if self.life is not None:
             self.life.deaths = int(state.get("deaths", 0))
+            if self.life.burst is not None and state.get("burst") is not None:
+                self.life.burst.set_state(state["burst"])
 
     def kinetic_energy(self) -> float:
         """``Σ ½ m v²``, J."""

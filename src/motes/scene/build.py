@@ -21,7 +21,7 @@ from motes.forces import (
     SoftRepulsion,
 )
 from motes.forces.base import Force
-from motes.life import Curve, Life
+from motes.life import Burst, Curve, Life
 from motes.neighbors.grid import NeighborSearch
 from motes.scene.build_md import build_md_scene
 from motes.scene.built import BuiltScene
@@ -171,15 +171,20 @@ def _emitters(scene: ParticleScene) -> list[Emitter]:
     return emitters
 
 
-def _life(spec: LifeSpec | None) -> Life:
+def _life(spec: LifeSpec | None, seed: int) -> Life:
     if spec is None:
         return Life()
+    burst = None
+    if spec.burst is not None:
+        # A stream of its own, apart from the emitters' (spawn key 0 of the scene seed).
+        stream = int(np.random.SeedSequence(seed).spawn(1)[0].generate_state(1)[0])
+        burst = Burst(**spec.burst.model_dump(), seed=stream)
 
     def curve(stops: list[list[Any]] | None) -> Curve | None:
         return None if stops is None else Curve(stops=[(float(a), v) for a, v in stops])
 
     return Life(color=curve(spec.color), size=curve(spec.size), alpha=curve(spec.alpha),
-                min_intensity=spec.min_intensity)
+                min_intensity=spec.min_intensity, burst=burst)
 
 
 def _particle_fields(scene: ParticleScene) -> dict[str, FieldSpec]:
@@ -189,6 +194,7 @@ def _particle_fields(scene: ParticleScene) -> dict[str, FieldSpec]:
             "age": FieldSpec(), "lifetime": FieldSpec(default=np.inf),
             "tint": FieldSpec(shape=(3,), default=0.9), "alpha": FieldSpec(default=1.0),
             "alpha_birth": FieldSpec(default=1.0), "radius_birth": FieldSpec(default=0.01),
+            "generation": FieldSpec(default=0.0),
         })
     return fields
 
@@ -242,7 +248,7 @@ def build_particle_scene(scene: SceneBase) -> BuiltScene:
     system = ParticleSystem(
         particles=particles, forces=forces, colliders=[_collider(c) for c in scene.colliders],
         neighbors=NeighborSearch(skin=scene.neighbor_skin) if spatial else None,
-        emitters=_emitters(scene), life=_life(scene.life) if scene.emitters else None)
+        emitters=_emitters(scene), life=_life(scene.life, scene.seed) if scene.emitters else None)
     settings = scene.simulation
     simulation = Simulation(system=system, method=settings.method, dt=settings.dt,
                             rtol=settings.rtol, atol=settings.atol, fps=settings.fps)

@@ -356,6 +356,27 @@ Stop = Annotated[list[Any], Field(min_length=2, max_length=2)]
 """``[normalised age, value]``; the value is a number or an RGB triple."""
 
 
+class BurstSpec(Strict):
+    """``[life.burst]``: dying emitted particles burst into sparks (fireworks)."""
+
+    count: Annotated[int, Field(ge=1, le=100_000)]
+    """Sparks per burst."""
+    speed: NonNegative
+    """Spark speed relative to the parent, m/s."""
+    speed_variation: NonNegative = 0.0
+    """Maximum variation of the spark speed, m/s."""
+    lifetime: Positive = 1.0
+    """Spark lifetime, s."""
+    lifetime_variation: NonNegative = 0.0
+    """Maximum variation of the spark lifetime, s."""
+    radius: Positive = 0.01
+    """Spark size, m."""
+    inherit: Unit = 1.0
+    """Fraction of the parent's velocity sparks keep."""
+    brightness: NonNegative = 1.0
+    """Spark colour = parent colour × brightness."""
+
+
 class LifeSpec(Strict):
     """``[life]``: ramps over normalised age and extra causes of death."""
 
@@ -367,6 +388,8 @@ class LifeSpec(Strict):
     """Alpha multiplier stops."""
     min_intensity: NonNegative = 0.0
     """Particles dimmer than this (alpha × brightest channel) die."""
+    burst: BurstSpec | None = None
+    """Sparks spawned where emitted particles die."""
 
 
 class PlaneSpec(Strict):
