@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -103,10 +104,12 @@ class Burst:
                       generation=1.0)
         return parents * k
 
-    def get_state(self) -> dict[str, object]:
+    def get_state(self) -> dict[str, Any]:
+        """Generator state, for checkpoints."""
         return {"rng": self._rng.bit_generator.state}
 
-    def set_state(self, state: dict[str, object]) -> None:
+    def set_state(self, state: dict[str, Any]) -> None:
+        """Restore :meth:`get_state`."""
         self._rng.bit_generator.state = state["rng"]
 
 
