@@ -9,6 +9,7 @@ energy and virial ``W = Σ_pairs r_ij·f_ij`` for pressure.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -16,7 +17,7 @@ from numpy.typing import NDArray
 from motes.forces import _pair_kernels
 from motes.forces.base import ForceContext
 
-__all__ = ["LennardJones", "SoftRepulsion"]
+__all__ = ["LennardJones", "RadialPairForce", "SoftRepulsion"]
 
 
 def _geometry(ctx: ForceContext) -> tuple[NDArray[np.bool_], NDArray[np.float64]]:
@@ -39,8 +40,49 @@ def _three_d(ctx: ForceContext, out: NDArray[np.float64]) -> tuple[
     return position, np.zeros((ctx.n, 3))
 
 
+class RadialPairForce:
+    """Shared plumbing of the radial pair forces.
+
+    How to add a pair force: subclass, give ``range`` (the cutoff passed to
+    ``ctx.neighbors``) and ``_kernel(position, starts, indices, periodic, box, forces,
+    energy, virial)`` calling a Numba kernel in ``_pair_kernels`` that adds forces for (n, 3)
+    positions and writes each particle's share of pair energy and virial.
+    """
+
+    @property
+    def range(self) -> float:
+        """Interaction cutoff, m."""
+        raise NotImplementedError
+
+    def _kernel(self, *arrays: NDArray[Any]) -> None:
+        raise NotImplementedError
+
+    def _evaluate(self, ctx: ForceContext, out: NDArray[np.float64]) -> tuple[float, float]:
+        lists = ctx.neighbors(self.range)
+        periodic, box = _geometry(ctx)
+        position, forces = _three_d(ctx, out)
+        energy, virial = np.empty(ctx.n), np.empty(ctx.n)
+        self._kernel(position, lists.starts, lists.indices, periodic, box, forces, energy,
+                     virial)
+        if forces is not out:
+            out += forces[:, : ctx.dim]
+        return float(energy.sum()), float(virial.sum())
+
+    def accumulate(self, ctx: ForceContext, out: NDArray[np.float64]) -> None:
+        """Add the pair forces into ``out`` (n, d)."""
+        self._evaluate(ctx, out)
+
+    def energy(self, ctx: ForceContext) -> float:
+        """Total pair energy, J."""
+        return self._evaluate(ctx, np.zeros((ctx.n, ctx.dim)))[0]
+
+    def virial(self, ctx: ForceContext) -> float:
+        """``W = Σ_pairs r_ij·f_ij``, J (pressure ``P = (N_f k T + W)/(d V)``)."""
+        return self._evaluate(ctx, np.zeros((ctx.n, ctx.dim)))[1]
+
+
 @dataclass(frozen=True, kw_only=True)
-class LennardJones:
+class LennardJones(RadialPairForce):
     """The Lennard-Jones potential ``V(r) = 4ε[(σ/r)¹² − (σ/r)⁶]`` (the lecture's example).
 
     Parameters
@@ -74,32 +116,19 @@ class LennardJones:
         """``V(r_c)`` when shifting, else 0."""
         return float(self.potential(np.array(self.cutoff))) if self.shift else 0.0
 
-    def _evaluate(self, ctx: ForceContext, out: NDArray[np.float64]) -> tuple[float, float]:
-        lists = ctx.neighbors(self.cutoff)
-        periodic, box = _geometry(ctx)
-        position, forces = _three_d(ctx, out)
-        energy, virial = np.empty(ctx.n), np.empty(ctx.n)
-        _pair_kernels.lennard_jones(position, lists.starts, lists.indices, periodic, box,
+    @property
+    def range(self) -> float:
+        return float(self.cutoff)
+
+    def _kernel(self, *arrays: NDArray[Any]) -> None:
+        position, starts, indices, periodic, box, forces, energy, virial = arrays
+        _pair_kernels.lennard_jones(position, starts, indices, periodic, box,
                                     float(self.epsilon), float(self.sigma), float(self.cutoff),
                                     self.energy_shift, forces, energy, virial)
-        if forces is not out:
-            out += forces[:, : ctx.dim]
-        return float(energy.sum()), float(virial.sum())
-
-    def accumulate(self, ctx: ForceContext, out: NDArray[np.float64]) -> None:
-        self._evaluate(ctx, out)
-
-    def energy(self, ctx: ForceContext) -> float:
-        """Total pair energy, J."""
-        return self._evaluate(ctx, np.zeros((ctx.n, ctx.dim)))[0]
-
-    def virial(self, ctx: ForceContext) -> float:
-        """``W = Σ_pairs r_ij·f_ij``, J (pressure ``P = (N_f k T + W)/(d V)``)."""
-        return self._evaluate(ctx, np.zeros((ctx.n, ctx.dim)))[1]
 
 
 @dataclass(frozen=True, kw_only=True)
-class SoftRepulsion:
+class SoftRepulsion(RadialPairForce):
     """A soft linear repulsion ``f = k (1 − r/R) r̂`` for r < R: crowds, grains, blobs.
 
     Parameters
@@ -117,25 +146,12 @@ class SoftRepulsion:
         if not (self.stiffness > 0 and self.radius > 0):
             raise ValueError("soft repulsion stiffness and radius must be > 0")
 
-    def _evaluate(self, ctx: ForceContext, out: NDArray[np.float64]) -> tuple[float, float]:
-        lists = ctx.neighbors(self.radius)
-        periodic, box = _geometry(ctx)
-        position, forces = _three_d(ctx, out)
-        energy, virial = np.empty(ctx.n), np.empty(ctx.n)
-        _pair_kernels.soft_repulsion(position, lists.starts, lists.indices, periodic, box,
+    @property
+    def range(self) -> float:
+        return float(self.radius)
+
+    def _kernel(self, *arrays: NDArray[Any]) -> None:
+        position, starts, indices, periodic, box, forces, energy, virial = arrays
+        _pair_kernels.soft_repulsion(position, starts, indices, periodic, box,
                                      float(self.stiffness), float(self.radius), forces, energy,
                                      virial)
-        if forces is not out:
-            out += forces[:, : ctx.dim]
-        return float(energy.sum()), float(virial.sum())
-
-    def accumulate(self, ctx: ForceContext, out: NDArray[np.float64]) -> None:
-        self._evaluate(ctx, out)
-
-    def energy(self, ctx: ForceContext) -> float:
-        """Total overlap energy, J."""
-        return self._evaluate(ctx, np.zeros((ctx.n, ctx.dim)))[0]
-
-    def virial(self, ctx: ForceContext) -> float:
-        """``Σ_pairs r·f``, J."""
-        return self._evaluate(ctx, np.zeros((ctx.n, ctx.dim)))[1]
