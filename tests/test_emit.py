@@ -205,3 +205,59 @@ def test_dying_shells_burst_into_sparks_that_inherit_velocity_and_colour():
     particles.field("age")[sparks] = 2.0
     life.apply(particles, 0.1)
     assert particles.n == 1 and particles.field("generation")[0] == 0
+
+
+def _two_triangles(tmp_path):
+    """A unit right triangle and one three times larger, written as OBJ and PLY."""
+    obj = tmp_path / "pair.obj"
+    obj.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 2 0 0\nv 5 0 0\nv 2 2 0\n"
+                   "f 1 2 3\nf 4/1 5/2 6/3\n")
+    ply = tmp_path / "pair.ply"
+    header = (b"ply\nformat binary_little_endian 1.0\nelement vertex 6\nproperty float x\n"
+              b"property float y\nproperty float z\nelement face 2\n"
+              b"property list uchar int vertex_indices\nend_header\n")
+    vertices = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [2, 0, 0], [5, 0, 0], [2, 2, 0]],
+                        dtype="<f4")
+    faces = b"".join(bytes([3]) + np.array(f, "<i4").tobytes() for f in ([0, 1, 2], [3, 4, 5]))
+    ply.write_bytes(header + vertices.tobytes() + faces)
+    return obj, ply
+
+
+def test_obj_and_ply_meshes_load_the_same_triangles(tmp_path):
+    from motes.mesh import load_mesh
+
+    obj, ply = _two_triangles(tmp_path)
+    a, b = load_mesh(obj), load_mesh(ply)
+    np.testing.assert_allclose(a.vertices, b.vertices)
+    np.testing.assert_array_equal(a.triangles, b.triangles)
+    np.testing.assert_allclose(a.areas(), [0.5, 3.0])
+
+
+def test_mesh_surface_samples_are_uniform_by_area(tmp_path):
+    from motes.mesh import load_mesh
+
+    mesh = load_mesh(_two_triangles(tmp_path)[0])
+    points, normals = mesh.sample(200000, np.random.default_rng(5))
+    on_large = points[:, 0] >= 2.0 - 1e-12
+    # P(large) = 3 / 3.5; binomial standard error ~ 0.0008.
+    assert on_large.mean() == pytest.approx(3.0 / 3.5, abs=0.004)
+    # Uniform inside a triangle: the centroid of the samples is the triangle's centroid, and
+    # the fraction in the half nearer the right angle (x + y < 1/√2 for the unit one) is 1/2.
+    small = points[~on_large]
+    np.testing.assert_allclose(small.mean(axis=0), [1 / 3, 1 / 3, 0], atol=0.004)
+    assert np.mean(small[:, 0] + small[:, 1] < 1 / np.sqrt(2)) == pytest.approx(0.5, abs=0.01)
+    np.testing.assert_allclose(normals, [[0, 0, 1]] * len(normals))
+
+
+def test_mesh_emitter_ejects_along_the_normals(tmp_path):
+    from motes.mesh import load_mesh
+
+    mesh = load_mesh(_two_triangles(tmp_path)[0])
+    particles = _particles()
+    emitter = Emitter(rate=1e5, shape="mesh", mesh=mesh, along_normal=True, cone=10,
+                      center=(0, 0, 1), speed=1.0, seed=2)
+    emitter.emit(particles, 0.0, 0.1)
+    velocity = particles.velocity
+    assert np.all(velocity[:, 2] >= np.cos(np.radians(10)) - 1e-12)
+    np.testing.assert_allclose(particles.position[:, 2] - velocity[:, 2]
+                               * particles.field("age"), 1.0, atol=1e-12)

@@ -16,6 +16,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from motes.mesh import TriangleMesh
 from motes.state import Particles
 
 __all__ = ["LIFE_FIELDS", "Emitter", "sample_cone", "sample_shape"]
@@ -24,7 +25,7 @@ LIFE_FIELDS = ("age", "lifetime", "tint", "color", "alpha", "alpha_birth", "radi
                "radius_birth", "generation")
 """Per-particle fields emitters fill (``tint``, ``*_birth``: values at birth, before ramps)."""
 
-SHAPES = ("point", "sphere", "ball", "disc", "box", "line")
+SHAPES = ("point", "sphere", "ball", "disc", "box", "line", "mesh")
 
 
 def _unit(vector: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -56,6 +57,21 @@ def sample_cone(axis: NDArray[np.float64], angle: float, count: int,
     return np.asarray(cos_theta[:, None] * axis
                       + sin_theta[:, None] * (np.cos(phi)[:, None] * u
                                               + np.sin(phi)[:, None] * v))
+
+
+def _cones_about(axes: NDArray[np.float64], angle: float,
+                 rng: np.random.Generator) -> NDArray[np.float64]:
+    """One direction in the cone about each row of ``axes`` (3-D), vectorised."""
+    count = axes.shape[0]
+    cos_theta = np.asarray(rng.uniform(np.cos(angle), 1.0, count))
+    sin_theta = np.sqrt(np.maximum(0.0, 1.0 - cos_theta**2))
+    phi = np.asarray(rng.uniform(0.0, 2.0 * np.pi, count))
+    helper = np.where(np.abs(axes[:, :1]) < 0.9, [[1.0, 0.0, 0.0]], [[0.0, 1.0, 0.0]])
+    u = np.cross(axes, helper)
+    u /= np.linalg.norm(u, axis=1, keepdims=True)
+    v = np.cross(axes, u)
+    return np.asarray(cos_theta[:, None] * axes + sin_theta[:, None] * (
+        np.cos(phi)[:, None] * u + np.sin(phi)[:, None] * v))
 
 
 def sample_shape(shape: str, center: NDArray[np.float64], size: NDArray[np.float64],
@@ -128,6 +144,9 @@ class Emitter:
     mass : float
     velocity : sequence of float
         The emitter's own velocity; ``inherit`` is the fraction particles take of it.
+    mesh : TriangleMesh, optional
+        Surface for ``shape="mesh"`` (positions uniform by area, offset by ``center``);
+        with ``along_normal`` the ejection axis is each point's face normal.
     seed : int
         Seed of this emitter's generator.
     """
@@ -157,6 +176,8 @@ class Emitter:
     mass: float = 1.0
     velocity: Sequence[float] | None = None
     inherit: float = 0.0
+    mesh: TriangleMesh | None = None
+    along_normal: bool = False
     seed: int = 0
     _rng: np.random.Generator = field(init=False, repr=False)
     _carry: float = field(init=False, repr=False, default=0.0)
@@ -171,6 +192,8 @@ class Emitter:
             raise ValueError(f"emitter cone must be within [0, 180] degrees, got {self.cone}")
         if self.lifetime <= 0 or not 0 <= self.lifetime_variation < self.lifetime:
             raise ValueError("emitter lifetime must be > 0 and exceed its variation")
+        if self.shape == "mesh" and self.mesh is None:
+            raise ValueError("shape 'mesh' needs a mesh")
         if self.shape not in SHAPES:
             raise ValueError(f"unknown generation shape {self.shape!r}; choose one of "
                              f"{', '.join(SHAPES)}")
@@ -214,9 +237,18 @@ class Emitter:
                           else ([0.0, 1.0] if dim == 2 else [0.0, 0.0, 1.0]), dtype=np.float64)
         normal = np.asarray(self.normal, dtype=np.float64) if self.normal is not None else axis
         size = np.broadcast_to(np.asarray(self.size, dtype=np.float64), (dim,))
-        position = sample_shape(self.shape, center, size, normal, count, rng)
-        velocity = sample_cone(axis, np.radians(self.cone), count, rng) * self._spread(
-            self.speed, self.speed_variation, count)[:, None]
+        if self.shape == "mesh" and self.mesh is not None:
+            if dim != 3:
+                raise ValueError("mesh emitters need a 3-D scene")
+            points, normals = self.mesh.sample(count, rng)
+            position = center + points
+        else:
+            position = sample_shape(self.shape, center, size, normal, count, rng)
+        if self.shape == "mesh" and self.along_normal:
+            directions = _cones_about(normals, np.radians(self.cone), rng)
+        else:
+            directions = sample_cone(axis, np.radians(self.cone), count, rng)
+        velocity = directions * self._spread(self.speed, self.speed_variation, count)[:, None]
         if self.velocity is not None and self.inherit:
             velocity += self.inherit * np.asarray(self.velocity, dtype=np.float64)
         age = rng.uniform(0.0, dt, count)

@@ -22,6 +22,7 @@ from motes.forces import (
 )
 from motes.forces.base import Force
 from motes.life import Burst, Curve, Life
+from motes.mesh import load_mesh
 from motes.neighbors.grid import NeighborSearch
 from motes.scene.build_md import build_md_scene
 from motes.scene.built import BuiltScene
@@ -167,6 +168,7 @@ def _emitters(scene: ParticleScene) -> list[Emitter]:
     emitters = []
     for spec, seed in zip(scene.emitters, seeds, strict=True):
         values = spec.model_dump()
+        values["mesh"] = None if spec.mesh is None else load_mesh(spec.mesh)
         emitters.append(Emitter(**values, seed=int(seed.generate_state(1)[0])))
     return emitters
 

@@ -302,8 +302,12 @@ class EmitterSpec(Strict):
     """First emission time, s."""
     stop: Positive = 1e30
     """Last emission time, s."""
-    shape: Literal["point", "sphere", "ball", "disc", "box", "line"] = "point"
+    shape: Literal["point", "sphere", "ball", "disc", "box", "line", "mesh"] = "point"
     """Generation shape."""
+    mesh: str | None = None
+    """OBJ or PLY file for shape = "mesh" (relative to the working folder)."""
+    along_normal: bool = False
+    """Eject along the mesh's face normals instead of ``direction``."""
     center: Vector
     """Centre of the generation shape, m."""
     size: list[NonNegative] = Field(default_factory=lambda: [0.0])
@@ -349,6 +353,8 @@ class EmitterSpec(Strict):
             raise ValueError("lifetime_variation must be below lifetime")
         if self.stop <= self.start:
             raise ValueError("stop must be after start")
+        if (self.shape == "mesh") != (self.mesh is not None):
+            raise ValueError("give mesh exactly when shape is 'mesh'")
         return self
 
 
