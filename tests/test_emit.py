@@ -261,3 +261,25 @@ def test_mesh_emitter_ejects_along_the_normals(tmp_path):
     assert np.all(velocity[:, 2] >= np.cos(np.radians(10)) - 1e-12)
     np.testing.assert_allclose(particles.position[:, 2] - velocity[:, 2]
                                * particles.field("age"), 1.0, atol=1e-12)
+
+
+def test_genesis_rings_place_children_on_the_sphere_staggered_by_distance():
+    from motes.scene import load_scene
+    from motes.scene.build import ring_emitters
+
+    rings = load_scene("genesis").scene.rings[0]
+    children = ring_emitters(rings)
+    assert len(children) == rings.rings * rings.per_ring
+    centers = np.array([c.center for c in children])
+    np.testing.assert_allclose(np.linalg.norm(centers - rings.center, axis=1), rings.radius,
+                               rtol=1e-12)
+    # Ejection along the outward normal, and each child starts when the wave arrives:
+    # arc length from the pole / wave speed.
+    np.testing.assert_allclose(np.array([c.direction for c in children]),
+                               centers / rings.radius, atol=1e-12)
+    polar = np.arccos(np.clip(centers[:, 2] / rings.radius, -1, 1))
+    starts = np.array([c.start for c in children])
+    np.testing.assert_allclose(starts, rings.child.start + rings.radius * polar / rings.speed,
+                               rtol=1e-9)
+    durations = np.array([c.stop - c.start for c in children])
+    np.testing.assert_allclose(durations, rings.child.stop - rings.child.start)

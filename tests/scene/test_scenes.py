@@ -27,7 +27,7 @@ SHORT = {"particles": ("simulation.frames=3",),
 
 ENERGY = {"bounce": "dissipated", "jelly": "dissipated", "droplets": "conserved",
           "lj-melt": "conserved", "fire": "emitting", "fountain": "emitting",
-          "fireworks": "emitting"}
+          "fireworks": "emitting", "genesis": "emitting"}
 """What each built-in scene does with its total energy (a new scene must say)."""
 
 

@@ -32,6 +32,7 @@ from motes.scene.schema import (
     BuoyancySpec,
     CurlNoiseSpec,
     DragSpec,
+    EmitterSpec,
     GravitySpec,
     LatticeGroup,
     LennardJonesSpec,
@@ -39,6 +40,7 @@ from motes.scene.schema import (
     ParticleScene,
     PlaneSpec,
     PointsGroup,
+    RingsSpec,
     SceneBase,
     SoftRepulsionSpec,
     SphereSpec,
@@ -125,6 +127,9 @@ def _collider(spec: PlaneSpec | SphereSpec | BoxSpec) -> Collider:
 def _bounds(scene: ParticleScene, particles: Particles) -> NDArray[np.float64]:
     boxes = [c for c in scene.colliders if isinstance(c, BoxSpec) and c.inside]
     points = [particles.position]
+    for rings in scene.rings:
+        reach = rings.radius + rings.child.speed * rings.child.lifetime
+        points.append(np.array([np.array(rings.center) - reach, np.array(rings.center) + reach]))
     for emitter in scene.emitters:
         # Where emitted particles can get to: their speed times their lifetime, roughly.
         reach = 0.5 * (emitter.speed + emitter.speed_variation) * (
@@ -162,11 +167,43 @@ def _props(scene: ParticleScene) -> tuple[NDArray[np.float64], NDArray[np.float6
             np.array(segments, dtype=np.float64).reshape(-1, 2, 3))
 
 
+def ring_emitters(rings: RingsSpec) -> list[EmitterSpec]:
+    """Expand a Genesis hierarchy into child emitters on rings around the impact point.
+
+    Ring ``k`` (k = 1 … rings) lies at polar angle ``k·spacing`` from the pole; its children
+    are spread evenly in azimuth, point along the outward normal, and run the child's
+    ``start``–``stop`` interval counted from when the wave, moving at ``speed`` along the
+    surface, reaches them.
+    """
+    center, pole = np.array(rings.center), np.array(rings.pole, dtype=np.float64)
+    pole /= np.linalg.norm(pole)
+    helper = np.array([1.0, 0.0, 0.0]) if abs(pole[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
+    u = np.cross(pole, helper)
+    u /= np.linalg.norm(u)
+    v = np.cross(pole, u)
+    children = []
+    for k in range(1, rings.rings + 1):
+        polar = np.radians(k * rings.spacing)
+        arrival = rings.radius * polar / rings.speed
+        for j in range(rings.per_ring):
+            azimuth = 2.0 * np.pi * (j + 0.5 * (k % 2)) / rings.per_ring
+            normal = np.cos(polar) * pole + np.sin(polar) * (
+                np.cos(azimuth) * u + np.sin(azimuth) * v)
+            children.append(rings.child.model_copy(update={
+                "center": list(center + rings.radius * normal), "direction": list(normal),
+                "normal": list(normal), "start": rings.child.start + arrival,
+                "stop": rings.child.stop + arrival}))
+    return children
+
+
 def _emitters(scene: ParticleScene) -> list[Emitter]:
     """Emitters with seeds spawned from the scene seed (one independent stream each)."""
-    seeds = np.random.SeedSequence(scene.seed).spawn(len(scene.emitters) + 1)[1:]
+    specs = list(scene.emitters)
+    for rings in scene.rings:
+        specs.extend(ring_emitters(rings))
+    seeds = np.random.SeedSequence(scene.seed).spawn(len(specs) + 1)[1:]
     emitters = []
-    for spec, seed in zip(scene.emitters, seeds, strict=True):
+    for spec, seed in zip(specs, seeds, strict=True):
         values = spec.model_dump()
         values["mesh"] = None if spec.mesh is None else load_mesh(spec.mesh)
         emitters.append(Emitter(**values, seed=int(seed.generate_state(1)[0])))
@@ -191,7 +228,7 @@ def _life(spec: LifeSpec | None, seed: int) -> Life:
 
 def _particle_fields(scene: ParticleScene) -> dict[str, FieldSpec]:
     fields = {"color": FieldSpec(shape=(3,), default=0.9), "radius": FieldSpec(default=0.01)}
-    if scene.emitters:
+    if scene.emitters or scene.rings:
         fields.update({
             "age": FieldSpec(), "lifetime": FieldSpec(default=np.inf),
             "tint": FieldSpec(shape=(3,), default=0.9), "alpha": FieldSpec(default=1.0),
@@ -211,7 +248,7 @@ def build_particle_scene(scene: SceneBase) -> BuiltScene:
     for group in scene.particles:
         start = particles.n
         spring_pairs = _add_group(particles, group, rng)
-        if scene.emitters:
+        if scene.emitters or scene.rings:
             # Placed particles keep their colour and size under the life ramps.
             particles.field("tint")[start:] = particles.field("color")[start:]
             particles.field("radius_birth")[start:] = particles.field("radius")[start:]
@@ -250,7 +287,8 @@ def build_particle_scene(scene: SceneBase) -> BuiltScene:
     system = ParticleSystem(
         particles=particles, forces=forces, colliders=[_collider(c) for c in scene.colliders],
         neighbors=NeighborSearch(skin=scene.neighbor_skin) if spatial else None,
-        emitters=_emitters(scene), life=_life(scene.life, scene.seed) if scene.emitters else None)
+        emitters=_emitters(scene),
+        life=_life(scene.life, scene.seed) if scene.emitters or scene.rings else None)
     settings = scene.simulation
     simulation = Simulation(system=system, method=settings.method, dt=settings.dt,
                             rtol=settings.rtol, atol=settings.atol, fps=settings.fps)

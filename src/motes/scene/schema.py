@@ -358,6 +358,35 @@ class EmitterSpec(Strict):
         return self
 
 
+class RingsSpec(Strict):
+    """``[[rings]]``: Reeves' Genesis hierarchy — rings of child emitters on a sphere.
+
+    A parent system at the impact point spawns child systems on rings of increasing polar
+    angle around it; each ring starts later in proportion to its distance along the surface,
+    so a wall of fire spreads over the planet. Every child is a copy of ``child`` placed on
+    the sphere with its ejection axis along the outward normal.
+    """
+
+    vector_fields: ClassVar[tuple[str, ...]] = ("center", "pole")
+    center: Vector
+    """Centre of the planet, m."""
+    radius: Positive
+    """Planet radius, m."""
+    pole: Vector
+    """Direction from the centre to the impact point."""
+    rings: Annotated[int, Field(ge=1, le=200)]
+    """Number of rings."""
+    per_ring: Annotated[int, Field(ge=1, le=1000)]
+    """Child systems on each ring."""
+    spacing: Annotated[float, Field(gt=0.0, lt=180.0)]
+    """Polar angle between rings, degrees."""
+    speed: Positive
+    """Speed of the wave along the surface, m/s: ring k starts at (arc length) / speed."""
+    child: EmitterSpec
+    """The child system: ``center`` and ``direction`` are replaced per child, and its
+    ``start``/``stop`` count from the wave's arrival."""
+
+
 Stop = Annotated[list[Any], Field(min_length=2, max_length=2)]
 """``[normalised age, value]``; the value is a number or an RGB triple."""
 
@@ -469,6 +498,8 @@ class ParticleScene(SceneBase):
     """Particle groups, added in order (indices count across groups)."""
     emitters: list[EmitterSpec] = Field(default_factory=list)
     """Particle sources (Reeves); each gets its own generator from the scene seed."""
+    rings: list[RingsSpec] = Field(default_factory=list)
+    """Hierarchies of emitters spreading over a sphere (the Genesis effect)."""
     life: LifeSpec | None = None
     """Ramps and death rules for emitted particles."""
     forces: list[ForceSpec] = Field(default_factory=list)
@@ -482,7 +513,8 @@ class ParticleScene(SceneBase):
         """Every per-axis vector of the scene with its key path."""
         found: list[tuple[str, list[float]]] = []
         for table, items in (("particles", self.particles), ("forces", self.forces),
-                             ("colliders", self.colliders), ("emitters", self.emitters)):
+                             ("colliders", self.colliders), ("emitters", self.emitters),
+                             ("rings", self.rings)):
             for index, item in enumerate(items):
                 for name in item.vector_fields:
                     value = getattr(item, name)
@@ -500,8 +532,8 @@ class ParticleScene(SceneBase):
 
     @model_validator(mode="after")
     def _consistent(self) -> ParticleScene:
-        if not self.particles and not self.emitters:
-            raise ValueError("a scene needs [[particles]] or [[emitters]]")
+        if not self.particles and not self.emitters and not self.rings:
+            raise ValueError("a scene needs [[particles]], [[emitters]] or [[rings]]")
         for path, vector in self._vectors():
             if len(vector) != self.dim:
                 raise ValueError(f"{path} must have {self.dim} components (dim = {self.dim}), "
