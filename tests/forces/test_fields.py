@@ -71,3 +71,56 @@ def test_callable_force_with_wrong_shape_is_reported():
 def test_negative_drag_is_refused():
     with pytest.raises(ValueError):
         LinearDrag(coefficient=-1.0)
+
+
+def _ctx(position, velocity=None, mass=None):
+    particles = Particles(position.shape[1])
+    particles.add(position, velocity, 1.0 if mass is None else mass)
+    return ForceContext(t=0.0, position=particles.position, velocity=particles.velocity,
+                        mass=particles.mass, particles=particles)
+
+
+def test_attractor_force_is_minus_the_gradient_of_its_potential():
+    from motes.forces import Attractor
+
+    attractor = Attractor(center=(0.3, -0.2, 0.1), strength=2.0, softening=0.2)
+    rng = np.random.default_rng(1)
+    position = rng.normal(size=(30, 3))
+    mass = rng.uniform(0.5, 2.0, 30)
+    force = np.zeros_like(position)
+    attractor.accumulate(_ctx(position, mass=mass), force)
+    h = 1e-6
+    numeric = np.zeros_like(position)
+    for i in range(30):
+        for k in range(3):
+            plus, minus = position.copy(), position.copy()
+            plus[i, k] += h
+            minus[i, k] -= h
+            numeric[i, k] = -(attractor.energy(_ctx(plus, mass=mass))
+                              - attractor.energy(_ctx(minus, mass=mass))) / (2 * h)
+    np.testing.assert_allclose(force, numeric, rtol=1e-6, atol=1e-9)
+
+
+def test_vortex_flow_swirls_about_its_axis_and_is_divergence_free():
+    from motes.forces import Vortex
+
+    vortex = Vortex(center=(0.5, 0.0, 0.0), axis=(0.0, 0.3, 1.0), angular_speed=2.0,
+                    radius=0.8, coefficient=1.0)
+    axis = np.array([0.0, 0.3, 1.0]) / np.linalg.norm([0.0, 0.3, 1.0])
+
+    def flow(points):
+        # With v = 0 and m = c = 1 the force is the flow velocity itself.
+        out = np.zeros_like(points)
+        vortex.accumulate(_ctx(points), out)
+        return out
+
+    rng = np.random.default_rng(2)
+    points = rng.normal(0.0, 0.6, (200, 3))
+    u = flow(points)
+    np.testing.assert_allclose(u @ axis, 0.0, atol=1e-12)  # no flow along the axis
+    offset = points - np.array([0.5, 0.0, 0.0])
+    np.testing.assert_allclose(np.einsum("ij,ij->i", u, offset), 0.0, atol=1e-12)  # no radial
+    h = 1e-5
+    divergence = sum((flow(points + h * e)[:, k] - flow(points - h * e)[:, k]) / (2 * h)
+                     for k, e in enumerate(np.eye(3)))
+    assert np.max(np.abs(divergence)) < 1e-8

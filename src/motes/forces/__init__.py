@@ -1,12 +1,13 @@
 """Forces: unary fields, n-ary springs, user callables; one protocol for all."""
 
 from motes.forces.base import ConservativeForce, Force, ForceContext
-from motes.forces.fields import Buoyancy, CurlNoise, Gravity, LinearDrag
+from motes.forces.fields import Attractor, Buoyancy, CurlNoise, Gravity, LinearDrag, Vortex
 from motes.forces.pair import LennardJones, SoftRepulsion
 from motes.forces.springs import DampedSprings
 from motes.forces.user import CallableForce
 
 __all__ = [
+    "Attractor",
     "Buoyancy",
     "CallableForce",
     "ConservativeForce",
@@ -18,4 +19,5 @@ __all__ = [
     "LennardJones",
     "LinearDrag",
     "SoftRepulsion",
+    "Vortex",
 ]

@@ -138,3 +138,45 @@ def add_curl_noise(t, position, velocity, mass, params, out):
         out[i, 1] += params[0] * (u1 - velocity[i, 1])
         if d == 3:
             out[i, 2] += params[0] * (u2 - velocity[i, 2])
+
+
+@nb.njit(cache=True, inline="always")
+def _vortex_flow(x0, x1, x2, params):
+    """Swirl about an axis: u = Ω ρ̂⊥ ρ exp(−ρ²/R²); params: c(3), axis(3), Ω, R."""
+    d0, d1, d2 = x0 - params[1], x1 - params[2], x2 - params[3]
+    a0, a1, a2 = params[4], params[5], params[6]
+    along = d0 * a0 + d1 * a1 + d2 * a2
+    r0, r1, r2 = d0 - along * a0, d1 - along * a1, d2 - along * a2
+    falloff = params[7] * np.exp(-(r0 * r0 + r1 * r1 + r2 * r2) / (params[8] * params[8]))
+    return (falloff * (a1 * r2 - a2 * r1), falloff * (a2 * r0 - a0 * r2),
+            falloff * (a0 * r1 - a1 * r0))
+
+
+@nb.njit(inline="always")
+def vortex_pointwise(t, x, v, m, base, d, params, acc):
+    """Drag towards the vortex flow: ``a += (c/m)(u − v)``, ``params[0] = c``."""
+    x2 = x[base + 2] if d == 3 else 0.0
+    u0, u1, u2 = _vortex_flow(x[base], x[base + 1], x2, params)
+    rate = params[0] / m
+    acc[base] += rate * (u0 - v[base])
+    acc[base + 1] += rate * (u1 - v[base + 1])
+    if d == 3:
+        acc[base + 2] += rate * (u2 - v[base + 2])
+
+
+@nb.njit(inline="always")
+def attractor_pointwise(t, x, v, m, base, d, params, acc):
+    """Softened pull towards a point: ``a += s (c − x) / (|c − x|² + ε²)^{3/2}``."""
+    r_sq = params[d + 1] * params[d + 1]
+    for k in range(d):
+        r_sq += (params[1 + k] - x[base + k]) ** 2
+    scale = params[0] / (r_sq * np.sqrt(r_sq))
+    for k in range(d):
+        acc[base + k] += scale * (params[1 + k] - x[base + k])
+
+
+@nb.njit(cache=False)
+def apply_pointwise(kernel, t, x, v, mass, d, params, acc):
+    """Evaluate one pointwise acceleration kernel for every particle (serial helper)."""
+    for i in range(mass.shape[0]):
+        kernel(t, x, v, mass[i], i * d, d, params, acc)

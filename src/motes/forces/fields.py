@@ -12,7 +12,7 @@ from numpy.typing import NDArray
 from motes.forces import _kernels
 from motes.forces.base import ForceContext
 
-__all__ = ["Buoyancy", "CurlNoise", "Gravity", "LinearDrag"]
+__all__ = ["Attractor", "Buoyancy", "CurlNoise", "Gravity", "LinearDrag", "Vortex"]
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -177,3 +177,84 @@ class Buoyancy:
         heat = np.clip(1.0 - particles.field("age") / particles.field("lifetime"), 0.0, 1.0)
         lift = np.asarray(self.acceleration, dtype=np.float64)
         out += (ctx.mass * heat**self.cooling)[:, None] * lift[: ctx.dim]
+
+
+def _rows(kernel: Any, params: NDArray[np.float64], ctx: ForceContext,
+          out: NDArray[np.float64]) -> None:
+    """Apply a pointwise acceleration kernel row by row and add ``m a`` into ``out``."""
+    acc = np.zeros(ctx.n * ctx.dim)
+    _kernels.apply_pointwise(kernel, ctx.t, ctx.position.reshape(-1), ctx.velocity.reshape(-1),
+                             ctx.mass, ctx.dim, params, acc)
+    out += ctx.mass[:, None] * acc.reshape(ctx.n, ctx.dim)
+
+
+@dataclass(frozen=True, kw_only=True)
+class Vortex:
+    """A swirl about an axis that particles are dragged along (Sims' Particle Dreams).
+
+    Flow ``u = Ω (â × ρ) exp(−|ρ|²/R²)``, with ``ρ`` the offset from the axis through
+    ``center``; it depends on the distance to the axis only, so ``∇·u = 0``. Particles feel
+    ``f = c (u − v)``.
+
+    Parameters
+    ----------
+    center, axis : sequence of float
+        A point on the axis and its direction (3 components; z is ignored in 2-D).
+    angular_speed : float
+        Ω, rad/s, at the axis.
+    radius : float
+        R, m: how far the swirl reaches.
+    coefficient : float
+        c, kg/s.
+    """
+
+    center: Sequence[float]
+    axis: Sequence[float] = (0.0, 0.0, 1.0)
+    angular_speed: float = 1.0
+    radius: float = 1.0
+    coefficient: float = 1.0
+    pointwise_kernel: ClassVar[Any] = _kernels.vortex_pointwise
+
+    def pointwise_parameters(self) -> NDArray[np.float64]:
+        center = np.zeros(3)
+        center[: len(self.center)] = self.center
+        axis = np.asarray(self.axis, dtype=np.float64)
+        axis = axis / np.linalg.norm(axis)
+        return np.array([self.coefficient, *center, *axis, self.angular_speed, self.radius])
+
+    def accumulate(self, ctx: ForceContext, out: NDArray[np.float64]) -> None:
+        _rows(type(self).pointwise_kernel, self.pointwise_parameters(), ctx, out)
+
+
+@dataclass(frozen=True, kw_only=True)
+class Attractor:
+    """A softened point attractor (negative ``strength``: a repeller).
+
+    ``a = s (c − x) / (|c − x|² + ε²)^{3/2}``, the field of the potential
+    ``U = −m s / √(|c − x|² + ε²)``.
+
+    Parameters
+    ----------
+    center : sequence of float
+    strength : float
+        s, m³/s².
+    softening : float
+        ε, m, keeps the pull finite at the centre.
+    """
+
+    center: Sequence[float]
+    strength: float
+    softening: float = 0.05
+    pointwise_kernel: ClassVar[Any] = _kernels.attractor_pointwise
+
+    def pointwise_parameters(self) -> NDArray[np.float64]:
+        return np.array([self.strength, *self.center, self.softening], dtype=np.float64)
+
+    def accumulate(self, ctx: ForceContext, out: NDArray[np.float64]) -> None:
+        _rows(type(self).pointwise_kernel, self.pointwise_parameters(), ctx, out)
+
+    def energy(self, ctx: ForceContext) -> float:
+        """``Σ −m s / √(|c − x|² + ε²)``, J."""
+        offset = ctx.position - np.asarray(self.center, dtype=np.float64)
+        distance = np.sqrt(np.einsum("ij,ij->i", offset, offset) + self.softening**2)
+        return float(-np.sum(ctx.mass * self.strength / distance))

@@ -12,6 +12,7 @@ from numpy.typing import NDArray
 from motes.collide import Box, Collider, Plane, Sphere
 from motes.emit import Emitter
 from motes.forces import (
+    Attractor,
     Buoyancy,
     CurlNoise,
     DampedSprings,
@@ -19,6 +20,7 @@ from motes.forces import (
     LennardJones,
     LinearDrag,
     SoftRepulsion,
+    Vortex,
 )
 from motes.forces.base import Force
 from motes.life import Burst, Curve, Life
@@ -27,6 +29,7 @@ from motes.neighbors.grid import NeighborSearch
 from motes.scene.build_md import build_md_scene
 from motes.scene.built import BuiltScene
 from motes.scene.schema import (
+    AttractorSpec,
     BoxGroup,
     BoxSpec,
     BuoyancySpec,
@@ -45,6 +48,7 @@ from motes.scene.schema import (
     SoftRepulsionSpec,
     SphereSpec,
     SpringsSpec,
+    VortexSpec,
 )
 from motes.simulation import Simulation
 from motes.state import FieldSpec, Particles
@@ -277,6 +281,13 @@ def build_particle_scene(scene: SceneBase) -> BuiltScene:
             forces.append(SoftRepulsion(stiffness=spec.stiffness, radius=spec.radius))
         elif isinstance(spec, BuoyancySpec):
             forces.append(Buoyancy(acceleration=spec.acceleration, cooling=spec.cooling))
+        elif isinstance(spec, VortexSpec):
+            forces.append(Vortex(center=spec.center, axis=spec.axis,
+                                 angular_speed=spec.angular_speed, radius=spec.radius,
+                                 coefficient=spec.coefficient))
+        elif isinstance(spec, AttractorSpec):
+            forces.append(Attractor(center=spec.center, strength=spec.strength,
+                                    softening=spec.softening))
         elif isinstance(spec, CurlNoiseSpec):
             forces.append(CurlNoise(amplitude=spec.amplitude, wavelength=spec.wavelength,
                                     coefficient=spec.coefficient, modes=spec.modes,

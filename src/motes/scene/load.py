@@ -142,7 +142,7 @@ def _allowed_keys(model: type[SceneBase], path: tuple[str | int, ...]) -> list[s
 
 
 _TAGS = {"box", "lattice", "points", "gravity", "drag", "springs", "plane", "sphere",
-         "lennard_jones", "soft_repulsion"}
+         "lennard_jones", "soft_repulsion", "buoyancy", "curl_noise", "vortex", "attractor"}
 """Variant names pydantic puts into error locations of tagged unions."""
 
 

@@ -279,9 +279,40 @@ class CurlNoiseSpec(Strict):
     """How fast the flow changes, rad/s."""
 
 
+class VortexSpec(Strict):
+    """A swirl about an axis that particles are dragged along."""
+
+    type: Literal["vortex"]
+    vector_fields: ClassVar[tuple[str, ...]] = ("center",)
+    center: Vector
+    """A point on the axis, m."""
+    axis: list[float] = Field(default_factory=lambda: [0.0, 0.0, 1.0], min_length=3,
+                              max_length=3)
+    """Axis direction (3 components)."""
+    angular_speed: float = 1.0
+    """Ω at the axis, rad/s."""
+    radius: Positive = 1.0
+    """Reach of the swirl, m."""
+    coefficient: NonNegative = 1.0
+    """How strongly particles follow it, kg/s."""
+
+
+class AttractorSpec(Strict):
+    """A softened point attractor (negative strength repels)."""
+
+    type: Literal["attractor"]
+    vector_fields: ClassVar[tuple[str, ...]] = ("center",)
+    center: Vector
+    """The attracting point, m."""
+    strength: float
+    """s in a = s (c − x)/(|c − x|² + ε²)^{3/2}, m³/s²."""
+    softening: Positive = 0.05
+    """ε, m."""
+
+
 ForceSpec = Annotated[
     GravitySpec | DragSpec | SpringsSpec | LennardJonesSpec | SoftRepulsionSpec | BuoyancySpec
-    | CurlNoiseSpec,
+    | CurlNoiseSpec | VortexSpec | AttractorSpec,
     Field(discriminator="type"),
 ]
 
