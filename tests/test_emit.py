@@ -283,3 +283,22 @@ def test_genesis_rings_place_children_on_the_sphere_staggered_by_distance():
                                rtol=1e-9)
     durations = np.array([c.stop - c.start for c in children])
     np.testing.assert_allclose(durations, rings.child.stop - rings.child.start)
+
+
+def test_particles_die_on_touching_a_collider_when_asked():
+    from motes.collide import Plane
+
+    floor = Plane(point=(0, 0, 0), normal=(0, 0, 1), restitution=0.5)
+    emitter = Emitter(rate=5000, center=(0, 0, 1.0), direction=(0, 0, -1), speed=3.0,
+                      lifetime=5.0, seed=1)
+    system = ParticleSystem(particles=_particles(), forces=[Gravity(acceleration=(0, 0, -9.8))],
+                            colliders=[floor], emitters=[emitter],
+                            life=Life(kill_on_contact=[floor]))
+    lowest = []
+    Simulation(system=system, method="symplectic_euler", dt=0.002, fps=50,
+               observers=[lambda s: lowest.append(s.system.particles.position[:, 2].min()
+                                                  if s.system.particles.n else 1.0)]).run(
+        frames=50)
+    # Without the rule particles would pile up on the floor (z = 0); with it they vanish.
+    assert min(lowest) > 1e-9
+    assert system.life is not None and system.life.deaths > 1000

@@ -130,6 +130,9 @@ class Life:
         Multiplier of the birth alpha.
     burst : Burst, optional
         Sparks spawned where first-generation particles die.
+    kill_on_contact : sequence of Collider
+        Particles that reached one of these colliders during the step die: rain on the
+        ground, sparks on a wall (see :meth:`touching`).
     """
 
     color: Curve | None = None
@@ -138,10 +141,24 @@ class Life:
     min_intensity: float = 0.0
     region: tuple[Sequence[float], Sequence[float]] | None = None
     burst: Burst | None = None
+    kill_on_contact: Sequence[Any] = ()
     deaths: int = 0
 
-    def apply(self, particles: Particles, dt: float) -> bool:
-        """Advance ages by ``dt``, remove the dead, update ramped fields. True if any died."""
+    def touching(self, particles: Particles) -> NDArray[np.bool_] | None:
+        """Particles at or inside a ``kill_on_contact`` collider; call before colliders act."""
+        if not self.kill_on_contact or particles.n == 0:
+            return None
+        hit = np.zeros(particles.n, dtype=bool)
+        for collider in self.kill_on_contact:
+            hit |= collider.distance(particles.position) <= 0.0
+        return hit
+
+    def apply(self, particles: Particles, dt: float,
+              touching: NDArray[np.bool_] | None = None) -> bool:
+        """Advance ages by ``dt``, remove the dead, update ramped fields. True if any died.
+
+        ``touching`` marks particles that met a deadly collider this step (:meth:`touching`).
+        """
         if particles.n == 0:
             return False
         age = particles.field("age")
@@ -152,6 +169,8 @@ class Life:
             lower, upper = (np.asarray(v, dtype=np.float64) for v in self.region)
             outside = np.any((particles.position < lower) | (particles.position > upper), axis=1)
             dead |= outside
+        if touching is not None:
+            dead |= touching
         a = np.clip(age / lifetime, 0.0, 1.0)
         tint = particles.field("tint")
         color = tint * self.color(a) if self.color is not None else tint

@@ -147,8 +147,9 @@ class ParticleSystem:
         """
         if self.neighbors is not None and self.neighbors.domain is not None:
             self.neighbors.domain.wrap(self.particles.position)
+        touching = self.life.touching(self.particles) if self.life is not None else None
         if not self.colliders:
-            return self._life_and_birth(t, dt)
+            return self._life_and_birth(t, dt, touching)
         gravity = sum(
             float(np.linalg.norm(f.acceleration)) for f in self.forces if isinstance(f, Gravity)
         )
@@ -157,13 +158,14 @@ class ParticleSystem:
             contacts += collider.apply(
                 self.particles.position, self.particles.velocity, gravity * dt
             )
-        return self._life_and_birth(t, dt) or contacts > 0
+        return self._life_and_birth(t, dt, touching) or contacts > 0
 
-    def _life_and_birth(self, t: float, dt: float) -> bool:
+    def _life_and_birth(self, t: float, dt: float,
+                        touching: NDArray[np.bool_] | None = None) -> bool:
         """Reeves' per-step order: the old age and die, then the new are born."""
         changed = False
         if self.life is not None:
-            changed = self.life.apply(self.particles, dt)
+            changed = self.life.apply(self.particles, dt, touching)
         for emitter in self.emitters:
             changed = emitter.emit(self.particles, t - dt, dt) > 0 or changed
         return changed

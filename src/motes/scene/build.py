@@ -214,7 +214,7 @@ def _emitters(scene: ParticleScene) -> list[Emitter]:
     return emitters
 
 
-def _life(spec: LifeSpec | None, seed: int) -> Life:
+def _life(spec: LifeSpec | None, seed: int, colliders: list[Collider]) -> Life:
     if spec is None:
         return Life()
     burst = None
@@ -227,7 +227,8 @@ def _life(spec: LifeSpec | None, seed: int) -> Life:
         return None if stops is None else Curve(stops=[(float(a), v) for a, v in stops])
 
     return Life(color=curve(spec.color), size=curve(spec.size), alpha=curve(spec.alpha),
-                min_intensity=spec.min_intensity, burst=burst)
+                min_intensity=spec.min_intensity, burst=burst,
+                kill_on_contact=colliders if spec.die_on_contact else ())
 
 
 def _particle_fields(scene: ParticleScene) -> dict[str, FieldSpec]:
@@ -295,11 +296,12 @@ def build_particle_scene(scene: SceneBase) -> BuiltScene:
                                     seed=scene.seed))
     forces.extend(spring_sets)
     spatial = any(isinstance(f, LennardJonesSpec | SoftRepulsionSpec) for f in scene.forces)
+    colliders = [_collider(c) for c in scene.colliders]
     system = ParticleSystem(
-        particles=particles, forces=forces, colliders=[_collider(c) for c in scene.colliders],
+        particles=particles, forces=forces, colliders=colliders,
         neighbors=NeighborSearch(skin=scene.neighbor_skin) if spatial else None,
         emitters=_emitters(scene),
-        life=_life(scene.life, scene.seed) if scene.emitters or scene.rings else None)
+        life=_life(scene.life, scene.seed, colliders) if scene.emitters or scene.rings else None)
     settings = scene.simulation
     simulation = Simulation(system=system, method=settings.method, dt=settings.dt,
                             rtol=settings.rtol, atol=settings.atol, fps=settings.fps)

@@ -456,6 +456,8 @@ class LifeSpec(Strict):
     """Particles dimmer than this (alpha × brightest channel) die."""
     burst: BurstSpec | None = None
     """Sparks spawned where emitted particles die."""
+    die_on_contact: bool = False
+    """Particles that touch any collider die (after the bounce is resolved)."""
 
 
 class PlaneSpec(Strict):
