@@ -302,3 +302,19 @@ def test_particles_die_on_touching_a_collider_when_asked():
     # Without the rule particles would pile up on the floor (z = 0); with it they vanish.
     assert min(lowest) > 1e-9
     assert system.life is not None and system.life.deaths > 1000
+
+
+def test_particles_emit_particles_at_their_positions():
+    particles = _particles()
+    particles.add([[0.0, 0.0, 10.0], [5.0, 0.0, 0.0]], [[0.0, 0.0, 20.0], [0.0, 0.0, 0.0]],
+                  generation=[0.0, 2.0], lifetime=10.0)
+    trail = Emitter(rate=400.0, shape="particles", center=(0, 0, 0), speed=0.0, inherit=0.5,
+                    seed=3)
+    born = sum(trail.emit(particles, 0.0, 0.01) for _ in range(100))
+    # One source (generation 0) at 400 per second for 1 s; the generation-2 particle is not one.
+    assert born == pytest.approx(400, abs=2)
+    children = particles.field("generation")[2:]
+    assert np.all(children == 2)
+    offset = particles.position[2:] - particles.velocity[2:] * particles.field("age")[2:, None]
+    np.testing.assert_allclose(offset, [[0.0, 0.0, 10.0]] * born, atol=1e-12)
+    np.testing.assert_allclose(particles.velocity[2:], [[0.0, 0.0, 10.0]] * born)

@@ -25,7 +25,7 @@ LIFE_FIELDS = ("age", "lifetime", "tint", "color", "alpha", "alpha_birth", "radi
                "radius_birth", "generation")
 """Per-particle fields emitters fill (``tint``, ``*_birth``: values at birth, before ramps)."""
 
-SHAPES = ("point", "sphere", "ball", "disc", "box", "line", "mesh")
+SHAPES = ("point", "sphere", "ball", "disc", "box", "line", "mesh", "particles")
 
 
 def _unit(vector: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -144,6 +144,11 @@ class Emitter:
     mass : float
     velocity : sequence of float
         The emitter's own velocity; ``inherit`` is the fraction particles take of it.
+    shape="particles"
+        Particles emitting particles: births happen at live first-generation particles
+        (``generation == 0``, e.g. firework shells), ``rate`` per source particle per second,
+        with ``inherit`` × the source's velocity; they get ``generation = 2`` (trails do not
+        burst).
     mesh : TriangleMesh, optional
         Surface for ``shape="mesh"`` (positions uniform by area, offset by ``center``);
         with ``along_normal`` the ejection axis is each point's face normal.
@@ -205,9 +210,9 @@ class Emitter:
             return 0.0
         return max(0.0, self.rate + self.rate_change * (t - self.start))
 
-    def count(self, t: float, dt: float) -> int:
-        """How many particles are born in the step ``(t, t + dt]``."""
-        mean = self.mean_rate(t) * dt
+    def count(self, t: float, dt: float, sources: int = 1) -> int:
+        """How many particles are born in the step ``(t, t + dt]`` (from ``sources`` sources)."""
+        mean = self.mean_rate(t) * dt * sources
         if mean == 0.0:
             return 0
         if self.distribution == "poisson":
@@ -227,7 +232,12 @@ class Emitter:
         ``t + dt`` starts with age ``τ`` and has already moved ``v τ``, so streams are smooth
         whatever the step.
         """
-        count = self.count(t, dt)
+        source_rows = None
+        if self.shape == "particles":
+            source_rows = np.flatnonzero(particles.field("generation") == 0)
+            count = self.count(t, dt, sources=source_rows.shape[0]) if source_rows.size else 0
+        else:
+            count = self.count(t, dt)
         if count == 0:
             return 0
         dim = particles.dim
@@ -237,7 +247,12 @@ class Emitter:
                           else ([0.0, 1.0] if dim == 2 else [0.0, 0.0, 1.0]), dtype=np.float64)
         normal = np.asarray(self.normal, dtype=np.float64) if self.normal is not None else axis
         size = np.broadcast_to(np.asarray(self.size, dtype=np.float64), (dim,))
-        if self.shape == "mesh" and self.mesh is not None:
+        parent_velocity = None
+        if source_rows is not None:
+            picked = rng.choice(source_rows, count)
+            position = particles.position[picked].copy()
+            parent_velocity = particles.velocity[picked].copy()
+        elif self.shape == "mesh" and self.mesh is not None:
             if dim != 3:
                 raise ValueError("mesh emitters need a 3-D scene")
             points, normals = self.mesh.sample(count, rng)
@@ -249,7 +264,9 @@ class Emitter:
         else:
             directions = sample_cone(axis, np.radians(self.cone), count, rng)
         velocity = directions * self._spread(self.speed, self.speed_variation, count)[:, None]
-        if self.velocity is not None and self.inherit:
+        if parent_velocity is not None:
+            velocity += self.inherit * parent_velocity
+        elif self.velocity is not None and self.inherit:
             velocity += self.inherit * np.asarray(self.velocity, dtype=np.float64)
         age = rng.uniform(0.0, dt, count)
         lifetime = self._spread(self.lifetime, self.lifetime_variation, count)
@@ -259,7 +276,8 @@ class Emitter:
         alpha = np.clip(self._spread(self.alpha, self.alpha_variation, count), 0.0, 1.0)
         particles.add(position + velocity * age[:, None], velocity, self.mass, age=age,
                       lifetime=lifetime, tint=tint, color=tint, radius=radius, radius_birth=radius,
-                      alpha=alpha, alpha_birth=alpha)
+                      alpha=alpha, alpha_birth=alpha,
+                      generation=2.0 if source_rows is not None else 0.0)
         return count
 
     def get_state(self) -> dict[str, Any]:

@@ -333,8 +333,8 @@ class EmitterSpec(Strict):
     """First emission time, s."""
     stop: Positive = 1e30
     """Last emission time, s."""
-    shape: Literal["point", "sphere", "ball", "disc", "box", "line", "mesh"] = "point"
-    """Generation shape."""
+    shape: Literal["point", "sphere", "ball", "disc", "box", "line", "mesh", "particles"] = "point"
+    """Generation shape; "particles": at live first-generation particles (trails)."""
     mesh: str | None = None
     """OBJ or PLY file for shape = "mesh" (relative to the working folder)."""
     along_normal: bool = False
