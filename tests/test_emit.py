@@ -318,3 +318,21 @@ def test_particles_emit_particles_at_their_positions():
     offset = particles.position[2:] - particles.velocity[2:] * particles.field("age")[2:, None]
     np.testing.assert_allclose(offset, [[0.0, 0.0, 10.0]] * born, atol=1e-12)
     np.testing.assert_allclose(particles.velocity[2:], [[0.0, 0.0, 10.0]] * born)
+
+
+def test_emitters_move_along_their_path_and_particles_inherit_its_velocity():
+    particles = _particles()
+    emitter = Emitter(rate=1e5, center=(0, 0, 0), path=[(0.0, (0, 0, 0)), (2.0, (4, 0, 0))],
+                      speed=0.0, inherit=1.0, seed=1)
+    center, velocity = emitter.place(1.0)
+    np.testing.assert_allclose(center, [2.0, 0.0, 0.0])
+    np.testing.assert_allclose(velocity, [2.0, 0.0, 0.0])
+    emitter.emit(particles, 0.99, 0.01)
+    np.testing.assert_allclose(particles.velocity, [[2.0, 0.0, 0.0]] * particles.n)
+    birth = particles.position - particles.velocity * particles.field("age")[:, None]
+    np.testing.assert_allclose(birth, [[2.0, 0.0, 0.0]] * particles.n, atol=1e-12)
+    held, still = emitter.place(5.0)
+    np.testing.assert_allclose(held, [4.0, 0.0, 0.0])
+    np.testing.assert_allclose(still, 0.0)
+    with pytest.raises(ValueError, match="keyframes"):
+        Emitter(rate=1.0, center=(0, 0, 0), path=[(1.0, (0, 0, 0)), (0.5, (1, 0, 0))])

@@ -149,6 +149,10 @@ class Emitter:
         (``generation == 0``, e.g. firework shells), ``rate`` per source particle per second,
         with ``inherit`` × the source's velocity; they get ``generation = 2`` (trails do not
         burst).
+    path : sequence of (float, sequence of float), optional
+        Keyframes ``(time, position)``: the emitter's centre moves along them (linear
+        interpolation, held at the ends) and its velocity is the path's slope, which
+        particles inherit a fraction ``inherit`` of.
     mesh : TriangleMesh, optional
         Surface for ``shape="mesh"`` (positions uniform by area, offset by ``center``);
         with ``along_normal`` the ejection axis is each point's face normal.
@@ -181,6 +185,7 @@ class Emitter:
     mass: float = 1.0
     velocity: Sequence[float] | None = None
     inherit: float = 0.0
+    path: Sequence[tuple[float, Sequence[float]]] | None = None
     mesh: TriangleMesh | None = None
     along_normal: bool = False
     seed: int = 0
@@ -199,10 +204,27 @@ class Emitter:
             raise ValueError("emitter lifetime must be > 0 and exceed its variation")
         if self.shape == "mesh" and self.mesh is None:
             raise ValueError("shape 'mesh' needs a mesh")
+        if self.path is not None and (len(self.path) < 2 or any(
+                b[0] <= a[0] for a, b in zip(self.path, self.path[1:], strict=False))):
+            raise ValueError("an emitter path needs two or more keyframes in increasing time")
         if self.shape not in SHAPES:
             raise ValueError(f"unknown generation shape {self.shape!r}; choose one of "
                              f"{', '.join(SHAPES)}")
         self._rng = np.random.default_rng(self.seed)
+
+    def place(self, t: float) -> tuple[NDArray[np.float64], NDArray[np.float64] | None]:
+        """Centre and velocity of the emitter at time ``t`` (velocity None when fixed)."""
+        if not self.path:
+            velocity = None if self.velocity is None else np.asarray(self.velocity, float)
+            return np.asarray(self.center, dtype=np.float64), velocity
+        times = np.array([key[0] for key in self.path], dtype=np.float64)
+        points = np.array([key[1] for key in self.path], dtype=np.float64)
+        center = np.array([np.interp(t, times, points[:, k]) for k in range(points.shape[1])])
+        segment = int(np.clip(np.searchsorted(times, t, side="right") - 1, 0, len(times) - 2))
+        if len(times) < 2 or t < times[0] or t > times[-1]:
+            return center, np.zeros(points.shape[1])
+        slope = (points[segment + 1] - points[segment]) / (times[segment + 1] - times[segment])
+        return center, slope
 
     def mean_rate(self, t: float) -> float:
         """Mean particles per second at time ``t`` (0 outside [start, stop))."""
@@ -242,7 +264,7 @@ class Emitter:
             return 0
         dim = particles.dim
         rng = self._rng
-        center = np.asarray(self.center, dtype=np.float64)
+        center, own_velocity = self.place(t + dt)
         axis = np.asarray(self.direction if self.direction is not None
                           else ([0.0, 1.0] if dim == 2 else [0.0, 0.0, 1.0]), dtype=np.float64)
         normal = np.asarray(self.normal, dtype=np.float64) if self.normal is not None else axis
@@ -266,8 +288,8 @@ class Emitter:
         velocity = directions * self._spread(self.speed, self.speed_variation, count)[:, None]
         if parent_velocity is not None:
             velocity += self.inherit * parent_velocity
-        elif self.velocity is not None and self.inherit:
-            velocity += self.inherit * np.asarray(self.velocity, dtype=np.float64)
+        elif own_velocity is not None and self.inherit:
+            velocity += self.inherit * own_velocity
         age = rng.uniform(0.0, dt, count)
         lifetime = self._spread(self.lifetime, self.lifetime_variation, count)
         tint = np.clip(np.asarray(self.color) + rng.uniform(-1.0, 1.0, (count, 3))

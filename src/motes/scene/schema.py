@@ -377,6 +377,8 @@ class EmitterSpec(Strict):
     """The emitter's own velocity, m/s."""
     inherit: Unit = 0.0
     """Fraction of the emitter's velocity particles inherit."""
+    path: list[tuple[NonNegative, list[float]]] | None = None
+    """Keyframes [time, position]: the emitter moves along them (its velocity is the slope)."""
 
     @model_validator(mode="after")
     def _lifetime(self) -> EmitterSpec:
