@@ -227,9 +227,15 @@ def test_obj_and_ply_meshes_load_the_same_triangles(tmp_path):
     from motes.mesh import load_mesh
 
     obj, ply = _two_triangles(tmp_path)
-    a, b = load_mesh(obj), load_mesh(ply)
-    np.testing.assert_allclose(a.vertices, b.vertices)
-    np.testing.assert_array_equal(a.triangles, b.triangles)
+    text = tmp_path / "pair_ascii.ply"
+    text.write_text("ply\nformat ascii 1.0\nelement vertex 6\nproperty float x\n"
+                    "property float y\nproperty float z\nelement face 2\n"
+                    "property list uchar int vertex_indices\nend_header\n"
+                    "0 0 0\n1 0 0\n0 1 0\n2 0 0\n5 0 0\n2 2 0\n3 0 1 2\n3 3 4 5\n")
+    a, b, c = load_mesh(obj), load_mesh(ply), load_mesh(text)
+    for other in (b, c):
+        np.testing.assert_allclose(a.vertices, other.vertices)
+        np.testing.assert_array_equal(a.triangles, other.triangles)
     np.testing.assert_allclose(a.areas(), [0.5, 3.0])
 
 

@@ -48,20 +48,12 @@ def sample_cone(axis: NDArray[np.float64], angle: float, count: int,
         theta = np.arctan2(axis[1], axis[0]) + rng.uniform(-angle, angle, count)
         return np.column_stack([np.cos(theta), np.sin(theta)])
     # Uniform on the cap: cos θ uniform in [cos angle, 1].
-    cos_theta = rng.uniform(np.cos(angle), 1.0, count)
-    sin_theta = np.sqrt(np.maximum(0.0, 1.0 - cos_theta**2))
-    phi = rng.uniform(0.0, 2.0 * np.pi, count)
-    helper = np.array([1.0, 0.0, 0.0]) if abs(axis[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
-    u = _unit(np.cross(axis, helper))
-    v = np.cross(axis, u)
-    return np.asarray(cos_theta[:, None] * axis
-                      + sin_theta[:, None] * (np.cos(phi)[:, None] * u
-                                              + np.sin(phi)[:, None] * v))
+    return _cones_about(np.broadcast_to(axis, (count, 3)), angle, rng)
 
 
 def _cones_about(axes: NDArray[np.float64], angle: float,
                  rng: np.random.Generator) -> NDArray[np.float64]:
-    """One direction in the cone about each row of ``axes`` (3-D), vectorised."""
+    """One direction uniform on the cap of half-angle ``angle`` about each row of ``axes``."""
     count = axes.shape[0]
     cos_theta = np.asarray(rng.uniform(np.cos(angle), 1.0, count))
     sin_theta = np.sqrt(np.maximum(0.0, 1.0 - cos_theta**2))

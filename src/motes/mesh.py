@@ -104,16 +104,17 @@ def _load_ply(path: Path) -> TriangleMesh:
     triangles: list[list[int]] = []
     if ascii_format:
         rows = iter(body.decode("ascii").split("\n"))
+        points: list[list[float]] = []
         for name, count, props in elements:
+            names = [p[-1] for p in props]
             for _ in range(count):
                 values = next(rows).split()
                 if name == "vertex":
-                    names = [p[-1] for p in props]
-                    vertices = np.vstack([vertices, [float(values[names.index(a)])
-                                                     for a in "xyz"]])
+                    points.append([float(values[names.index(a)]) for a in "xyz"])
                 elif name == "face":
                     triangles.extend(_fan([int(v) for v in values[1 : 1 + int(values[0])]]))
-        return TriangleMesh(vertices, np.array(triangles, dtype=np.int64).reshape(-1, 3))
+        return TriangleMesh(np.array(points, dtype=np.float64).reshape(-1, 3),
+                            np.array(triangles, dtype=np.int64).reshape(-1, 3))
     offset = 0
     for name, count, props in elements:
         if name == "face":

@@ -64,62 +64,10 @@ def cell_sort(position, lower, cell_size, cells, periodic, box):
     return cell_of, offsets, order
 
 
-@nb.njit(cache=True)
-def neighbour_cells(cells, periodic, reach):
-    """For every cell, the distinct cells within ``reach`` cells per axis (−1 pads).
-
-    Shape (cells, (2·reach + 1)^d). Cells of side ≥ r/reach make this block complete.
-    """
-    dim = cells.shape[0]
-    total = 1
-    for k in range(dim):
-        total *= cells[k]
-    width = 2 * reach + 1
-    span = width**dim
-    repeats = False
-    for k in range(dim):
-        if periodic[k] and cells[k] < width:
-            repeats = True
-    table = np.full((total, span), -1, dtype=np.int64)
-    coords = np.empty(dim, dtype=np.int64)
-    for home in range(total):
-        rest = home
-        for k in range(dim - 1, -1, -1):
-            coords[k] = rest % cells[k]
-            rest //= cells[k]
-        used = 0
-        for combo in range(span):
-            code = combo
-            index = 0
-            valid = True
-            for k in range(dim):
-                c = coords[k] + code % width - reach
-                code //= width
-                if c < 0 or c >= cells[k]:
-                    if not periodic[k]:
-                        valid = False
-                        break
-                    c %= cells[k]
-                index = index * cells[k] + c
-            if not valid:
-                continue
-            # With few cells along a periodic axis, neighbour cells repeat.
-            duplicate = False
-            for s in range(used if repeats else 0):
-                if table[home, s] == index:
-                    duplicate = True
-            if not duplicate:
-                table[home, used] = index
-                used += 1
-    return table
-
-
 @nb.njit(cache=True, inline="always")
 def _visit(p, sorted_position, cell_of_sorted, offsets, order, table, periodic, box, radius_sq,
-           out, count, write, limit):
+           out, count, write):
     """Count (write=False) or store (write=True) the neighbours of the ``p``-th sorted particle.
-
-    With ``limit`` > 0 at most ``limit`` entries are written (the count goes on).
 
     Positions are read in cell order, so each candidate cell is a contiguous block of memory.
     """
@@ -145,52 +93,33 @@ def _visit(p, sorted_position, cell_of_sorted, offsets, order, table, periodic, 
             if dim == 3 and periodic[2]:
                 d2 = _nearest_image(d2, box[2])
             if d0 * d0 + d1 * d1 + d2 * d2 < radius_sq:
-                if write and (limit == 0 or found < limit):
+                if write:
                     out[count + found] = order[q]
                 found += 1
     return found
 
 
 @nb.njit(parallel=True, fastmath=True, cache=True)
-def build_lists(position, cell_of, offsets, order, cells, periodic, box, radius, reach,
-                capacity):
-    """CSR neighbour lists: ``(starts (n+1,), neighbours)``, each list in cell order.
-
-    With ``capacity`` > 0 (the expected maximum list length) the candidates are visited
-    once into fixed-size rows and compacted; if any row overflows, or without a capacity,
-    a counting pass sizes the lists exactly first.
-    """
+def build_lists(position, cell_of, offsets, order, table, periodic, box, radius):
+    """CSR neighbour lists ``(starts (n+1,), neighbours)`` by a counting pass and a filling
+    pass, with the nearest image taken per pair (works for any number of cells)."""
     n = position.shape[0]
     radius_sq = radius * radius
-    table = neighbour_cells(cells, periodic, reach)
     sorted_position = np.empty_like(position)
     cell_of_sorted = np.empty(n, dtype=np.int64)
     for p in nb.prange(n):
         sorted_position[p] = position[order[p]]
         cell_of_sorted[p] = cell_of[order[p]]
     counts = np.zeros(n + 1, dtype=np.int64)
-    if capacity > 0:
-        rows = np.empty(n * capacity, dtype=np.int64)
-        for p in nb.prange(n):
-            counts[order[p] + 1] = _visit(p, sorted_position, cell_of_sorted, offsets, order,
-                                          table, periodic, box, radius_sq, rows,
-                                          order[p] * capacity, True, capacity)
-        if counts.max() <= capacity:
-            starts = np.cumsum(counts)
-            neighbours = np.empty(starts[-1], dtype=np.int64)
-            for i in nb.prange(n):
-                for q in range(starts[i + 1] - starts[i]):
-                    neighbours[starts[i] + q] = rows[i * capacity + q]
-            return starts, neighbours
     dummy = np.empty(0, dtype=np.int64)
     for p in nb.prange(n):
         counts[order[p] + 1] = _visit(p, sorted_position, cell_of_sorted, offsets, order, table,
-                                      periodic, box, radius_sq, dummy, 0, False, 0)
+                                      periodic, box, radius_sq, dummy, 0, False)
     starts = np.cumsum(counts)
     neighbours = np.empty(starts[-1], dtype=np.int64)
     for p in nb.prange(n):
         _visit(p, sorted_position, cell_of_sorted, offsets, order, table, periodic, box,
-               radius_sq, neighbours, starts[order[p]], True, 0)
+               radius_sq, neighbours, starts[order[p]], True)
     return starts, neighbours
 
 
@@ -211,11 +140,15 @@ def max_displacement_sq(position, reference, periodic, box):
 
 
 @nb.njit(cache=True)
-def neighbour_cells_with_shifts(cells, periodic, reach, box):
-    """Like :func:`neighbour_cells`, plus the image shift of each neighbour cell.
+def neighbour_cells(cells, periodic, reach, box):
+    """For every cell, the distinct cells within ``reach`` cells per axis, and their shifts.
 
-    Requires at least ``2·reach + 1`` cells along every periodic axis, so each neighbour
-    cell appears once and all of its atoms share one periodic image: ``x_j + shift``.
+    Returns ``(table, shifts)`` of shapes (cells, (2·reach + 1)^d) and (…, 3); ``−1`` pads
+    the table. Cells of side ≥ r/reach make each block complete. With at least
+    ``2·reach + 1`` cells along every periodic axis each neighbour cell appears once and all
+    of its atoms share one periodic image, ``x_j + shift``; with fewer, repeated cells are
+    dropped and the shifts are not meaningful (the caller then takes the nearest image per
+    pair).
     """
     dim = cells.shape[0]
     total = 1
@@ -223,6 +156,10 @@ def neighbour_cells_with_shifts(cells, periodic, reach, box):
         total *= cells[k]
     width = 2 * reach + 1
     span = width**dim
+    repeats = False
+    for k in range(dim):
+        if periodic[k] and cells[k] < width:
+            repeats = True
     table = np.full((total, span), -1, dtype=np.int64)
     shifts = np.zeros((total, span, 3))
     coords = np.empty(dim, dtype=np.int64)
@@ -247,7 +184,13 @@ def neighbour_cells_with_shifts(cells, periodic, reach, box):
                     shift[k] = box[k] if c >= cells[k] else -box[k]
                     c %= cells[k]
                 index = index * cells[k] + c
-            if valid:
+            if not valid:
+                continue
+            duplicate = False
+            for slot in range(used if repeats else 0):
+                if table[home, slot] == index:
+                    duplicate = True
+            if not duplicate:
                 table[home, used] = index
                 shifts[home, used] = shift
                 used += 1

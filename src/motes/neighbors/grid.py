@@ -172,22 +172,22 @@ class NeighborSearch:
         cell_size = extent / cells
         cell_of, offsets, order = _kernels.cell_sort(position, lower, cell_size, cells,
                                                      periodic, box)
+        # The stencil table depends only on the grid, so it is kept between builds.
+        key = (tuple(cells), tuple(periodic), reach, tuple(box))
+        if self._tables[0] != key:
+            self._tables = (key, _kernels.neighbour_cells(cells, periodic, reach, box))
+        table, shifts = self._tables[1]
         width = 2 * reach + 1
         fast = self._capacity > 0 and not np.any(periodic & (cells < width))
         lists = None
         if fast:
             # Positions in cell order, so every candidate cell is a contiguous block.
-            key = (tuple(cells), tuple(periodic), reach, tuple(box))
-            if self._tables[0] != key:
-                self._tables = (key, _kernels.neighbour_cells_with_shifts(cells, periodic, reach,
-                                                                          box))
-            table, shifts = self._tables[1]
             counts, rows = _kernels.build_rows_by_cell(position[order], offsets, order, table,
                                                        shifts, radius, self._capacity)
             if counts.max() <= self._capacity:
                 lists = _kernels.compact_rows(counts, rows, self._capacity)
         starts, indices = lists if lists is not None else _kernels.build_lists(
-            position, cell_of, offsets, order, cells, periodic, box, radius, reach, 0)
+            position, cell_of, offsets, order, table, periodic, box, radius)
         # Next time, one pass into rows a little longer than the longest list seen.
         longest = int(np.max(np.diff(starts))) if n else 0
         self._capacity = int(1.25 * longest) + 8
