@@ -375,7 +375,7 @@ def render_command(
     mode: Annotated[str | None, typer.Option(help="shaded, additive or alpha.")] = None,
     width: Annotated[int | None, typer.Option(help="Width in pixels (even).")] = None,
     height: Annotated[int | None, typer.Option(help="Height in pixels (even).")] = None,
-    color_by: Annotated[str | None, typer.Option(help="color, speed or a field name.")] = None,
+    color_by: Annotated[str | None, typer.Option(help="color, speed, heading or a field.")] = None,
     colormap: Annotated[str | None, typer.Option(help="A matplotlib colormap.")] = None,
     radius_scale: Annotated[float | None, typer.Option(help="Sprite size factor.")] = None,
     exposure: Annotated[float | None, typer.Option(help="Brightness factor.")] = None,

@@ -18,6 +18,7 @@ from motes.forces.pointwise import PointwiseForce, chain_kernels, pack_parameter
 from motes.life import Life
 from motes.neighbors.grid import NeighborSearch
 from motes.ode.tableau import ButcherTableau
+from motes.projections import Projection
 from motes.state import Particles
 
 __all__ = ["ParticleSystem"]
@@ -46,6 +47,9 @@ class ParticleSystem:
         Give birth to particles between steps (Reeves' generation).
     life : Life, optional
         Ages, kills and ramps particles between steps (needs the emitters' fields).
+    projections : sequence of Projection
+        Rules that reset state after each step, after the colliders (speed limits, the
+        Vicsek heading rule).
 
     Notes
     -----
@@ -59,10 +63,12 @@ class ParticleSystem:
     neighbors: NeighborSearch | None = None
     emitters: Sequence[Emitter] = ()
     life: Life | None = None
+    projections: Sequence[Projection] = ()
 
     def __post_init__(self) -> None:
         self.forces = list(self.forces)
         self.colliders = list(self.colliders)
+        self.projections = list(self.projections)
         for force in self.forces:
             if not isinstance(force, Force):
                 raise TypeError(f"{force!r} has no accumulate(ctx, out) method")
@@ -140,25 +146,26 @@ class ParticleSystem:
         return True
 
     def post_step(self, t: float, dt: float) -> bool:
-        """Wrap periodic axes and resolve collisions after a step.
+        """After a step: wrap periodic axes, resolve collisions, project, age and emit.
 
-        Returns True if a collider touched a particle (wrapping changes no physics, so it
-        does not invalidate a stepper's cached derivative).
+        Returns True if anything but wrapping changed the state (wrapping changes no
+        physics, so it does not invalidate a stepper's cached derivative).
         """
         if self.neighbors is not None and self.neighbors.domain is not None:
             self.neighbors.domain.wrap(self.particles.position)
         touching = self.life.touching(self.particles) if self.life is not None else None
-        if not self.colliders:
-            return self._life_and_birth(t, dt, touching)
-        gravity = sum(
-            float(np.linalg.norm(f.acceleration)) for f in self.forces if isinstance(f, Gravity)
-        )
         contacts = 0
-        for collider in self.colliders:
-            contacts += collider.apply(
-                self.particles.position, self.particles.velocity, gravity * dt
-            )
-        return self._life_and_birth(t, dt, touching) or contacts > 0
+        if self.colliders:
+            gravity = sum(float(np.linalg.norm(f.acceleration))
+                          for f in self.forces if isinstance(f, Gravity))
+            for collider in self.colliders:
+                contacts += collider.apply(
+                    self.particles.position, self.particles.velocity, gravity * dt
+                )
+        projected = False
+        for projection in self.projections:
+            projected = projection.apply(self.particles, t, self.neighbors) or projected
+        return self._life_and_birth(t, dt, touching) or contacts > 0 or projected
 
     def _life_and_birth(self, t: float, dt: float,
                         touching: NDArray[np.bool_] | None = None) -> bool:
@@ -171,16 +178,22 @@ class ParticleSystem:
         return changed
 
     def operator_state(self) -> dict[str, Any]:
-        """Emitter generators and counters, for checkpoints (particles are saved apart)."""
+        """Emitter, burst and projection memory, for checkpoints (particles are saved apart)."""
         burst = None if self.life is None or self.life.burst is None else self.life.burst
         return {"emitters": [e.get_state() for e in self.emitters],
                 "deaths": 0 if self.life is None else self.life.deaths,
-                "burst": None if burst is None else burst.get_state()}
+                "burst": None if burst is None else burst.get_state(),
+                "projections": [p.get_state() if hasattr(p, "get_state") else {}
+                                for p in self.projections]}
 
     def restore_operator_state(self, state: dict[str, Any]) -> None:
         """Restore :meth:`operator_state`."""
         for emitter, saved in zip(self.emitters, state.get("emitters", []), strict=True):
             emitter.set_state(saved)
+        for projection, saved in zip(self.projections, state.get("projections", []),
+                                     strict=True):
+            if hasattr(projection, "set_state"):
+                projection.set_state(saved)
         if self.life is not None:
             self.life.deaths = int(state.get("deaths", 0))
             if self.life.burst is not None and state.get("burst") is not None:

@@ -21,13 +21,15 @@ def test_shown_scene_loads_back_to_the_same_scene(name):
 
 
 SHORT = {"particles": ("simulation.frames=3",),
-         "md": ("steps=6", "thermo_every=2", "lattice.cells=4")}
+         "md": ("steps=6", "thermo_every=2", "lattice.cells=4"),
+         "vicsek": ("steps=6", "output_every=2"), "flock": ("simulation.frames=3",)}
 """Overrides that make each model's built-in scenes run three frames quickly."""
 
 
 ENERGY = {"bounce": "dissipated", "jelly": "dissipated", "droplets": "conserved",
           "lj-melt": "conserved", "fire": "emitting", "fountain": "emitting",
-          "fireworks": "emitting", "genesis": "emitting"}
+          "fireworks": "emitting", "genesis": "emitting", "vicsek": "self-driven",
+          "flock": "self-driven"}
 """What each built-in scene does with its total energy (a new scene must say)."""
 
 
@@ -50,6 +52,15 @@ def test_every_builtin_runs_three_frames_and_stays_physical(name):
         particles = system.particles
         assert particles.n > 0
         assert np.all(particles.field("age") <= particles.field("lifetime"))
+    elif ENERGY[name] == "self-driven":
+        # Agents hold their own speed: within the speed limits whatever the energy does.
+        speed = np.linalg.norm(system.particles.velocity, axis=1)
+        limits = [p for p in system.projections if hasattr(p, "minimum")]
+        low = limits[0].minimum if limits else speed.min()
+        high = limits[0].maximum if limits else speed.max()
+        assert np.all((speed >= low * (1 - 1e-12)) & (speed <= high * (1 + 1e-12)))
+        if not limits:  # Vicsek: one constant speed
+            np.testing.assert_allclose(speed, speed[0], rtol=1e-12)
     elif ENERGY[name] == "conserved":
         # Conservative forces, elastic walls, velocity Verlet: energy kept to O(dt²).
         assert abs(final - energy) <= 1e-4 * abs(energy)

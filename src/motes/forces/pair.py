@@ -17,11 +17,11 @@ from numpy.typing import NDArray
 from motes.forces import _pair_kernels
 from motes.forces.base import ForceContext
 
-__all__ = ["LennardJones", "RadialPairForce", "SoftRepulsion"]
+__all__ = ["LennardJones", "RadialPairForce", "SoftRepulsion", "periodic_box", "three_columns"]
 
 
-def _geometry(ctx: ForceContext) -> tuple[NDArray[np.bool_], NDArray[np.float64]]:
-    """Periodic flags and box lengths padded to three axes."""
+def periodic_box(ctx: ForceContext) -> tuple[NDArray[np.bool_], NDArray[np.float64]]:
+    """Periodic flags and box lengths of ``ctx``'s search, padded to three axes."""
     periodic, box = np.zeros(3, dtype=np.bool_), np.ones(3)
     domain = ctx.search.domain if ctx.search is not None else None
     if domain is not None:
@@ -30,14 +30,21 @@ def _geometry(ctx: ForceContext) -> tuple[NDArray[np.bool_], NDArray[np.float64]
     return periodic, box
 
 
+def three_columns(values: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``values`` (n, d) with three columns: itself in 3-D, a zero-padded copy in 2-D."""
+    if values.shape[1] == 3:
+        return values
+    padded = np.zeros((values.shape[0], 3))
+    padded[:, : values.shape[1]] = values
+    return padded
+
+
 def _three_d(ctx: ForceContext, out: NDArray[np.float64]) -> tuple[
         NDArray[np.float64], NDArray[np.float64]]:
     """Positions and a force buffer with three columns (views in 3-D, padded copies in 2-D)."""
     if ctx.dim == 3:
         return ctx.position, out
-    position = np.zeros((ctx.n, 3))
-    position[:, :2] = ctx.position
-    return position, np.zeros((ctx.n, 3))
+    return three_columns(ctx.position), np.zeros((ctx.n, 3))
 
 
 class RadialPairForce:
@@ -59,7 +66,7 @@ class RadialPairForce:
 
     def _evaluate(self, ctx: ForceContext, out: NDArray[np.float64]) -> tuple[float, float]:
         lists = ctx.neighbors(self.range)
-        periodic, box = _geometry(ctx)
+        periodic, box = periodic_box(ctx)
         position, forces = _three_d(ctx, out)
         energy, virial = np.empty(ctx.n), np.empty(ctx.n)
         self._kernel(position, lists.starts, lists.indices, periodic, box, forces, energy,

@@ -60,24 +60,41 @@ def _tuple(value: Any) -> tuple[float, float, float] | None:
     return None if value is None else (float(value[0]), float(value[1]), float(value[2]))
 
 
+DERIVED_FIELDS = ("speed", "heading")
+"""Scalars computed from the velocity: its length, and its angle in the x–y plane (rad)."""
+
+
+def field_values(frame: FrameData, name: str) -> NDArray[np.float64]:
+    """A scalar per particle: a stored 1-D field or one of :data:`DERIVED_FIELDS`."""
+    arrays = frame.arrays
+    if name == "speed":
+        return np.asarray(np.linalg.norm(arrays["velocity"], axis=1))
+    if name == "heading":
+        return np.arctan2(arrays["velocity"][:, 1], arrays["velocity"][:, 0])
+    if name in arrays and arrays[name].ndim == 1:
+        return np.asarray(arrays[name], dtype=np.float64)
+    scalar = sorted(k for k, v in arrays.items() if v.ndim == 1 and k != "id")
+    raise ValueError(f"cannot colour by {name!r}; choose color, "
+                     f"{', '.join(DERIVED_FIELDS)} or one of {', '.join(scalar)}")
+
+
+def field_limits(frame: FrameData, name: str) -> tuple[float, float]:
+    """Colour range of a field: its extent in ``frame``, or (−π, π) for the heading angle."""
+    if name == "heading":
+        return (-float(np.pi), float(np.pi))
+    values = field_values(frame, name)
+    return (float(np.min(values)), float(np.max(values)))
+
+
 def frame_colors(frame: FrameData, color_by: str, colormap: str,
                  limits: tuple[float, float] | None = None) -> NDArray[np.float64]:
-    """Per-particle RGB: the ``color`` field, or any field (or ``speed``) through a colormap."""
+    """Per-particle RGB: the ``color`` field, or any scalar field through a colormap."""
     arrays = frame.arrays
-    n = arrays["position"].shape[0]
     if color_by == "color":
         if "color" in arrays:
             return np.asarray(arrays["color"], dtype=np.float64)
-        return np.full((n, 3), 0.85)
-    if color_by == "speed":
-        values = np.linalg.norm(arrays["velocity"], axis=1)
-    elif color_by in arrays and arrays[color_by].ndim == 1:
-        values = np.asarray(arrays[color_by], dtype=np.float64)
-    else:
-        scalar = sorted(k for k, v in arrays.items() if v.ndim == 1 and k != "id")
-        raise ValueError(f"cannot colour by {color_by!r}; choose color, speed or one of "
-                         f"{', '.join(scalar)}")
-    return colors_from_field(values, colormap, limits)
+        return np.full((arrays["position"].shape[0], 3), 0.85)
+    return colors_from_field(field_values(frame, color_by), colormap, limits)
 
 
 def make_camera(settings: MovieSettings, bounds: NDArray[np.float64], dim: int) -> Camera:
@@ -112,11 +129,7 @@ def render_run(out: Path, settings: MovieSettings, kind: str, *, path: Path | No
         for index in range(count):
             frame = read_frame(out, index)
             if limits is None and settings.color_by != "color":
-                first = frame_colors(frame, settings.color_by, settings.colormap)  # validates
-                del first
-                values = (np.linalg.norm(frame.arrays["velocity"], axis=1)
-                          if settings.color_by == "speed" else frame.arrays[settings.color_by])
-                limits = (float(np.min(values)), float(np.max(values)))
+                limits = field_limits(frame, settings.color_by)
             colors = frame_colors(frame, settings.color_by, settings.colormap, limits)
             radius = frame.arrays.get("radius", np.full(colors.shape[0], 0.01))
             image = render_frame(frame.arrays["position"], colors, radius, camera, style,

@@ -26,6 +26,7 @@ from motes.forces.base import Force
 from motes.life import Burst, Curve, Life
 from motes.mesh import load_mesh
 from motes.neighbors.grid import NeighborSearch
+from motes.scene.build_flock import build_flock_scene, build_vicsek_scene
 from motes.scene.build_md import build_md_scene
 from motes.scene.built import BuiltScene
 from motes.scene.schema import (
@@ -314,6 +315,8 @@ def build_particle_scene(scene: SceneBase) -> BuiltScene:
 SCENE_BUILDERS: dict[str, Callable[[SceneBase], BuiltScene]] = {
     "particles": build_particle_scene,
     "md": build_md_scene,
+    "vicsek": build_vicsek_scene,
+    "flock": build_flock_scene,
 }
 """Builders by scene model name, beside :data:`motes.scene.schema.SCENE_MODELS`."""
 

@@ -1,0 +1,144 @@
+"""Build the flocking scenes: ``model = "vicsek"`` and ``model = "flock"``."""
+
+from __future__ import annotations
+
+from itertools import product
+
+import numpy as np
+from numpy.typing import NDArray
+
+from motes.boids import Flock, Goal, VicsekAlignment
+from motes.boids.observables import cluster_count, nearest_neighbor_distance, polarization
+from motes.collide import Box, Plane, Sphere
+from motes.neighbors.grid import Domain, NeighborSearch
+from motes.projections import SpeedLimit
+from motes.scene.built import BuiltScene
+from motes.scene.flock_schema import (
+    BoxObstacle,
+    FlockScene,
+    PlaneObstacle,
+    SphereObstacle,
+    VicsekScene,
+)
+from motes.scene.schema import SceneBase
+from motes.simulation import Simulation
+from motes.state import FieldSpec, Particles
+from motes.system import ParticleSystem
+
+__all__ = ["build_flock_scene", "build_vicsek_scene"]
+
+
+def _random_directions(rng: np.random.Generator, count: int, dim: int) -> NDArray[np.float64]:
+    """Unit vectors uniform on the circle or sphere, shape (count, dim)."""
+    if dim == 2:
+        angle = rng.uniform(0.0, 2.0 * np.pi, count)
+        return np.column_stack([np.cos(angle), np.sin(angle)])
+    direction = rng.normal(size=(count, 3))
+    return direction / np.linalg.norm(direction, axis=1, keepdims=True)
+
+
+def _flock_row(sim: Simulation, radius: float, domain: Domain | None
+               ) -> dict[str, float | int]:
+    position, velocity = sim.system.particles.position, sim.system.particles.velocity
+    return {"frame": sim.frame, "step": sim.steps, "time": sim.t,
+            "polarization": polarization(velocity),
+            "nn_distance": nearest_neighbor_distance(position, domain),
+            "clusters": cluster_count(position, radius, domain)}
+
+
+def build_vicsek_scene(scene: SceneBase) -> BuiltScene:
+    """N particles at random positions and headings (from ``scene.seed``) in the box."""
+    assert isinstance(scene, VicsekScene)
+    rng = np.random.default_rng(scene.seed)
+    particles = Particles(2, capacity=scene.count, fields={
+        "color": FieldSpec(shape=(3,), default=0.8),
+        "radius": FieldSpec(default=scene.particle_radius)})
+    position = rng.uniform(0.0, scene.box, (scene.count, 2))
+    particles.add(position, scene.speed * _random_directions(rng, scene.count, 2), 1.0,
+                  color=np.array([0.95, 0.75, 0.3]))
+    domain = Domain(lower=[0.0, 0.0], upper=[scene.box] * 2, periodic=[True, True])
+    system = ParticleSystem(
+        particles=particles, neighbors=NeighborSearch(domain=domain),
+        projections=[VicsekAlignment(radius=scene.radius, speed=scene.speed,
+                                     noise=scene.noise, seed=scene.seed)])
+    simulation = Simulation(system=system, method="symplectic_euler", dt=scene.dt,
+                            fps=1.0 / (scene.output_every * scene.dt))
+    bounds = np.array([[0.0, 0.0, 0.0], [scene.box, scene.box, 0.0]])
+    return BuiltScene(simulation=simulation, bounds=bounds, spheres=np.zeros((0, 4)),
+                      segments=_box_edges(bounds), frames=scene.steps // scene.output_every,
+                      checkpoint_every=scene.checkpoint_every,
+                      observables=lambda sim: _flock_row(sim, scene.radius, domain))
+
+
+def _obstacle(spec: SphereObstacle | BoxObstacle | PlaneObstacle) -> Sphere | Plane | Box:
+    if isinstance(spec, SphereObstacle):
+        return Sphere(center=spec.center, radius=spec.radius, inside=False)
+    if isinstance(spec, PlaneObstacle):
+        return Plane(point=spec.point, normal=spec.normal)
+    return Box(lower=spec.lower, upper=spec.upper, inside=False)
+
+
+def _box_edges(bounds: NDArray[np.float64]) -> NDArray[np.float64]:
+    """The 12 (or 4, when flat) edges of an axis-aligned box, shape (m, 2, 3)."""
+    corners = np.array(list(product(*zip(bounds[0], bounds[1], strict=True))))
+    corners = np.unique(corners, axis=0)
+    edges = [[a, b] for i, a in enumerate(corners) for b in corners[i + 1:]
+             if np.count_nonzero(a != b) == 1]
+    return np.array(edges, dtype=np.float64).reshape(-1, 2, 3)
+
+
+def build_flock_scene(scene: SceneBase) -> BuiltScene:
+    """Boids with random headings in the start box, steering by ``[flock]``."""
+    assert isinstance(scene, FlockScene)
+    dim, settings = scene.dim, scene.flock
+    rng = np.random.default_rng(scene.seed)
+    particles = Particles(dim, capacity=scene.count, fields={
+        "color": FieldSpec(shape=(3,), default=0.8),
+        "radius": FieldSpec(default=scene.boid_radius), "leader": FieldSpec(default=0.0)})
+    position = rng.uniform(scene.lower, scene.upper, (scene.count, dim))
+    velocity = scene.speed * _random_directions(rng, scene.count, dim)
+    leader = (np.arange(scene.count) < scene.leaders).astype(np.float64)
+    color = np.where(leader[:, None] > 0, scene.leader_color, scene.color)
+    particles.add(position, velocity, 1.0, color=color, leader=leader)
+    obstacles: list[Sphere | Plane | Box] = [_obstacle(o) for o in scene.obstacles]
+    domain = None
+    if scene.world is not None and scene.periodic:
+        domain = Domain(lower=scene.world.lower, upper=scene.world.upper, periodic=[True] * dim)
+    elif scene.world is not None:
+        obstacles.append(Box(lower=scene.world.lower, upper=scene.world.upper, inside=True))
+    flock = Flock(
+        radius=settings.radius, field_of_view=settings.field_of_view,
+        separation_radius=settings.separation_radius, max_speed=settings.max_speed,
+        max_accel=settings.max_accel, avoidance=settings.avoidance,
+        separation=settings.separation, alignment=settings.alignment,
+        cohesion=settings.cohesion, goal=settings.goal, migration=settings.migration,
+        wander=settings.wander, arbitration=settings.arbitration, lookahead=settings.lookahead,
+        margin=settings.margin, obstacles=obstacles,
+        goals=[Goal(**g.model_dump()) for g in scene.goals],
+        migrate=settings.migrate or [1.0] + [0.0] * (dim - 1),
+        leader_weight=settings.leader_weight, wander_rate=settings.wander_rate,
+        seed=scene.seed)
+    system = ParticleSystem(
+        particles=particles, forces=[flock],
+        neighbors=NeighborSearch(domain=domain, skin=scene.neighbor_skin),
+        projections=[SpeedLimit(minimum=settings.min_speed, maximum=settings.max_speed)])
+    run = scene.simulation
+    simulation = Simulation(system=system, method=run.method, dt=run.dt, rtol=run.rtol,
+                            atol=run.atol, fps=run.fps)
+    bounds = np.zeros((2, 3))
+    if scene.world is not None:
+        bounds[0, :dim], bounds[1, :dim] = scene.world.lower, scene.world.upper
+    else:
+        bounds[0, :dim], bounds[1, :dim] = scene.lower, scene.upper
+    spheres = np.array([[*s.center, *([0.0] * (3 - dim)), s.radius] for s in scene.obstacles
+                        if isinstance(s, SphereObstacle)], dtype=np.float64).reshape(-1, 4)
+    segments = [np.zeros((0, 2, 3))]
+    for shape in scene.obstacles:
+        if isinstance(shape, BoxObstacle):
+            corners = np.zeros((2, 3))
+            corners[0, :dim], corners[1, :dim] = shape.lower, shape.upper
+            segments.append(_box_edges(corners))
+    return BuiltScene(simulation=simulation, bounds=bounds, spheres=spheres,
+                      segments=np.concatenate(segments), frames=run.frames,
+                      checkpoint_every=run.checkpoint_every,
+                      observables=lambda sim: _flock_row(sim, settings.radius, domain))
