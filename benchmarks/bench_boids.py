@@ -22,7 +22,7 @@ from scipy.spatial import cKDTree
 
 from motes.boids import Flock
 from motes.neighbors.grid import Domain, NeighborSearch
-from motes.projections import SpeedLimit
+from motes.projections import SpatialSort, SpeedLimit
 from motes.simulation import Simulation
 from motes.state import Particles
 from motes.system import ParticleSystem
@@ -41,8 +41,9 @@ def make_system(n: int, density: float, seed: int = 0) -> ParticleSystem:
                   separation=0.6, alignment=0.4, cohesion=0.3, arbitration="sum")
     domain = Domain(lower=[0.0] * 3, upper=[side] * 3, periodic=[True] * 3)
     return ParticleSystem(particles=particles, forces=[flock],
-                          neighbors=NeighborSearch(domain=domain, skin=0.3),
-                          projections=[SpeedLimit(minimum=0.5, maximum=MAX_SPEED)])
+                          neighbors=NeighborSearch(domain=domain, skin=0.15),
+                          projections=[SpatialSort(every=20, cell=RADIUS),
+                                       SpeedLimit(minimum=0.5, maximum=MAX_SPEED)])
 
 
 def anchor_accelerations(position: NDArray[np.float64], velocity: NDArray[np.float64],

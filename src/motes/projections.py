@@ -15,14 +15,14 @@ derivatives). A projection that carries memory between steps (a step counter) ad
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Protocol, runtime_checkable
+from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
 
 from motes.neighbors.grid import NeighborSearch
 from motes.state import Particles
 
-__all__ = ["Projection", "SpeedLimit"]
+__all__ = ["Projection", "SpatialSort", "SpeedLimit"]
 
 
 @runtime_checkable
@@ -57,3 +57,51 @@ class SpeedLimit:
             return False
         velocity[change] *= (clamped[change] / speed[change])[:, None]
         return True
+
+
+@dataclass(kw_only=True)
+class SpatialSort:
+    """Every ``every`` steps, store the particles in grid-cell order (LAMMPS ``atom_modify sort``).
+
+    Neighbour gathers then read memory close together, which keeps large systems of moving
+    particles (boids, gases) from slowing down as they mix. Only for systems whose forces
+    do not refer to particles by index (springs do): the order changes, the ids do not.
+
+    Parameters
+    ----------
+    every : int
+        Steps between sorts.
+    cell : float
+        Edge of the sorting cells, m (about the interaction radius).
+    """
+
+    every: int = 20
+    cell: float = 1.0
+    steps: int = 0
+
+    def __post_init__(self) -> None:
+        if self.every < 1 or not self.cell > 0:
+            raise ValueError("SpatialSort needs every ≥ 1 and cell > 0")
+
+    def apply(self, particles: Particles, t: float, search: NeighborSearch | None) -> bool:
+        self.steps += 1
+        if (self.steps - 1) % self.every or particles.n < 2:
+            return False
+        position = particles.position
+        cells = np.floor((position - position.min(axis=0)) / self.cell).astype(np.int64)
+        key = cells[:, 0]
+        for axis in range(1, particles.dim):
+            key = key * (int(cells[:, axis].max()) + 1) + cells[:, axis]
+        order = np.argsort(key, kind="stable")
+        particles.reorder(order)
+        if search is not None:
+            search.invalidate()
+        return True
+
+    def get_state(self) -> dict[str, Any]:
+        """The step counter (it sets when the next sort happens)."""
+        return {"steps": self.steps}
+
+    def set_state(self, state: dict[str, Any]) -> None:
+        """Restore :meth:`get_state`."""
+        self.steps = int(state["steps"])

@@ -204,6 +204,22 @@ class Particles:
             )
         return ids
 
+    def reorder(self, order: NDArray[np.int64]) -> None:
+        """Put the particles in the order ``order`` (a permutation of ``range(n)``).
+
+        Ids go with their particles; only storage order changes, e.g. to keep neighbours
+        near each other in memory (see :class:`motes.projections.SpatialSort`).
+        """
+        order = np.asarray(order, dtype=np.int64)
+        if order.shape != (self.n,):
+            raise ValueError(f"order must have shape ({self.n},), got {order.shape}")
+        position, velocity = self.position[order], self.velocity[order]
+        self._write_live(position, velocity)
+        self._mass[: self.n] = self._mass[: self.n][order]
+        self._id[: self.n] = self._id[: self.n][order]
+        for values in self._fields.values():
+            values[: self.n] = values[: self.n][order]
+
     def remove(self, dead: NDArray[np.bool_]) -> int:
         """Remove the particles where ``dead`` is True, keeping the survivors' order.
 

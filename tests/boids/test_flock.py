@@ -236,3 +236,23 @@ def test_bad_parameters():
         Flock(obstacles=[Sphere(center=[0, 0, 0], radius=1.0, inside=True)])
     with pytest.raises(ValueError, match="goal kind"):
         Goal(center=[0.0, 0.0], kind="chase")  # type: ignore[arg-type]
+
+
+def test_spatial_sort_changes_storage_order_not_the_flight():
+    """Sorting into cell order is a relabelling: the same boids fly the same paths."""
+    from motes.projections import SpatialSort
+
+    rng = np.random.default_rng(11)
+    position, velocity = rng.uniform(0, 6, (300, 3)), rng.normal(size=(300, 3))
+    runs = []
+    for sort in (False, True):
+        flock = Flock(radius=1.0, max_speed=2.0, max_accel=4.0)
+        system = _flock_system(position, velocity, flock, limits=(0.5, 2.0))
+        if sort:
+            system.projections.insert(0, SpatialSort(every=3, cell=1.0))
+        _run(system, 0.2, dt=0.02)
+        by_id = np.argsort(system.particles.id)
+        runs.append((system.particles.id.copy(), system.particles.position[by_id]))
+    assert not np.array_equal(runs[0][0], runs[1][0])  # stored in another order
+    # Equal up to the summation order of the neighbour gathers.
+    np.testing.assert_allclose(runs[1][1], runs[0][1], atol=1e-10)

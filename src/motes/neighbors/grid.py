@@ -126,6 +126,11 @@ class NeighborSearch:
             return np.zeros(dim, dtype=np.bool_), np.ones(dim)
         return np.asarray(self.domain.periodic, dtype=np.bool_), self.domain.lengths
 
+    def invalidate(self) -> None:
+        """Drop the kept lists (the particles were reordered or replaced)."""
+        self._lists = None
+        self._reference = None
+
     def query(self, position: NDArray[np.float64], radius: float) -> NeighborList:
         """Neighbour lists complete for ``radius`` at ``position`` (n, d)."""
         if not radius > 0:

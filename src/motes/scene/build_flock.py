@@ -11,7 +11,7 @@ from motes.boids import Flock, Goal, VicsekAlignment
 from motes.boids.observables import cluster_count, nearest_neighbor_distance, polarization
 from motes.collide import Box, Plane, Sphere
 from motes.neighbors.grid import Domain, NeighborSearch
-from motes.projections import SpeedLimit
+from motes.projections import SpatialSort, SpeedLimit
 from motes.scene.built import BuiltScene
 from motes.scene.flock_schema import (
     BoxObstacle,
@@ -121,7 +121,8 @@ def build_flock_scene(scene: SceneBase) -> BuiltScene:
     system = ParticleSystem(
         particles=particles, forces=[flock],
         neighbors=NeighborSearch(domain=domain, skin=scene.neighbor_skin),
-        projections=[SpeedLimit(minimum=settings.min_speed, maximum=settings.max_speed)])
+        projections=[SpatialSort(every=20, cell=settings.radius),
+                     SpeedLimit(minimum=settings.min_speed, maximum=settings.max_speed)])
     run = scene.simulation
     simulation = Simulation(system=system, method=run.method, dt=run.dt, rtol=run.rtol,
                             atol=run.atol, fps=run.fps)

@@ -187,7 +187,7 @@ class FlockScene(SceneBase):
     """Points to seek, arrive at or flee."""
     simulation: SimulationSettings = SimulationSettings(method="symplectic_euler", dt=1 / 30)
     """Integrator and frame schedule."""
-    neighbor_skin: NonNegative = 0.3
+    neighbor_skin: NonNegative = 0.15
     """Verlet skin of the neighbour search, m."""
     boid_radius: Positive = 0.08
     """Drawn size of a boid, m."""
