@@ -121,9 +121,9 @@ def main() -> None:
         print(f"{n:>9} {motes_step * 1e3:>14.2f} {1 / motes_step:>8.1f} {anchor * 1e3:>10.1f} "
               f"{anchor / motes_step:>6.1f} {mates:>10.1f}")
     if args.plot:
-        import matplotlib
+        import matplotlib as mpl
 
-        matplotlib.use("Agg")
+        mpl.use("Agg")
         import matplotlib.pyplot as plt
 
         sizes = np.array([r[0] for r in rows], dtype=float)

@@ -28,6 +28,7 @@ _EXPORTS: dict[str, str] = {
     "Plane": "motes.collide",
     "Sphere": "motes.collide",
     "Box": "motes.collide",
+    "sweep": "motes.sweeps",
 }
 
 __all__ = [
@@ -48,6 +49,7 @@ __all__ = [
     "__version__",
     "get_stepper",
     "integrate",
+    "sweep",
 ]
 
 if TYPE_CHECKING:
@@ -63,6 +65,7 @@ if TYPE_CHECKING:
     )
     from motes.simulation import Simulation
     from motes.state import Particles
+    from motes.sweeps import sweep
     from motes.system import ParticleSystem
 
 

@@ -431,6 +431,63 @@ def export_command(
             typer.echo(f"wrote {path}")
 
 
+@app.command("sweep")
+def sweep_command(
+    scene: Annotated[str, typer.Argument(help="Scene file or built-in scene name.")],
+    param: Annotated[list[str] | None, typer.Option(
+        "--param", help="key.path=v1,v2,... or key.path=start:stop:count (repeatable).")] = None,
+    zipped: Annotated[bool, typer.Option("--zip", help="Pair the --param lists.")] = False,
+    seeds: Annotated[int, typer.Option(help="Seeds per combination.")] = 1,
+    workers: Annotated[int | None, typer.Option(help="LocalCluster worker processes.")] = None,
+    scheduler: Annotated[str | None, typer.Option(
+        help="Address of an existing Dask scheduler, e.g. tcp://host:8786.")] = None,
+    output: Annotated[Path | None, typer.Option(
+        "-o", "--output", help="Sweep folder [motes-out/<scene>-sweep].")] = None,
+    plot: Annotated[str | None, typer.Option(help="X:Y - draw diagnostic Y against X.")] = None,
+    retries: Annotated[int, typer.Option(help="Retries of a failing run.")] = 2,
+    overrides: SetOption = None,
+    quiet: Annotated[bool, typer.Option("--quiet", help="No progress output.")] = False,
+) -> None:
+    """Run a parameter sweep on Dask: OUT/<run-id>/ per run, OUT/sweep.csv, a contact sheet."""
+    if not param:
+        fail("give at least one --param key.path=values")
+    if seeds < 1:
+        fail(f"--seeds must be ≥ 1, got {seeds}")
+    if workers is not None and workers < 1:
+        fail(f"--workers must be ≥ 1, got {workers}")
+    if workers is not None and scheduler is not None:
+        fail("give --workers or --scheduler, not both")
+    if retries < 0:
+        fail(f"--retries must be ≥ 0, got {retries}")
+    from motes.sweeps.plan import parse_axis
+    from motes.sweeps.run import sweep
+
+    def report(record: dict[str, object], done: int, total: int) -> None:
+        if quiet:
+            return
+        detail = record.get("error") or f"{float(str(record.get('wall_s') or 0)):.1f} s"
+        typer.echo(f"[{done}/{total}] {record['run_id']}: {record['status']} ({detail})")
+
+    name = Path(scene).stem if scene.endswith(".toml") else scene
+    out = output or Path("motes-out") / f"{name}-sweep"
+    with _user_errors():
+        axes = dict(parse_axis(text) for text in param)
+        try:
+            rows = sweep(scene, axes, out=out, seeds=seeds, zipped=zipped,
+                         overrides=tuple(overrides or ()), scheduler=scheduler,
+                         workers=workers, retries=retries, plot=plot, progress=report)
+        except KeyboardInterrupt:
+            fail(f"interrupted; finished runs are kept in {out}: run the same command again "
+                 "to finish the rest", code=130)
+    failed = [r for r in rows if r.get("status") != "ok"]
+    if not quiet:
+        typer.echo(f"{len(rows) - len(failed)} of {len(rows)} runs finished; table in "
+                   f"{out / 'sweep.csv'}")
+    if failed:
+        fail(f"{len(failed)} run(s) failed; see the error column of {out / 'sweep.csv'}",
+             code=1)
+
+
 @app.command("scenes")
 def scenes() -> None:
     """List the built-in scenes."""

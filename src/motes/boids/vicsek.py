@@ -33,7 +33,7 @@ class VicsekAlignment:
     speed : float
         Constant speed v.
     noise : float
-        Noise amplitude η in [0, 2π]: headings are perturbed by U(−η/2, η/2).
+        Noise amplitude η (2π: complete disorder): headings are perturbed by U(−η/2, η/2).
     seed : int
         The perturbations are a hash of (seed, particle id, step): the same run on any
         thread count and after a resume.
@@ -48,8 +48,8 @@ class VicsekAlignment:
     def __post_init__(self) -> None:
         if not (self.radius > 0 and self.speed > 0):
             raise ValueError("Vicsek radius and speed must be > 0")
-        if not 0 <= self.noise <= 2 * np.pi + 1e-9:
-            raise ValueError(f"Vicsek noise must be in [0, 2π], got {self.noise}")
+        if not 0 <= self.noise <= 4 * np.pi:
+            raise ValueError(f"Vicsek noise must be in [0, 4π], got {self.noise}")
 
     def apply(self, particles: Particles, t: float, search: NeighborSearch | None) -> bool:
         if particles.dim != 2:

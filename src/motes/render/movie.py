@@ -15,7 +15,7 @@ from motes.render.camera import Camera, frame_bounds
 from motes.render.frames import FrameStyle, Props, colors_from_field, render_frame
 from motes.render.video import open_sink
 
-__all__ = ["MovieSettings", "frame_colors", "render_run"]
+__all__ = ["MovieSettings", "frame_colors", "render_run", "render_still"]
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -108,35 +108,66 @@ def make_camera(settings: MovieSettings, bounds: NDArray[np.float64], dim: int) 
     )
 
 
+@dataclass(frozen=True)
+class _RunView:
+    """What drawing any frame of one run needs: its frame count, camera, style and props."""
+
+    count: int
+    fps: float
+    camera: Camera
+    style: FrameStyle
+    props: Props
+
+    @classmethod
+    def of(cls, out: Path, settings: MovieSettings) -> _RunView:
+        info = run_info(out)
+        count = int(info["frame_count"])
+        if count == 0:
+            raise ValueError(f"{out}/run.h5 has no frames to render")
+        bounds = np.asarray(info["bounds"], dtype=np.float64)
+        props = Props(
+            spheres=np.asarray(info.get("spheres", np.zeros((0, 4)))).reshape(-1, 4),
+            segments=np.asarray(info.get("segments", np.zeros((0, 2, 3)))).reshape(-1, 2, 3))
+        return cls(count=count, fps=float(info["fps"]),
+                   camera=make_camera(settings, bounds, int(info["dim"])),
+                   style=FrameStyle(mode=settings.mode, background=settings.background,
+                                    radius_scale=settings.radius_scale,
+                                    exposure=settings.exposure),
+                   props=props)
+
+    def draw(self, frame: FrameData, settings: MovieSettings,
+             limits: tuple[float, float] | None) -> NDArray[np.uint8]:
+        colors = frame_colors(frame, settings.color_by, settings.colormap, limits)
+        radius = frame.arrays.get("radius", np.full(colors.shape[0], 0.01))
+        return render_frame(frame.arrays["position"], colors, radius, self.camera, self.style,
+                            alpha=frame.arrays.get("alpha"), props=self.props)
+
+
+def render_still(out: Path, settings: MovieSettings, index: int = -1) -> NDArray[np.uint8]:
+    """One frame of ``OUT/run.h5`` (the last by default) as an RGB image (h, w, 3)."""
+    view = _RunView.of(out, settings)
+    frame = read_frame(out, index % view.count)
+    limits = (field_limits(frame, settings.color_by) if settings.color_by != "color"
+              else None)
+    return view.draw(frame, settings, limits)
+
+
 def render_run(out: Path, settings: MovieSettings, kind: str, *, path: Path | None = None,
                progress: Callable[[int, int], None] | None = None) -> Path:
     """Render every frame in ``OUT/run.h5`` to ``OUT/movie.<kind>`` (or ``path``)."""
-    info = run_info(out)
-    count = int(info["frame_count"])
-    if count == 0:
-        raise ValueError(f"{out}/run.h5 has no frames to render")
-    bounds = np.asarray(info["bounds"], dtype=np.float64)
-    camera = make_camera(settings, bounds, int(info["dim"]))
-    style = FrameStyle(mode=settings.mode, background=settings.background,
-                       radius_scale=settings.radius_scale, exposure=settings.exposure)
-    props = Props(spheres=np.asarray(info.get("spheres", np.zeros((0, 4)))).reshape(-1, 4),
-                  segments=np.asarray(info.get("segments", np.zeros((0, 2, 3)))).reshape(-1, 2, 3))
-    sink = open_sink(out, kind, float(info["fps"]))
+    view = _RunView.of(out, settings)
+    sink = open_sink(out, kind, view.fps)
     if path is not None:
-        sink = type(sink)(path, kind, float(info["fps"]))
+        sink = type(sink)(path, kind, view.fps)
     limits = None
     try:
-        for index in range(count):
+        for index in range(view.count):
             frame = read_frame(out, index)
             if limits is None and settings.color_by != "color":
                 limits = field_limits(frame, settings.color_by)
-            colors = frame_colors(frame, settings.color_by, settings.colormap, limits)
-            radius = frame.arrays.get("radius", np.full(colors.shape[0], 0.01))
-            image = render_frame(frame.arrays["position"], colors, radius, camera, style,
-                                 alpha=frame.arrays.get("alpha"), props=props)
-            sink.add(image)
+            sink.add(view.draw(frame, settings, limits))
             if progress is not None:
-                progress(index + 1, count)
+                progress(index + 1, view.count)
         return sink.close()
     except BaseException:
         sink.abort()

@@ -36,8 +36,9 @@ class VicsekScene(SceneBase):
     """Constant speed v."""
     radius: Positive = 1.0
     """Interaction radius r."""
-    noise: Annotated[float, Field(ge=0.0, le=2.0 * math.pi + 1e-9)] = 2.0
-    """Noise amplitude η: headings are perturbed by U(−η/2, η/2) every step."""
+    noise: Annotated[float, Field(ge=0.0, le=4.0 * math.pi)] = 2.0
+    """Noise amplitude η: headings are perturbed by U(−η/2, η/2) every step (η = 2π is
+    complete disorder; up to 4π is accepted so that rounded values such as 6.2832 work)."""
     dt: Positive = 1.0
     """Time step Δt (1 in the paper)."""
     steps: Steps = 500
