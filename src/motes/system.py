@@ -14,9 +14,11 @@ from motes.collide import Collider
 from motes.emit import Emitter
 from motes.forces.base import ConservativeForce, Force, ForceContext
 from motes.forces.fields import Gravity
+from motes.forces.jacobians import DifferentiableForce
 from motes.forces.pointwise import PointwiseForce, chain_kernels, pack_parameters
 from motes.life import Life
 from motes.neighbors.grid import NeighborSearch
+from motes.ode.implicit import CGResult, filtered_cg
 from motes.ode.tableau import ButcherTableau
 from motes.projections import Projection
 from motes.state import Particles
@@ -122,6 +124,93 @@ class ParticleSystem:
         accumulator = out[size : 2 * size].reshape(n, d)
         self.forces_at(t, y, accumulator)
         accumulator /= self.particles.mass[:, None]
+        pinned = self.pinned
+        if pinned is not None:
+            accumulator[pinned] = 0.0
+            out[:size].reshape(n, d)[pinned] = 0.0
+
+    @property
+    def pinned(self) -> NDArray[np.bool_] | None:
+        """Particles held in place (the ``pinned`` field is non-zero), or None."""
+        if "pinned" not in self.particles.field_names:
+            return None
+        return np.asarray(self.particles.field("pinned") > 0)
+
+    def implicit_euler_step(self, t: float, y: NDArray[np.float64], dt: float,
+                            out: NDArray[np.float64], tolerance: float) -> CGResult:
+        """Linearised backward Euler in Baraff & Witkin's reduced form (SIGGRAPH 1998, §3).
+
+        ``(M − h D − h² K) Δv = h (f₀ + h K v₀)``, ``v₁ = v₀ + Δv``, ``x₁ = x₀ + h v₁``, with
+        ``K = ∂f/∂x`` and ``D = ∂f/∂v``: analytic (and made definite) for forces that have
+        :meth:`jacobians`, finite-difference directional derivatives for the others. Solved
+        by :func:`motes.ode.implicit.filtered_cg` with a Jacobi preconditioner and the
+        pinned particles filtered out (their velocity does not change).
+        """
+        n, d = self.particles.n, self.particles.dim
+        size = n * d
+        x0, v0 = y[:size], y[size : 2 * size]
+        ctx = self.context(t, y)
+        f0 = np.zeros((n, d))
+        for force in self.forces:
+            force.accumulate(ctx, f0)
+        f0_flat = f0.reshape(-1)
+        stiffness, damping = None, None
+        others = []
+        for force in self.forces:
+            if isinstance(force, DifferentiableForce):
+                k, c = force.jacobians(ctx, definite=True)
+                stiffness = k if stiffness is None else stiffness + k
+                damping = c if damping is None else damping + c
+            else:
+                others.append(force)
+        mass = np.repeat(self.particles.mass, d)
+        epsilon = np.sqrt(np.finfo(float).eps) * (1.0 + float(np.linalg.norm(x0)))
+        base = np.zeros((n, d))
+        if others:
+            for force in others:
+                force.accumulate(ctx, base)
+
+        def other_derivative(dx: NDArray[np.float64], dv: NDArray[np.float64]
+                             ) -> NDArray[np.float64]:
+            """Directional derivative of the Jacobian-less forces along (dx, dv)."""
+            norm = float(np.sqrt(dx @ dx + dv @ dv))
+            if not others or norm == 0.0:
+                return np.zeros(size)
+            step = epsilon / norm
+            shifted = np.concatenate([x0 + step * dx, v0 + step * dv])
+            moved = self.context(t, shifted)
+            total = np.zeros((n, d))
+            for force in others:
+                force.accumulate(moved, total)
+            return np.asarray((total - base).reshape(-1) / step)
+
+        def apply(p: NDArray[np.float64]) -> NDArray[np.float64]:
+            result = mass * p
+            if damping is not None:
+                result -= dt * (damping @ p)
+            if stiffness is not None:
+                result -= dt * dt * (stiffness @ p)
+            if others:
+                result -= dt * other_derivative(dt * p, p)
+            return np.asarray(result)
+
+        rhs = dt * f0_flat
+        if stiffness is not None:
+            rhs += dt * dt * (stiffness @ v0)
+        if others:
+            rhs += dt * dt * other_derivative(v0, np.zeros(size))
+        diagonal = mass.copy()
+        if damping is not None:
+            diagonal -= dt * damping.diagonal()
+        if stiffness is not None:
+            diagonal -= dt * dt * stiffness.diagonal()
+        pinned = self.pinned
+        free = None if pinned is None else np.repeat(~pinned, d).astype(np.float64)
+        solve = filtered_cg(apply, rhs, free=free, diagonal=diagonal, tolerance=tolerance)
+        velocity = out[size : 2 * size]
+        np.add(v0, solve.x, out=velocity)
+        np.add(x0, dt * velocity, out=out[:size])
+        return solve
 
     def explicit_rk_step(
         self,
@@ -137,7 +226,7 @@ class ParticleSystem:
         ``y + dt Σ b_i k_i`` is written into ``out`` and True returned; otherwise nothing
         is done and False returned, and the stepper evaluates stage by stage.
         """
-        if self._pointwise is None:
+        if self._pointwise is None or self.pinned is not None:
             return False
         kernels, params, offsets = self._pointwise
         kernel = fused_rk_kernel(chain_kernels(kernels))

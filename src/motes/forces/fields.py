@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 from typing import Any, ClassVar
 
 import numpy as np
+import scipy.sparse as sp
 from numpy.typing import NDArray
 
 from motes.forces import _kernels
@@ -38,6 +39,12 @@ class Gravity:
     def _check(self, ctx: ForceContext) -> None:
         if self._g.shape[0] != ctx.dim:
             raise ValueError(f"gravity has {self._g.shape[0]} components for a {ctx.dim}-D system")
+
+    def jacobians(self, ctx: ForceContext, definite: bool = False
+                  ) -> tuple[sp.csr_matrix, sp.csr_matrix]:
+        """Uniform gravity depends on neither position nor velocity: both Jacobians are 0."""
+        size = ctx.n * ctx.dim
+        return sp.csr_matrix((size, size)), sp.csr_matrix((size, size))
 
     def accumulate(self, ctx: ForceContext, out: NDArray[np.float64]) -> None:
         self._check(ctx)
@@ -74,6 +81,13 @@ class LinearDrag:
 
     def pointwise_parameters(self) -> NDArray[np.float64]:
         return np.array([self.coefficient], dtype=np.float64)
+
+    def jacobians(self, ctx: ForceContext, definite: bool = False
+                  ) -> tuple[sp.csr_matrix, sp.csr_matrix]:
+        """``∂f/∂x = 0``, ``∂f/∂v = −k_d I``."""
+        size = ctx.n * ctx.dim
+        return (sp.csr_matrix((size, size)),
+                -float(self.coefficient) * sp.identity(size, format="csr"))
 
 
 @dataclass(frozen=True, kw_only=True)

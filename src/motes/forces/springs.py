@@ -5,10 +5,12 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
+import scipy.sparse as sp
 from numpy.typing import ArrayLike, NDArray
 
 from motes.forces import _kernels
 from motes.forces.base import ForceContext
+from motes.forces.jacobians import spring_jacobians
 
 __all__ = ["DampedSprings"]
 
@@ -111,6 +113,16 @@ class DampedSprings:
             ctx.position, ctx.velocity, self._pairs, self._rest, self._ks, self._kd,
             offsets, incident, out,
         )
+
+    def jacobians(self, ctx: ForceContext, definite: bool = False
+                  ) -> tuple[sp.csr_matrix, sp.csr_matrix]:
+        """``(∂f/∂x, ∂f/∂v)``, each (n·d, n·d).
+
+        See :func:`motes.forces.jacobians.spring_jacobians`.
+        """
+        self._incidence(ctx.n)
+        return spring_jacobians(ctx.position, ctx.velocity, self._pairs, self._rest, self._ks,
+                                self._kd, definite)
 
     def lengths(self, position: NDArray[np.float64]) -> NDArray[np.float64]:
         """Current spring lengths ``|l|``, shape (m,)."""

@@ -4,6 +4,7 @@ from motes.ode.adaptive import BogackiShampine23, DormandPrince45, EmbeddedRK, P
 from motes.ode.base import OdeSystem, StateSystem, StepInfo, Stepper
 from motes.ode.driver import NonFiniteStateError, StepSizeCollapseError, advance
 from motes.ode.explicit import Euler, ExplicitRK, Heun, Midpoint, RungeKutta4
+from motes.ode.implicit import BackwardEuler, CGResult, filtered_cg
 from motes.ode.integrate import FunctionSystem, OdeResult, integrate
 from motes.ode.registry import METHODS, get_stepper
 from motes.ode.symplectic import SymplecticEuler, VelocityVerlet
@@ -11,8 +12,10 @@ from motes.ode.tableau import ButcherTableau, TableauError
 
 __all__ = [
     "METHODS",
+    "BackwardEuler",
     "BogackiShampine23",
     "ButcherTableau",
+    "CGResult",
     "DormandPrince45",
     "EmbeddedRK",
     "Euler",
@@ -33,6 +36,7 @@ __all__ = [
     "TableauError",
     "VelocityVerlet",
     "advance",
+    "filtered_cg",
     "get_stepper",
     "integrate",
 ]

@@ -7,6 +7,7 @@ from typing import Any
 from motes.ode.adaptive import BogackiShampine23, DormandPrince45
 from motes.ode.base import Stepper
 from motes.ode.explicit import Euler, Heun, Midpoint, RungeKutta4
+from motes.ode.implicit import BackwardEuler
 from motes.ode.symplectic import SymplecticEuler, VelocityVerlet
 
 __all__ = ["METHODS", "get_stepper"]
@@ -22,9 +23,10 @@ METHODS: dict[str, type[Stepper]] = {
         BogackiShampine23,
         SymplecticEuler,
         VelocityVerlet,
+        BackwardEuler,
     )
 }
-"""Every integrator motes knows. ``backward_euler`` joins with the implicit solvers."""
+"""Every integrator motes knows."""
 
 
 def get_stepper(method: str | Stepper, **options: Any) -> Stepper:

@@ -1,0 +1,71 @@
+"""Spring networks from geometry: cloth grids (structural, shear, bend) and chains."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+__all__ = ["ClothGrid", "chain_pairs", "cloth_grid"]
+
+
+@dataclass(frozen=True)
+class ClothGrid:
+    """A rectangular sheet of particles and its springs.
+
+    Attributes
+    ----------
+    position : ndarray, shape (nx·ny, 3)
+        Node ``(i, j)`` is row ``i·ny + j``.
+    structural, shear, bend : ndarray of int, shape (m, 2)
+        Axis neighbours; both diagonals of every cell; nodes two apart along an axis
+        (resisting folding, Provot 1995's "flexion" springs).
+    """
+
+    counts: tuple[int, int]
+    position: NDArray[np.float64]
+    structural: NDArray[np.int64]
+    shear: NDArray[np.int64]
+    bend: NDArray[np.int64]
+
+    def index(self, i: int, j: int) -> int:
+        """Row of node ``(i, j)``; negative indices count from the far edge."""
+        nx, ny = self.counts
+        return (i % nx) * ny + (j % ny)
+
+
+def _pairs(index: NDArray[np.int64], di: int, dj: int) -> NDArray[np.int64]:
+    nx, ny = index.shape
+    a = index[max(0, -di): nx - max(0, di), max(0, -dj): ny - max(0, dj)]
+    b = index[max(0, di): nx + min(0, di), max(0, dj): ny + min(0, dj)]
+    return np.column_stack([a.ravel(), b.ravel()]).astype(np.int64)
+
+
+def cloth_grid(counts: tuple[int, int], spacing: float, center: NDArray[np.float64],
+               vertical: bool = False) -> ClothGrid:
+    """A sheet of ``nx × ny`` nodes ``spacing`` apart, centred on ``center``.
+
+    Horizontal sheets lie in the x–y plane; vertical ones in the x–z plane, row ``j = ny − 1``
+    at the top.
+    """
+    nx, ny = counts
+    index = np.arange(nx * ny).reshape(nx, ny)
+    i, j = np.meshgrid(np.arange(nx), np.arange(ny), indexing="ij")
+    u = (i.ravel() - (nx - 1) / 2.0) * spacing
+    w = (j.ravel() - (ny - 1) / 2.0) * spacing
+    position = np.zeros((nx * ny, 3))
+    position[:, 0] = u
+    position[:, 2 if vertical else 1] = w
+    position += np.asarray(center, dtype=np.float64)
+    structural = np.concatenate([_pairs(index, 1, 0), _pairs(index, 0, 1)])
+    shear = np.concatenate([_pairs(index, 1, 1), _pairs(index, 1, -1)])
+    bend = np.concatenate([_pairs(index, 2, 0), _pairs(index, 0, 2)])
+    return ClothGrid(counts=(nx, ny), position=position, structural=structural, shear=shear,
+                     bend=bend)
+
+
+def chain_pairs(count: int) -> NDArray[np.int64]:
+    """Links ``(k, k + 1)`` of a chain of ``count`` particles, shape (count − 1, 2)."""
+    k = np.arange(count - 1, dtype=np.int64)
+    return np.column_stack([k, k + 1])

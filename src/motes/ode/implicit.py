@@ -1,0 +1,176 @@
+"""Implicit integration: linearised backward Euler and the filtered conjugate gradient.
+
+Backward Euler, ``y₁ = y₀ + h f(t₁, y₁)``, linearised with one Newton step about ``y₀``
+(Baraff & Witkin, "Large Steps in Cloth Simulation", SIGGRAPH 1998):
+
+    (I − h J) Δy = h f(t₀, y₀),   J = ∂f/∂y at y₀.
+
+It is first order and L-stable: stiff springs that make explicit methods blow up at any
+useful step are damped instead. A system with particle structure may take the step itself
+(:class:`LinearlyImplicitSystem`: the reduced ``(M − h ∂f/∂v − h² ∂f/∂x) Δv = h (f₀ + h
+∂f/∂x v₀)`` solved by :func:`filtered_cg`); any other system gets a finite-difference
+Jacobian (dense for small systems, matrix-free GMRES for large ones).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any, ClassVar, Protocol, runtime_checkable
+
+import numpy as np
+import scipy.sparse.linalg as spla
+from numpy.typing import NDArray
+
+from motes.ode.base import OdeSystem, StepInfo, Stepper
+
+__all__ = ["BackwardEuler", "CGResult", "LinearlyImplicitSystem", "filtered_cg"]
+
+DENSE_LIMIT = 400
+"""Generic systems up to this many unknowns build their Jacobian column by column."""
+
+
+@dataclass(frozen=True, slots=True)
+class CGResult:
+    """Solution and convergence record of :func:`filtered_cg`."""
+
+    x: NDArray[np.float64]
+    iterations: int
+    residual: float
+    """Final ‖S(b − A x)‖ / ‖S b‖ (0 when ``S b = 0``)."""
+    converged: bool
+
+
+def filtered_cg(apply: Callable[[NDArray[np.float64]], NDArray[np.float64]],
+                b: NDArray[np.float64], free: NDArray[np.float64] | None = None,
+                diagonal: NDArray[np.float64] | None = None, tolerance: float = 1e-8,
+                max_iterations: int | None = None,
+                x0: NDArray[np.float64] | None = None) -> CGResult:
+    """Solve ``S A S x = S b`` by preconditioned conjugate gradient (Baraff & Witkin 1998, §5.3).
+
+    ``S`` is the filter ``diag(free)`` with 1 for free and 0 for constrained unknowns: it
+    is applied to every search direction, so constrained unknowns stay exactly at their
+    start value (0: a pinned particle's velocity does not change) whatever the iteration
+    count. ``diagonal`` is the Jacobi preconditioner (the diagonal of A).
+
+    Parameters
+    ----------
+    apply : callable
+        ``p ↦ A p`` for a symmetric positive (semi-)definite A, shape (N,) → (N,).
+    b : ndarray, shape (N,)
+    free : ndarray, shape (N,), optional
+        The filter (all ones when omitted).
+    tolerance : float
+        Stop when ``‖S r‖ ≤ tolerance ‖S b‖``.
+    """
+    size = b.shape[0]
+    mask = np.ones(size) if free is None else np.asarray(free, dtype=np.float64)
+    inverse = np.ones(size) if diagonal is None else 1.0 / np.where(diagonal > 0, diagonal, 1.0)
+    limit = max_iterations if max_iterations is not None else max(10, 2 * size)
+    x = np.zeros(size) if x0 is None else mask * x0
+    filtered_b = mask * b
+    scale = float(np.linalg.norm(filtered_b))
+    if scale == 0.0:
+        return CGResult(x=x, iterations=0, residual=0.0, converged=True)
+    r = filtered_b - mask * apply(x)
+    z = mask * inverse * r
+    p = z.copy()
+    rz = float(r @ z)
+    residual = float(np.linalg.norm(r)) / scale
+    iterations = 0
+    while residual > tolerance and iterations < limit:
+        q = mask * apply(p)
+        curvature = float(p @ q)
+        if curvature <= 0.0:
+            break  # not positive definite along p: stop with the best iterate so far
+        alpha = rz / curvature
+        x += alpha * p
+        r -= alpha * q
+        residual = float(np.linalg.norm(r)) / scale
+        iterations += 1
+        z = mask * inverse * r
+        rz_next = float(r @ z)
+        p = z + (rz_next / rz) * p
+        rz = rz_next
+    return CGResult(x=x, iterations=iterations, residual=residual,
+                    converged=residual <= tolerance)
+
+
+@runtime_checkable
+class LinearlyImplicitSystem(OdeSystem, Protocol):
+    """A system that takes a linearised backward-Euler step itself, using its structure."""
+
+    def implicit_euler_step(self, t: float, y: NDArray[np.float64], dt: float,
+                            out: NDArray[np.float64], tolerance: float) -> CGResult:
+        """Write ``y₁`` into ``out``; return the linear solve's record."""
+
+
+class BackwardEuler(Stepper):
+    """Linearised backward Euler (one Newton step), first order, L-stable.
+
+    Parameters
+    ----------
+    tolerance : float
+        Relative residual of the linear solve.
+
+    Attributes
+    ----------
+    last_solve : CGResult or None
+        Record of the most recent structured solve (particle systems).
+    """
+
+    name: ClassVar[str] = "backward_euler"
+    order: ClassVar[int] = 1
+
+    def __init__(self, tolerance: float = 1e-8) -> None:
+        self.tolerance = tolerance
+        self.last_solve: CGResult | None = None
+        self._out: NDArray[np.float64] | None = None
+        self._f: NDArray[np.float64] | None = None
+
+    def step(self, system: OdeSystem, t: float, y: NDArray[np.float64], dt: float
+             ) -> tuple[NDArray[np.float64], StepInfo]:
+        if self._out is None or self._out.shape != y.shape:
+            self._out = np.empty_like(y)
+            self._f = np.empty_like(y)
+        out, f0 = self._out, self._f
+        assert f0 is not None
+        if isinstance(system, LinearlyImplicitSystem):
+            self.last_solve = system.implicit_euler_step(t, y, dt, out, self.tolerance)
+            return out, StepInfo(accepted=True, nfev=1 + self.last_solve.iterations)
+        system.derivative(t, y, f0)
+        nfev = 1
+        size = y.shape[0]
+        epsilon = np.sqrt(np.finfo(float).eps) * (1.0 + float(np.linalg.norm(y)))
+        shifted = np.empty_like(y)
+        column = np.empty_like(y)
+
+        def jacobian_times(v: NDArray[np.float64]) -> NDArray[np.float64]:
+            nonlocal nfev
+            norm = float(np.linalg.norm(v))
+            if norm == 0.0:
+                return np.zeros_like(v)
+            step = epsilon / norm
+            np.multiply(v, step, out=shifted)
+            np.add(shifted, y, out=shifted)
+            system.derivative(t, shifted, column)
+            nfev += 1
+            return (column - f0) / step
+
+        if size <= DENSE_LIMIT:
+            jacobian = np.empty((size, size))
+            unit = np.zeros(size)
+            for k in range(size):
+                unit[k] = 1.0
+                jacobian[:, k] = jacobian_times(unit)
+                unit[k] = 0.0
+            delta = np.linalg.solve(np.eye(size) - dt * jacobian, dt * f0)
+        else:
+            operator = spla.LinearOperator((size, size), dtype=np.float64,
+                                           matvec=lambda v: v - dt * jacobian_times(v))
+            delta, _ = spla.gmres(operator, dt * f0, rtol=self.tolerance, atol=0.0)
+        np.add(y, delta, out=out)
+        return out, StepInfo(accepted=True, nfev=nfev)
+
+    def get_state(self) -> dict[str, Any]:
+        return {}
