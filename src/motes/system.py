@@ -11,6 +11,7 @@ from numpy.typing import NDArray
 
 from motes._fused_rk import fused_rk_kernel
 from motes.collide import Collider
+from motes.constraints import ConstraintSolver
 from motes.emit import Emitter
 from motes.forces.base import ConservativeForce, Force, ForceContext
 from motes.forces.fields import Gravity
@@ -52,6 +53,9 @@ class ParticleSystem:
     projections : sequence of Projection
         Rules that reset state after each step, after the colliders (speed limits, the
         Vicsek heading rule).
+    constraints : ConstraintSolver, optional
+        Hard constraints (rods, wires, pins): their Lagrange-multiplier forces are added
+        after the applied forces in every evaluation.
 
     Notes
     -----
@@ -66,6 +70,7 @@ class ParticleSystem:
     emitters: Sequence[Emitter] = ()
     life: Life | None = None
     projections: Sequence[Projection] = ()
+    constraints: ConstraintSolver | None = None
 
     def __post_init__(self) -> None:
         self.forces = list(self.forces)
@@ -115,6 +120,8 @@ class ParticleSystem:
         ctx = self.context(t, y)
         for force in self.forces:
             force.accumulate(ctx, out)
+        if self.constraints is not None:
+            self.constraints.add_forces(ctx.position, ctx.velocity, ctx.mass, out)
 
     def derivative(self, t: float, y: NDArray[np.float64], out: NDArray[np.float64]) -> None:
         """Write ``[v, f/m]`` for state ``y`` into ``out``."""
@@ -146,6 +153,9 @@ class ParticleSystem:
         by :func:`motes.ode.implicit.filtered_cg` with a Jacobi preconditioner and the
         pinned particles filtered out (their velocity does not change).
         """
+        if self.constraints is not None:
+            raise ValueError("backward_euler does not handle hard constraints; use an "
+                             "explicit method (rk4) or pinned particles")
         n, d = self.particles.n, self.particles.dim
         size = n * d
         x0, v0 = y[:size], y[size : 2 * size]
@@ -226,7 +236,7 @@ class ParticleSystem:
         ``y + dt Σ b_i k_i`` is written into ``out`` and True returned; otherwise nothing
         is done and False returned, and the stepper evaluates stage by stage.
         """
-        if self._pointwise is None or self.pinned is not None:
+        if self._pointwise is None or self.pinned is not None or self.constraints is not None:
             return False
         kernels, params, offsets = self._pointwise
         kernel = fused_rk_kernel(chain_kernels(kernels))

@@ -19,9 +19,11 @@ from dataclasses import dataclass
 from typing import Any, ClassVar, Protocol, runtime_checkable
 
 import numpy as np
+import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from numpy.typing import NDArray
 
+from motes.ode import _kernels
 from motes.ode.base import OdeSystem, StepInfo, Stepper
 
 __all__ = ["BackwardEuler", "CGResult", "LinearlyImplicitSystem", "filtered_cg"]
@@ -41,7 +43,7 @@ class CGResult:
     converged: bool
 
 
-def filtered_cg(apply: Callable[[NDArray[np.float64]], NDArray[np.float64]],
+def filtered_cg(apply: Callable[[NDArray[np.float64]], NDArray[np.float64]] | sp.spmatrix,
                 b: NDArray[np.float64], free: NDArray[np.float64] | None = None,
                 diagonal: NDArray[np.float64] | None = None, tolerance: float = 1e-8,
                 max_iterations: int | None = None,
@@ -55,8 +57,9 @@ def filtered_cg(apply: Callable[[NDArray[np.float64]], NDArray[np.float64]],
 
     Parameters
     ----------
-    apply : callable
-        ``p ↦ A p`` for a symmetric positive (semi-)definite A, shape (N,) → (N,).
+    apply : callable or scipy.sparse matrix
+        ``p ↦ A p`` for a symmetric positive (semi-)definite A, shape (N,) → (N,), or A
+        itself (then the loop runs compiled, :func:`motes.ode._kernels.filtered_cg_csr`).
     b : ndarray, shape (N,)
     free : ndarray, shape (N,), optional
         The filter (all ones when omitted).
@@ -68,6 +71,15 @@ def filtered_cg(apply: Callable[[NDArray[np.float64]], NDArray[np.float64]],
     inverse = np.ones(size) if diagonal is None else 1.0 / np.where(diagonal > 0, diagonal, 1.0)
     limit = max_iterations if max_iterations is not None else max(10, 2 * size)
     x = np.zeros(size) if x0 is None else mask * x0
+    if sp.issparse(apply):
+        matrix = sp.csr_matrix(apply)
+        iterations, residual = _kernels.filtered_cg_csr(
+            matrix.indptr.astype(np.int64), matrix.indices.astype(np.int64),
+            matrix.data.astype(np.float64), np.ascontiguousarray(b, dtype=np.float64), mask,
+            inverse, x, float(tolerance), int(limit))
+        return CGResult(x=x, iterations=int(iterations), residual=float(residual),
+                        converged=residual <= tolerance)
+    assert callable(apply)
     filtered_b = mask * b
     scale = float(np.linalg.norm(filtered_b))
     if scale == 0.0:
