@@ -139,6 +139,46 @@ def lab_stability(
     console.print(runs)
 
 
+@lab_app.command("stiffness")
+def lab_stiffness(
+    stiffness: Annotated[float, typer.Option(help="Spring stiffness k_s, N/m.")] = 1e4,
+    counts: Annotated[int, typer.Option(help="Nodes along each side of the cloth.")] = 12,
+    duration: Annotated[float, typer.Option(help="Simulated seconds per run.")] = 0.5,
+    as_json: Annotated[bool, typer.Option("--json", help="Print JSON instead of a table.")] = False,
+) -> None:
+    """One stiff hanging cloth with rk4, verlet and backward_euler across step sizes."""
+    from motes.lab.stiffness import run_stiffness
+
+    if not 1e-3 <= stiffness <= 1e9:
+        fail(f"--stiffness must be within [1e-3, 1e9] N/m, got {stiffness}")
+    if not 2 <= counts <= 200:
+        fail(f"--counts must be between 2 and 200, got {counts}")
+    if not 0 < duration <= 60:
+        fail(f"--duration must be in (0, 60] s, got {duration}")
+    study = run_stiffness(stiffness, counts, duration)
+    if as_json:
+        _print_json(study.to_json())
+        return
+    from rich.console import Console
+    from rich.table import Table
+
+    table = Table(title=f"{counts}×{counts} cloth, k_s = {stiffness:g} N/m, 0.5 g nodes, "
+                        f"{duration:g} s per run")
+    table.add_column("method")
+    steps = [r["dt"] for r in max(study.methods.values(), key=lambda m: len(m.runs)).runs]
+    for dt in steps:
+        table.add_column(f"1/{1 / dt:.0f} s", justify="center")
+    table.add_column("largest stable dt", justify="right")
+    table.add_column("wall s per simulated s", justify="right")
+    for name, result in study.methods.items():
+        marks = {r["dt"]: ("ok" if r["stable"] else "BLOWS UP") for r in result.runs}
+        best, cost = result.largest_stable, result.cost_at_largest
+        table.add_row(name, *(marks.get(dt, "-") for dt in steps),
+                      "none" if best is None else f"{best:.3g} s",
+                      "-" if cost is None else f"{cost:.3g}")
+    Console().print(table)
+
+
 @lab_app.command("field")
 def lab_field(
     dt: Annotated[float, typer.Option(help="Step size.")] = 0.1,

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["ClothGrid", "chain_pairs", "cloth_grid"]
+__all__ = ["ClothGrid", "chain_pairs", "cloth_grid", "mesh_springs"]
 
 
 @dataclass(frozen=True)
@@ -69,3 +69,31 @@ def chain_pairs(count: int) -> NDArray[np.int64]:
     """Links ``(k, k + 1)`` of a chain of ``count`` particles, shape (count − 1, 2)."""
     k = np.arange(count - 1, dtype=np.int64)
     return np.column_stack([k, k + 1])
+
+
+def mesh_springs(triangles: NDArray[np.int64]) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+    """Springs of a triangle mesh: its edges, and bend springs across each interior edge.
+
+    A bend spring joins the two vertices opposite a shared edge, so folding the two
+    triangles about that edge stretches it (the mesh form of the grid's bend springs).
+
+    Parameters
+    ----------
+    triangles : ndarray of int, shape (f, 3)
+
+    Returns
+    -------
+    edges, bends : ndarray of int, shapes (e, 2) and (b, 2)
+    """
+    triangles = np.asarray(triangles, dtype=np.int64)
+    corners = [(0, 1, 2), (1, 2, 0), (2, 0, 1)]
+    half = np.concatenate([triangles[:, [a, b]] for a, b, _ in corners])
+    opposite = np.concatenate([triangles[:, c] for _, _, c in corners])
+    key = np.sort(half, axis=1)
+    order = np.lexsort((key[:, 1], key[:, 0]))
+    key, opposite = key[order], opposite[order]
+    edges, first, counts = np.unique(key, axis=0, return_index=True, return_counts=True)
+    shared = first[counts == 2]
+    bends = np.column_stack([opposite[shared], opposite[shared + 1]])
+    bends = bends[bends[:, 0] != bends[:, 1]]
+    return edges.astype(np.int64), bends.astype(np.int64)

@@ -7,6 +7,7 @@ from dataclasses import dataclass
 from typing import Any, cast
 
 import numpy as np
+import scipy.sparse as sp
 from numpy.typing import NDArray
 
 from motes._fused_rk import fused_rk_kernel
@@ -144,7 +145,8 @@ class ParticleSystem:
         return np.asarray(self.particles.field("pinned") > 0)
 
     def implicit_euler_step(self, t: float, y: NDArray[np.float64], dt: float,
-                            out: NDArray[np.float64], tolerance: float) -> CGResult:
+                            out: NDArray[np.float64], tolerance: float,
+                            guess: NDArray[np.float64] | None = None) -> CGResult:
         """Linearised backward Euler in Baraff & Witkin's reduced form (SIGGRAPH 1998, §3).
 
         ``(M − h D − h² K) Δv = h (f₀ + h K v₀)``, ``v₁ = v₀ + Δv``, ``x₁ = x₀ + h v₁``, with
@@ -161,8 +163,13 @@ class ParticleSystem:
         x0, v0 = y[:size], y[size : 2 * size]
         ctx = self.context(t, y)
         f0 = np.zeros((n, d))
+        single = np.empty((n, d))
+        largest = 0.0  # the largest single force: the scale of the solve's residual
         for force in self.forces:
-            force.accumulate(ctx, f0)
+            single.fill(0.0)
+            force.accumulate(ctx, single)
+            f0 += single
+            largest = max(largest, float(np.linalg.norm(single)))
         f0_flat = f0.reshape(-1)
         stiffness, damping = None, None
         others = []
@@ -216,7 +223,17 @@ class ParticleSystem:
             diagonal -= dt * dt * stiffness.diagonal()
         pinned = self.pinned
         free = None if pinned is None else np.repeat(~pinned, d).astype(np.float64)
-        solve = filtered_cg(apply, rhs, free=free, diagonal=diagonal, tolerance=tolerance)
+        operator: Any = apply
+        if not others:
+            # Every force has a Jacobian: assemble A once and let the compiled CG run.
+            matrix = sp.diags(mass, format="csr")
+            if damping is not None:
+                matrix = matrix - dt * damping
+            if stiffness is not None:
+                matrix = matrix - (dt * dt) * stiffness
+            operator = matrix.tocsr()
+        solve = filtered_cg(operator, rhs, free=free, diagonal=diagonal, tolerance=tolerance,
+                            x0=guess, scale=dt * largest)
         velocity = out[size : 2 * size]
         np.add(v0, solve.x, out=velocity)
         np.add(x0, dt * velocity, out=out[:size])

@@ -29,7 +29,8 @@ SHORT = {"particles": ("simulation.frames=3",),
 ENERGY = {"bounce": "dissipated", "jelly": "dissipated", "droplets": "conserved",
           "lj-melt": "conserved", "fire": "emitting", "fountain": "emitting",
           "fireworks": "emitting", "genesis": "emitting", "vicsek": "self-driven",
-          "flock": "self-driven"}
+          "flock": "self-driven", "cloth": "dissipated", "rope": "conserved",
+          "bead-on-wire": "conserved"}
 """What each built-in scene does with its total energy (a new scene must say)."""
 
 

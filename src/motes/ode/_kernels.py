@@ -131,7 +131,7 @@ def filtered_cg_csr(indptr: NDArray[np.int64], indices: NDArray[np.int64],
                     data: NDArray[np.float64], b: NDArray[np.float64],
                     mask: NDArray[np.float64], inverse_diagonal: NDArray[np.float64],
                     x: NDArray[np.float64], tolerance: float,
-                    max_iterations: int) -> tuple[int, float]:
+                    max_iterations: int, floor: float) -> tuple[int, float]:
     """The loop of :func:`motes.ode.implicit.filtered_cg` for a CSR matrix, compiled.
 
     Same algorithm and stopping rule (so the two agree to round-off); returns
@@ -145,7 +145,7 @@ def filtered_cg_csr(indptr: NDArray[np.int64], indices: NDArray[np.int64],
     for k in range(size):
         r[k] = mask[k] * (b[k] - q[k])
         scale += (mask[k] * b[k]) ** 2
-    scale = np.sqrt(scale)
+    scale = max(np.sqrt(scale), floor)
     if scale == 0.0:
         return 0, 0.0
     z = mask * inverse_diagonal * r

@@ -39,7 +39,7 @@ class CGResult:
     x: NDArray[np.float64]
     iterations: int
     residual: float
-    """Final ‖S(b − A x)‖ / ‖S b‖ (0 when ``S b = 0``)."""
+    """Final ‖S(b − A x)‖ over the reference max(‖S b‖, scale) (0 when both vanish)."""
     converged: bool
 
 
@@ -47,7 +47,7 @@ def filtered_cg(apply: Callable[[NDArray[np.float64]], NDArray[np.float64]] | sp
                 b: NDArray[np.float64], free: NDArray[np.float64] | None = None,
                 diagonal: NDArray[np.float64] | None = None, tolerance: float = 1e-8,
                 max_iterations: int | None = None,
-                x0: NDArray[np.float64] | None = None) -> CGResult:
+                x0: NDArray[np.float64] | None = None, scale: float = 0.0) -> CGResult:
     """Solve ``S A S x = S b`` by preconditioned conjugate gradient (Baraff & Witkin 1998, §5.3).
 
     ``S`` is the filter ``diag(free)`` with 1 for free and 0 for constrained unknowns: it
@@ -64,7 +64,10 @@ def filtered_cg(apply: Callable[[NDArray[np.float64]], NDArray[np.float64]] | sp
     free : ndarray, shape (N,), optional
         The filter (all ones when omitted).
     tolerance : float
-        Stop when ``‖S r‖ ≤ tolerance ‖S b‖``.
+        Stop when ``‖S r‖ ≤ tolerance · max(‖S b‖, scale)``.
+    scale : float
+        A floor for the residual's reference, for right-hand sides that vanish at an
+        equilibrium (where a purely relative test would chase round-off).
     """
     size = b.shape[0]
     mask = np.ones(size) if free is None else np.asarray(free, dtype=np.float64)
@@ -76,12 +79,12 @@ def filtered_cg(apply: Callable[[NDArray[np.float64]], NDArray[np.float64]] | sp
         iterations, residual = _kernels.filtered_cg_csr(
             matrix.indptr.astype(np.int64), matrix.indices.astype(np.int64),
             matrix.data.astype(np.float64), np.ascontiguousarray(b, dtype=np.float64), mask,
-            inverse, x, float(tolerance), int(limit))
+            inverse, x, float(tolerance), int(limit), float(scale))
         return CGResult(x=x, iterations=int(iterations), residual=float(residual),
                         converged=residual <= tolerance)
     assert callable(apply)
     filtered_b = mask * b
-    scale = float(np.linalg.norm(filtered_b))
+    scale = max(float(np.linalg.norm(filtered_b)), scale)
     if scale == 0.0:
         return CGResult(x=x, iterations=0, residual=0.0, converged=True)
     r = filtered_b - mask * apply(x)
@@ -113,8 +116,13 @@ class LinearlyImplicitSystem(OdeSystem, Protocol):
     """A system that takes a linearised backward-Euler step itself, using its structure."""
 
     def implicit_euler_step(self, t: float, y: NDArray[np.float64], dt: float,
-                            out: NDArray[np.float64], tolerance: float) -> CGResult:
-        """Write ``y₁`` into ``out``; return the linear solve's record."""
+                            out: NDArray[np.float64], tolerance: float,
+                            guess: NDArray[np.float64] | None = None) -> CGResult:
+        """Write ``y₁`` into ``out``; return the linear solve's record.
+
+        ``guess`` is a starting point for the unknowns of the linear solve (the previous
+        step's solution: velocity changes vary slowly, so warm starts save iterations).
+        """
 
 
 class BackwardEuler(Stepper):
@@ -123,7 +131,9 @@ class BackwardEuler(Stepper):
     Parameters
     ----------
     tolerance : float
-        Relative residual of the linear solve.
+        Relative residual of the linear solve. The step itself errs by O(h²), so a solve
+        much tighter than that buys nothing; stiff cloth needs hundreds of CG iterations
+        at 1e-8 and a fraction of them at the default.
 
     Attributes
     ----------
@@ -134,9 +144,10 @@ class BackwardEuler(Stepper):
     name: ClassVar[str] = "backward_euler"
     order: ClassVar[int] = 1
 
-    def __init__(self, tolerance: float = 1e-8) -> None:
+    def __init__(self, tolerance: float = 1e-5) -> None:
         self.tolerance = tolerance
         self.last_solve: CGResult | None = None
+        self._guess: NDArray[np.float64] | None = None
         self._out: NDArray[np.float64] | None = None
         self._f: NDArray[np.float64] | None = None
 
@@ -148,7 +159,10 @@ class BackwardEuler(Stepper):
         out, f0 = self._out, self._f
         assert f0 is not None
         if isinstance(system, LinearlyImplicitSystem):
-            self.last_solve = system.implicit_euler_step(t, y, dt, out, self.tolerance)
+            guess = self._guess if self._guess is not None and (
+                2 * self._guess.shape[0] == y.shape[0]) else None
+            self.last_solve = system.implicit_euler_step(t, y, dt, out, self.tolerance, guess)
+            self._guess = self.last_solve.x.copy()
             return out, StepInfo(accepted=True, nfev=1 + self.last_solve.iterations)
         system.derivative(t, y, f0)
         nfev = 1
@@ -184,5 +198,13 @@ class BackwardEuler(Stepper):
         np.add(y, delta, out=out)
         return out, StepInfo(accepted=True, nfev=nfev)
 
+    def reset(self) -> None:
+        self._guess = None
+
     def get_state(self) -> dict[str, Any]:
-        return {}
+        """The warm start of the next linear solve (so a resume continues bit for bit)."""
+        return {} if self._guess is None else {"guess": self._guess.copy()}
+
+    def set_state(self, state: dict[str, Any]) -> None:
+        guess = state.get("guess")
+        self._guess = None if guess is None else np.asarray(guess, dtype=np.float64).copy()

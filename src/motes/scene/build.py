@@ -3,13 +3,16 @@
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import dataclass, field
 from itertools import product
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
+from motes.cloth import chain_pairs, cloth_grid, mesh_springs
 from motes.collide import Box, Collider, Plane, Sphere
+from motes.constraints import CircleWire, Constraint, ConstraintSolver, Distance, Pin
 from motes.emit import Emitter
 from motes.forces import (
     Attractor,
@@ -34,14 +37,20 @@ from motes.scene.schema import (
     BoxGroup,
     BoxSpec,
     BuoyancySpec,
+    ChainGroup,
+    CircleConstraintSpec,
+    ClothGroup,
     CurlNoiseSpec,
+    DistanceConstraintSpec,
     DragSpec,
     EmitterSpec,
     GravitySpec,
     LatticeGroup,
     LennardJonesSpec,
     LifeSpec,
+    MeshClothGroup,
     ParticleScene,
+    PinConstraintSpec,
     PlaneSpec,
     PointsGroup,
     RingsSpec,
@@ -86,11 +95,92 @@ def _rotation_z(degrees: float, dim: int) -> NDArray[np.float64]:
     return rotation
 
 
-def _add_group(particles: Particles, group: BoxGroup | LatticeGroup | PointsGroup,
-               rng: np.random.Generator) -> NDArray[np.int64] | None:
+@dataclass
+class _Extras:
+    """What groups bring besides particles: springs and hard constraints."""
+
+    forces: list[Force] = field(default_factory=list)
+    constraints: list[Constraint] = field(default_factory=list)
+
+
+def _add_sheet(particles: Particles, position: NDArray[np.float64],
+               pinned: NDArray[np.float64], group: ClothGroup | MeshClothGroup,
+               springs: list[tuple[NDArray[np.int64], float]], extras: _Extras) -> None:
+    """Add a sheet's nodes and one spring set per (pairs, stiffness) with stiffness > 0."""
+    offset = particles.n
+    particles.add(position, None, group.mass, color=np.array(group.color),
+                  radius=group.radius, pinned=pinned)
+    for pairs, stiffness in springs:
+        if stiffness > 0 and len(pairs):
+            extras.forces.append(DampedSprings.from_positions(
+                pairs + offset, particles.position, stiffness=stiffness,
+                damping=group.damping))
+
+
+def _add_cloth(particles: Particles, group: ClothGroup, extras: _Extras) -> None:
+    grid = cloth_grid((group.counts[0], group.counts[1]), group.spacing,
+                      np.array(group.center), vertical=group.vertical)
+    pinned = np.zeros(grid.position.shape[0])
+    for i, j in group.pins:
+        pinned[grid.index(i, j)] = 1.0
+    _add_sheet(particles, grid.position, pinned, group,
+               [(grid.structural, group.stiffness), (grid.shear, group.shear_stiffness),
+                (grid.bend, group.bend_stiffness)], extras)
+
+
+def _add_mesh_cloth(particles: Particles, group: MeshClothGroup, extras: _Extras) -> None:
+    mesh = load_mesh(group.mesh)
+    position = mesh.vertices * group.scale + np.array(group.offset)
+    pinned = np.zeros(position.shape[0])
+    pinned[group.pins] = 1.0
+    edges, bends = mesh_springs(mesh.triangles)
+    _add_sheet(particles, position, pinned, group,
+               [(edges, group.stiffness), (bends, group.bend_stiffness)], extras)
+
+
+def _add_chain(particles: Particles, group: ChainGroup, extras: _Extras) -> None:
+    offset = particles.n
+    direction = np.array(group.direction, dtype=np.float64)
+    direction /= np.linalg.norm(direction)
+    steps = np.arange(group.links + 1)[:, None] * group.length
+    particles.add(np.array(group.start) + steps * direction, None, group.mass,
+                  color=np.array(group.color), radius=group.radius)
+    extras.constraints.append(Distance(pairs=chain_pairs(group.links + 1) + offset,
+                                       lengths=group.length))
+    if group.pin_first:
+        extras.constraints.append(Pin(particle=offset, point=list(group.start)))
+
+
+def _constraint(spec: CircleConstraintSpec | PinConstraintSpec | DistanceConstraintSpec,
+                particles: Particles) -> Constraint:
+    if isinstance(spec, CircleConstraintSpec):
+        return CircleWire(particle=spec.particle, center=spec.center, radius=spec.radius,
+                          normal=spec.normal)
+    if isinstance(spec, PinConstraintSpec):
+        point = spec.point if spec.point is not None else particles.position[spec.particle]
+        return Pin(particle=spec.particle, point=list(point))
+    pairs = np.array(spec.pairs, dtype=np.int64)
+    lengths = spec.lengths if spec.lengths is not None else np.linalg.norm(
+        particles.position[pairs[:, 0]] - particles.position[pairs[:, 1]], axis=1)
+    return Distance(pairs=pairs, lengths=lengths)
+
+
+def _add_group(particles: Particles,
+               group: BoxGroup | LatticeGroup | PointsGroup | ClothGroup | ChainGroup
+               | MeshClothGroup,
+               rng: np.random.Generator, extras: _Extras) -> NDArray[np.int64] | None:
     """Add one group's particles; return the spring pairs (global indices) it brings."""
     dim = particles.dim
     offset = particles.n
+    if isinstance(group, ClothGroup):
+        _add_cloth(particles, group, extras)
+        return None
+    if isinstance(group, ChainGroup):
+        _add_chain(particles, group, extras)
+        return None
+    if isinstance(group, MeshClothGroup):
+        _add_mesh_cloth(particles, group, extras)
+        return None
     if isinstance(group, BoxGroup):
         lower, upper = np.array(group.lower), np.array(group.upper)
         position = rng.uniform(lower, upper, (group.count, dim))
@@ -132,6 +222,19 @@ def _collider(spec: PlaneSpec | SphereSpec | BoxSpec) -> Collider:
 def _bounds(scene: ParticleScene, particles: Particles) -> NDArray[np.float64]:
     boxes = [c for c in scene.colliders if isinstance(c, BoxSpec) and c.inside]
     points = [particles.position]
+    for group in scene.particles:
+        if isinstance(group, ChainGroup):  # it can swing through a full circle
+            reach = group.links * group.length
+            points.append(np.array([np.array(group.start) - reach,
+                                    np.array(group.start) + reach]))
+    for wire in scene.constraints:
+        if isinstance(wire, CircleConstraintSpec):
+            center = np.array(wire.center)
+            points.append(np.array([center - wire.radius, center + wire.radius]))
+    for collider in scene.colliders:
+        if isinstance(collider, SphereSpec) and not collider.inside:
+            center = np.array(collider.center)
+            points.append(np.array([center - collider.radius, center + collider.radius]))
     for rings in scene.rings:
         reach = rings.radius + rings.child.speed * rings.child.lifetime
         points.append(np.array([np.array(rings.center) - reach, np.array(rings.center) + reach]))
@@ -170,6 +273,22 @@ def _props(scene: ParticleScene) -> tuple[NDArray[np.float64], NDArray[np.float6
                 segments.append([corners[a], corners[b]])
     return (np.array(spheres, dtype=np.float64).reshape(-1, 4),
             np.array(segments, dtype=np.float64).reshape(-1, 2, 3))
+
+
+def _circle_segments(spec: CircleConstraintSpec, dim: int, count: int = 96
+                     ) -> NDArray[np.float64]:
+    """The wire of a bead-on-a-circle constraint as line segments (m, 2, 3) to draw."""
+    center = np.zeros(3)
+    center[:dim] = spec.center
+    normal = np.array(spec.normal if spec.normal is not None and dim == 3 else (0.0, 0.0, 1.0))
+    normal /= np.linalg.norm(normal)
+    helper = np.array([1.0, 0.0, 0.0]) if abs(normal[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
+    u = np.cross(normal, helper)
+    u /= np.linalg.norm(u)
+    v = np.cross(normal, u)
+    angle = np.linspace(0.0, 2.0 * np.pi, count + 1)
+    points = center + spec.radius * (np.cos(angle)[:, None] * u + np.sin(angle)[:, None] * v)
+    return np.stack([points[:-1], points[1:]], axis=1)
 
 
 def ring_emitters(rings: RingsSpec) -> list[EmitterSpec]:
@@ -234,6 +353,8 @@ def _life(spec: LifeSpec | None, seed: int, colliders: list[Collider]) -> Life:
 
 def _particle_fields(scene: ParticleScene) -> dict[str, FieldSpec]:
     fields = {"color": FieldSpec(shape=(3,), default=0.9), "radius": FieldSpec(default=0.01)}
+    if any(isinstance(g, ClothGroup | MeshClothGroup) for g in scene.particles):
+        fields["pinned"] = FieldSpec(default=0.0)
     if scene.emitters or scene.rings:
         fields.update({
             "age": FieldSpec(), "lifetime": FieldSpec(default=np.inf),
@@ -251,9 +372,10 @@ def build_particle_scene(scene: SceneBase) -> BuiltScene:
     particles = Particles(scene.dim, capacity=max(scene.particle_count(), 16),
                           fields=_particle_fields(scene))
     spring_sets = []
+    extras = _Extras()
     for group in scene.particles:
         start = particles.n
-        spring_pairs = _add_group(particles, group, rng)
+        spring_pairs = _add_group(particles, group, rng, extras)
         if scene.emitters or scene.rings:
             # Placed particles keep their colour and size under the life ramps.
             particles.field("tint")[start:] = particles.field("color")[start:]
@@ -296,17 +418,28 @@ def build_particle_scene(scene: SceneBase) -> BuiltScene:
                                     frequency=spec.frequency, dim=scene.dim,
                                     seed=scene.seed))
     forces.extend(spring_sets)
+    forces.extend(extras.forces)
+    extras.constraints.extend(_constraint(c, particles) for c in scene.constraints)
+    solver = None
+    if extras.constraints:
+        solver = ConstraintSolver(constraints=extras.constraints,
+                                  stiffness=scene.constraint_feedback.stiffness,
+                                  damping=scene.constraint_feedback.damping)
     spatial = any(isinstance(f, LennardJonesSpec | SoftRepulsionSpec) for f in scene.forces)
     colliders = [_collider(c) for c in scene.colliders]
     system = ParticleSystem(
         particles=particles, forces=forces, colliders=colliders,
         neighbors=NeighborSearch(skin=scene.neighbor_skin) if spatial else None,
         emitters=_emitters(scene),
-        life=_life(scene.life, scene.seed, colliders) if scene.emitters or scene.rings else None)
+        life=_life(scene.life, scene.seed, colliders) if scene.emitters or scene.rings else None,
+        constraints=solver)
     settings = scene.simulation
     simulation = Simulation(system=system, method=settings.method, dt=settings.dt,
                             rtol=settings.rtol, atol=settings.atol, fps=settings.fps)
     spheres, segments = _props(scene)
+    wires = [_circle_segments(c, scene.dim) for c in scene.constraints
+             if isinstance(c, CircleConstraintSpec)]
+    segments = np.concatenate([segments, *wires]) if wires else segments
     return BuiltScene(simulation=simulation, bounds=_bounds(scene, particles), spheres=spheres,
                       segments=segments, frames=settings.frames,
                       checkpoint_every=settings.checkpoint_every)

@@ -191,7 +191,149 @@ class PointsGroup(Strict):
         return len(self.position)
 
 
-GroupSpec = Annotated[BoxGroup | LatticeGroup | PointsGroup, Field(discriminator="kind")]
+class ClothGroup(Strict):
+    """``[[particles]] kind = "cloth"``: a sheet with structural, shear and bend springs."""
+
+    vector_fields: ClassVar[tuple[str, ...]] = ("center",)
+
+    kind: Literal["cloth"]
+    counts: Annotated[list[Annotated[int, Field(ge=2, le=2000)]], Field(min_length=2,
+                                                                         max_length=2)]
+    """Nodes along the sheet's two sides."""
+    spacing: Positive
+    """Rest distance between neighbouring nodes, m."""
+    center: Vector
+    """Centre of the sheet (3-D)."""
+    vertical: bool = False
+    """Hang in the x–z plane (last row on top) instead of lying in the x–y plane."""
+    mass: Positive = 0.001
+    """Mass of each node, kg."""
+    stiffness: Positive = 1e4
+    """Structural springs, N/m."""
+    shear_stiffness: NonNegative = 1e3
+    """Diagonal springs, N/m (0: none)."""
+    bend_stiffness: NonNegative = 10.0
+    """Springs across two nodes, N/m (0: none)."""
+    damping: NonNegative = 0.01
+    """Damping of every spring, kg/s."""
+    pins: list[Annotated[list[int], Field(min_length=2, max_length=2)]] = Field(
+        default_factory=list)
+    """Nodes ``[i, j]`` held in place (negative counts from the far edge)."""
+    color: Color = Field(default_factory=lambda: [0.8, 0.3, 0.25])
+    radius: Positive = 0.01
+    """Drawn radius, m."""
+
+    def particle_count(self) -> int:
+        return self.counts[0] * self.counts[1]
+
+
+class ChainGroup(Strict):
+    """``[[particles]] kind = "chain"``: particles in a line, joined by rods (hard constraints)."""
+
+    vector_fields: ClassVar[tuple[str, ...]] = ("start", "direction")
+
+    kind: Literal["chain"]
+    start: Vector
+    """First particle, m."""
+    direction: Vector
+    """Direction of the chain."""
+    links: Annotated[int, Field(ge=1, le=100_000)]
+    """Rods (particles = links + 1)."""
+    length: Positive
+    """Length of each rod, m."""
+    mass: Positive = 0.05
+    """Mass of each particle, kg."""
+    pin_first: bool = True
+    """Hold the first particle where it starts."""
+    color: Color = Field(default_factory=lambda: [0.9, 0.75, 0.4])
+    radius: Positive = 0.02
+    """Drawn radius, m."""
+
+    def particle_count(self) -> int:
+        return self.links + 1
+
+
+class MeshClothGroup(Strict):
+    """``[[particles]] kind = "mesh_cloth"``: a triangle mesh's vertices joined by its edges.
+
+    Edges become structural springs and each interior edge a bend spring between the two
+    opposite vertices (:func:`motes.cloth.mesh_springs`).
+    """
+
+    vector_fields: ClassVar[tuple[str, ...]] = ("offset",)
+
+    kind: Literal["mesh_cloth"]
+    mesh: str
+    """OBJ or PLY file."""
+    scale: Positive = 1.0
+    """Vertices are scaled by this, then shifted by ``offset``."""
+    offset: Vector = Field(default_factory=lambda: [0.0, 0.0, 0.0])
+    mass: Positive = 0.001
+    """Mass of each vertex, kg."""
+    stiffness: Positive = 1e4
+    """Edge springs, N/m."""
+    bend_stiffness: NonNegative = 10.0
+    """Bend springs, N/m (0: none)."""
+    damping: NonNegative = 0.01
+    """Damping of every spring, kg/s."""
+    pins: list[Annotated[int, Field(ge=0)]] = Field(default_factory=list)
+    """Vertex indices held in place."""
+    color: Color = Field(default_factory=lambda: [0.3, 0.5, 0.8])
+    radius: Positive = 0.01
+    """Drawn radius, m."""
+
+    def particle_count(self) -> int:
+        from motes.mesh import load_mesh
+
+        return int(load_mesh(self.mesh).vertices.shape[0])
+
+
+GroupSpec = Annotated[BoxGroup | LatticeGroup | PointsGroup | ClothGroup | ChainGroup
+                      | MeshClothGroup, Field(discriminator="kind")]
+
+
+class CircleConstraintSpec(Strict):
+    """``[[constraints]] type = "circle"``: a bead on a circular wire."""
+
+    vector_fields: ClassVar[tuple[str, ...]] = ("center",)
+    type: Literal["circle"]
+    particle: Annotated[int, Field(ge=0)]
+    center: Vector
+    radius: Positive
+    normal: list[float] | None = Field(None, min_length=3, max_length=3)
+    """Axis of the circle (3-D scenes; default z)."""
+
+
+class PinConstraintSpec(Strict):
+    """``[[constraints]] type = "pin"``: a particle held at a point (default: where it starts)."""
+
+    vector_fields: ClassVar[tuple[str, ...]] = ("point",)
+    type: Literal["pin"]
+    particle: Annotated[int, Field(ge=0)]
+    point: Vector | None = None
+
+
+class DistanceConstraintSpec(Strict):
+    """``[[constraints]] type = "distance"``: rods between particle pairs."""
+
+    vector_fields: ClassVar[tuple[str, ...]] = ()
+    type: Literal["distance"]
+    pairs: list[Annotated[list[Annotated[int, Field(ge=0)]], Field(min_length=2, max_length=2)]]
+    lengths: list[Positive] | None = None
+    """Default: the starting distances."""
+
+
+ConstraintSpec = Annotated[CircleConstraintSpec | PinConstraintSpec | DistanceConstraintSpec,
+                           Field(discriminator="type")]
+
+
+class FeedbackSettings(Strict):
+    """``[constraint_feedback]``: Witkin's drift feedback ``k_s C + k_d Ċ``."""
+
+    stiffness: NonNegative = 1e4
+    """k_s, 1/s²."""
+    damping: NonNegative = 200.0
+    """k_d, 1/s."""
 
 
 class GravitySpec(Strict):
@@ -543,13 +685,17 @@ class ParticleScene(SceneBase):
     """Shapes particles bounce off."""
     neighbor_skin: NonNegative = 0.3
     """Verlet skin of the neighbour search used by pair forces, m."""
+    constraints: list[ConstraintSpec] = Field(default_factory=list)
+    """Hard constraints (Lagrange multipliers; chain groups add their rods)."""
+    constraint_feedback: FeedbackSettings = FeedbackSettings()
+    """Feedback against constraint drift."""
 
     def _vectors(self) -> list[tuple[str, list[float]]]:
         """Every per-axis vector of the scene with its key path."""
         found: list[tuple[str, list[float]]] = []
         for table, items in (("particles", self.particles), ("forces", self.forces),
                              ("colliders", self.colliders), ("emitters", self.emitters),
-                             ("rings", self.rings)):
+                             ("rings", self.rings), ("constraints", self.constraints)):
             for index, item in enumerate(items):
                 for name in item.vector_fields:
                     value = getattr(item, name)
@@ -604,6 +750,27 @@ class ParticleScene(SceneBase):
                     if a == b:
                         raise ValueError(f"forces[{index}].pairs[{pair_index}] joins a particle "
                                          "to itself")
+        for index, group in enumerate(self.particles):
+            if isinstance(group, ClothGroup | MeshClothGroup) and self.dim != 3:
+                raise ValueError(f"particles[{index}]: cloth needs dim = 3")
+            if isinstance(group, MeshClothGroup) and any(
+                    p >= group.particle_count() for p in group.pins):
+                raise ValueError(f"particles[{index}].pins: vertex index out of range")
+            if isinstance(group, ChainGroup) and not any(group.direction):
+                raise ValueError(f"particles[{index}].direction must not be zero")
+        for index, constraint in enumerate(self.constraints):
+            used = ([constraint.particle] if not isinstance(constraint, DistanceConstraintSpec)
+                    else [i for pair in constraint.pairs for i in pair])
+            if any(i >= count for i in used):
+                raise ValueError(f"constraints[{index}]: particle index out of range for "
+                                 f"{count} particles")
+            if isinstance(constraint, DistanceConstraintSpec) and constraint.lengths is not None \
+                    and len(constraint.lengths) != len(constraint.pairs):
+                raise ValueError(f"constraints[{index}].lengths needs one entry per pair")
+        if (self.constraints or any(isinstance(g, ChainGroup) for g in self.particles)) \
+                and self.simulation.method == "backward_euler":
+            raise ValueError("hard constraints need an explicit method (simulation.method); "
+                             "backward_euler takes cloth pins, not constraints")
         for index, collider in enumerate(self.colliders):
             if isinstance(collider, BoxSpec) and any(
                 lo >= hi for lo, hi in zip(collider.lower, collider.upper, strict=True)
