@@ -22,7 +22,7 @@ def _frames(out):
     return [read_frame(out, i) for i in range(count)]
 
 
-@pytest.mark.parametrize("method", ["rk4", "rk45", "verlet"])
+@pytest.mark.parametrize("method", ["rk4", "rk45", "verlet", "backward_euler"])
 def test_resume_is_bit_for_bit_with_one_and_two_threads(method, tmp_path):
     overrides = (f"simulation.method={method}", "simulation.checkpoint_every=3",
                  "simulation.frames=9")

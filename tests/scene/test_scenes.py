@@ -30,7 +30,7 @@ ENERGY = {"bounce": "dissipated", "jelly": "dissipated", "droplets": "conserved"
           "lj-melt": "conserved", "fire": "emitting", "fountain": "emitting",
           "fireworks": "emitting", "genesis": "emitting", "vicsek": "self-driven",
           "flock": "self-driven", "cloth": "dissipated", "rope": "conserved",
-          "bead-on-wire": "conserved"}
+          "bead-on-wire": "conserved", "dreams": "emitting"}
 """What each built-in scene does with its total energy (a new scene must say)."""
 
 

@@ -1,7 +1,15 @@
 """Forces: unary fields, n-ary springs, user callables; one protocol for all."""
 
 from motes.forces.base import ConservativeForce, Force, ForceContext
-from motes.forces.fields import Attractor, Buoyancy, CurlNoise, Gravity, LinearDrag, Vortex
+from motes.forces.fields import (
+    Attractor,
+    Buoyancy,
+    CurlNoise,
+    Gravity,
+    LinearDrag,
+    Vortex,
+    Wind,
+)
 from motes.forces.pair import LennardJones, SoftRepulsion
 from motes.forces.springs import DampedSprings
 from motes.forces.user import CallableForce
@@ -20,4 +28,5 @@ __all__ = [
     "LinearDrag",
     "SoftRepulsion",
     "Vortex",
+    "Wind",
 ]

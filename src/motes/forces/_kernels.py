@@ -180,3 +180,27 @@ def apply_pointwise(kernel, t, x, v, mass, d, params, acc):
     """Evaluate one pointwise acceleration kernel for every particle (serial helper)."""
     for i in range(mass.shape[0]):
         kernel(t, x, v, mass[i], i * d, d, params, acc)
+
+
+@nb.njit(inline="always")
+def wind_pointwise(t, x, v, m, base, d, params, acc):
+    """Drag toward a gusting wind: ``a += (c/m)(w − v)``, ``w = ŵ (U + G g(t − x·ŵ/U))``.
+
+    ``params = (ŵ₀, ŵ₁, ŵ₂, U, G, c, a₁, ω₁, φ₁, a₂, ω₂, φ₂, …)``; ``g`` is a sum of sines
+    normalised to |g| ≤ 1, evaluated at the time the gust front passing the origin reaches x
+    (gusts travel with the wind).
+    """
+    along = 0.0
+    for k in range(d):
+        along += x[base + k] * params[k]
+    speed = params[3]
+    delay = along / speed if speed > 0.0 else 0.0
+    gust = 0.0
+    for mode in range((params.shape[0] - 6) // 3):
+        j = 6 + 3 * mode
+        gust += params[j] * np.sin(params[j + 1] * (t - delay) + params[j + 2])
+    wind = speed + params[4] * gust
+    rate = params[5] / m
+    for k in range(d):
+        acc[base + k] += rate * (wind * params[k] - v[base + k])
+

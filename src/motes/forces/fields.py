@@ -13,7 +13,7 @@ from numpy.typing import NDArray
 from motes.forces import _kernels
 from motes.forces.base import ForceContext
 
-__all__ = ["Attractor", "Buoyancy", "CurlNoise", "Gravity", "LinearDrag", "Vortex"]
+__all__ = ["Attractor", "Buoyancy", "CurlNoise", "Gravity", "LinearDrag", "Vortex", "Wind"]
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -272,3 +272,76 @@ class Attractor:
         offset = ctx.position - np.asarray(self.center, dtype=np.float64)
         distance = np.sqrt(np.einsum("ij,ij->i", offset, offset) + self.softening**2)
         return float(-np.sum(ctx.mass * self.strength / distance))
+
+
+@dataclass(frozen=True, kw_only=True)
+class Wind:
+    """Drag toward a wind that gusts: ``f = c (w(x, t) − v)``.
+
+    ``w = ŵ (U + G g(t − x·ŵ/U))`` with ``g`` a normalised sum of ``modes`` sines of random
+    periods between ``gust_period / 2`` and ``2 gust_period`` (seeded): irregular gusts of
+    amplitude ``G`` that sweep downwind at the wind speed (Taylor's frozen turbulence), so
+    neighbouring particles feel a gust one after another, not all at once.
+
+    Parameters
+    ----------
+    direction : sequence of float
+        Where the wind blows to.
+    speed : float
+        Mean wind speed U, m/s.
+    gust : float
+        Gust amplitude G, m/s (0: steady wind).
+    gust_period : float
+        Typical time between gusts, s.
+    coefficient : float
+        ``c``, kg/s: how strongly particles follow the air.
+    modes : int
+        Sines in ``g``.
+    seed : int
+    """
+
+    direction: Sequence[float]
+    speed: float
+    gust: float = 0.0
+    gust_period: float = 3.0
+    coefficient: float = 1.0
+    modes: int = 4
+    seed: int = 0
+    pointwise_kernel: ClassVar[Any] = _kernels.wind_pointwise
+    _params: NDArray[np.float64] = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        direction = np.zeros(3)
+        direction[: len(self.direction)] = self.direction
+        norm = float(np.linalg.norm(direction))
+        if norm == 0:
+            raise ValueError("wind direction must not be zero")
+        if self.speed < 0 or self.gust < 0 or self.coefficient < 0:
+            raise ValueError("wind speed, gust and coefficient must be ≥ 0")
+        if not self.gust_period > 0 or self.modes < 1:
+            raise ValueError("wind gust_period must be > 0 and modes ≥ 1")
+        rng = np.random.default_rng(self.seed)
+        periods = self.gust_period * 2.0 ** rng.uniform(-1.0, 1.0, self.modes)
+        amplitudes = rng.uniform(0.5, 1.0, self.modes)
+        amplitudes /= amplitudes.sum()  # |g| ≤ 1
+        modes = np.column_stack([amplitudes, 2.0 * np.pi / periods,
+                                 rng.uniform(0.0, 2.0 * np.pi, self.modes)])
+        params = np.concatenate([direction / norm, [self.speed, self.gust, self.coefficient],
+                                 modes.ravel()])
+        object.__setattr__(self, "_params", params)
+
+    def pointwise_parameters(self) -> NDArray[np.float64]:
+        return self._params
+
+    def air_velocity(self, position: NDArray[np.float64], t: float) -> NDArray[np.float64]:
+        """``w(x, t)`` at positions (n, d), m/s."""
+        d = position.shape[1]
+        unit = self._params[:d]
+        delay = position @ unit / self.speed if self.speed > 0 else np.zeros(len(position))
+        modes = self._params[6:].reshape(-1, 3)
+        phase = modes[:, 1][None, :] * (t - delay)[:, None] + modes[:, 2][None, :]
+        gust = (modes[:, 0][None, :] * np.sin(phase)).sum(axis=1)
+        return np.asarray((self.speed + self.gust * gust)[:, None] * unit[None, :])
+
+    def accumulate(self, ctx: ForceContext, out: NDArray[np.float64]) -> None:
+        _rows(type(self).pointwise_kernel, self.pointwise_parameters(), ctx, out)

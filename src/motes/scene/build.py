@@ -24,6 +24,7 @@ from motes.forces import (
     LinearDrag,
     SoftRepulsion,
     Vortex,
+    Wind,
 )
 from motes.forces.base import Force
 from motes.life import Burst, Curve, Life
@@ -59,6 +60,7 @@ from motes.scene.schema import (
     SphereSpec,
     SpringsSpec,
     VortexSpec,
+    WindSpec,
 )
 from motes.simulation import Simulation
 from motes.state import FieldSpec, Particles
@@ -412,6 +414,10 @@ def build_particle_scene(scene: SceneBase) -> BuiltScene:
         elif isinstance(spec, AttractorSpec):
             forces.append(Attractor(center=spec.center, strength=spec.strength,
                                     softening=spec.softening))
+        elif isinstance(spec, WindSpec):
+            forces.append(Wind(direction=spec.direction, speed=spec.speed, gust=spec.gust,
+                               gust_period=spec.gust_period, coefficient=spec.coefficient,
+                               seed=scene.seed))
         elif isinstance(spec, CurlNoiseSpec):
             forces.append(CurlNoise(amplitude=spec.amplitude, wavelength=spec.wavelength,
                                     coefficient=spec.coefficient, modes=spec.modes,

@@ -452,9 +452,26 @@ class AttractorSpec(Strict):
     """ε, m."""
 
 
+class WindSpec(Strict):
+    """``type = "wind"``: drag toward a wind whose gusts sweep downwind."""
+
+    type: Literal["wind"]
+    vector_fields: ClassVar[tuple[str, ...]] = ("direction",)
+    direction: Vector
+    """Where the wind blows to."""
+    speed: NonNegative
+    """Mean wind speed, m/s."""
+    gust: NonNegative = 0.0
+    """Gust amplitude, m/s."""
+    gust_period: Positive = 3.0
+    """Typical time between gusts, s."""
+    coefficient: NonNegative = 1.0
+    """How strongly particles follow the air, kg/s."""
+
+
 ForceSpec = Annotated[
     GravitySpec | DragSpec | SpringsSpec | LennardJonesSpec | SoftRepulsionSpec | BuoyancySpec
-    | CurlNoiseSpec | VortexSpec | AttractorSpec,
+    | CurlNoiseSpec | VortexSpec | AttractorSpec | WindSpec,
     Field(discriminator="type"),
 ]
 
