@@ -528,6 +528,34 @@ def sweep_command(
              code=1)
 
 
+@app.command("view")
+def view(
+    output: Annotated[Path, typer.Argument(help="Run folder with a run.h5.")],
+    port: Annotated[int, typer.Option(help="Port to serve on (0: any free port).")] = 8765,
+    host: Annotated[str, typer.Option(
+        help="Address to bind; 127.0.0.1 keeps it to this machine.")] = "127.0.0.1",
+) -> None:
+    """Serve an interactive viewer of a run in the browser (orbit, timeline, colour, plots)."""
+    from motes.view.server import serve
+
+    if not 0 <= port <= 65535:
+        fail(f"--port must be between 0 and 65535, got {port}")
+    with _user_errors():
+        try:
+            server = serve(output, host, port)
+        except FileNotFoundError:
+            raise
+        except OSError as error:
+            fail(f"cannot listen on {host}:{port}: {error.strerror or error}")
+    typer.echo(f"motes view: {server.url}  (Ctrl-C to stop)")
+    try:
+        server.serve_forever()
+    except KeyboardInterrupt:
+        pass
+    finally:
+        server.server_close()
+
+
 @app.command("scenes")
 def scenes() -> None:
     """List the built-in scenes."""

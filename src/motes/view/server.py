@@ -1,0 +1,203 @@
+"""The viewer's HTTP server: the page, and the run's data in compact binary form.
+
+Only a fixed set of routes exists — the page's own files and ``/api/...`` — so no request
+can name a file of its own choosing (no path traversal is possible by construction).
+Frames are read lazily from ``run.h5`` per request (float32 positions and one chosen field),
+and the frame count is re-read each time, so a run that is still being written can be
+followed live.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import re
+import struct
+import threading
+from http import HTTPStatus
+from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
+from importlib import resources
+from pathlib import Path
+from typing import Any
+from urllib.parse import parse_qs, urlsplit
+
+import numpy as np
+
+from motes.io.runfile import read_frame, run_info
+
+__all__ = ["MAX_REQUEST", "ViewerServer", "frame_payload", "serve"]
+
+MAX_REQUEST = 2048
+"""Longest request target accepted, characters (anything longer is refused with 414)."""
+
+STATIC = {"/": ("index.html", "text/html; charset=utf-8"),
+          "/index.html": ("index.html", "text/html; charset=utf-8"),
+          "/viewer.js": ("viewer.js", "text/javascript; charset=utf-8")}
+"""The page's files: route → (file in motes/view/static, content type)."""
+
+FRAME_ROUTE = re.compile(r"^/api/frame/(\d{1,9})$")
+FIELD_NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]{0,63}$")
+DERIVED = ("speed", "heading")
+
+
+def describe_run(out: Path) -> dict[str, Any]:
+    """What the page needs to start: frame count, dimension, fps, bounds, scalar fields."""
+    info = run_info(out)
+    count = int(info.get("frame_count", 0))
+    fields: list[str] = []
+    particles = 0
+    radius = None
+    if count:
+        arrays = read_frame(out, 0).arrays
+        particles = int(arrays["position"].shape[0])
+        if "radius" in arrays and arrays["radius"].size:
+            radius = float(np.median(arrays["radius"]))
+        fields = [*DERIVED, *sorted(k for k, v in arrays.items()
+                                    if v.ndim == 1 and k not in ("id",))]
+        if "color" in arrays:
+            fields.insert(0, "color")
+    bounds = np.asarray(info.get("bounds", np.zeros((2, 3))), dtype=float).tolist()
+    return {"frames": count, "dim": int(info.get("dim", 3)), "fps": float(info.get("fps", 30)),
+            "bounds": bounds, "fields": fields, "particles": particles, "radius": radius,
+            "models": ["particles"]}
+
+
+def frame_payload(out: Path, index: int, field: str) -> bytes:
+    """Frame ``index`` as bytes: ``uint32 n, uint32 channels, float64 time``, then ``n × 3``
+    float32 positions (z = 0 in 2-D), then ``n × channels`` float32 values of ``field``
+    (3 for ``color``, else 1)."""
+    frame = read_frame(out, index)
+    arrays = frame.arrays
+    position = np.zeros((arrays["position"].shape[0], 3), dtype=np.float32)
+    position[:, : arrays["position"].shape[1]] = arrays["position"]
+    if field == "color" and "color" in arrays:
+        values = np.asarray(arrays["color"], dtype=np.float32)
+    elif field == "speed":
+        values = np.linalg.norm(arrays["velocity"], axis=1).astype(np.float32)
+    elif field == "heading":
+        values = np.arctan2(arrays["velocity"][:, 1], arrays["velocity"][:, 0]).astype(
+            np.float32)
+    elif field in arrays and arrays[field].ndim == 1 and field != "id":
+        values = np.asarray(arrays[field], dtype=np.float32)
+    else:
+        raise KeyError(field)
+    values = values.reshape(position.shape[0], -1)
+    header = struct.pack("<IId", position.shape[0], values.shape[1], frame.time)
+    return header + position.tobytes() + np.ascontiguousarray(values).tobytes()
+
+
+def read_diagnostics(out: Path) -> dict[str, list[float]]:
+    """``diagnostics.csv`` as columns of numbers (empty when there is none)."""
+    path = out / "diagnostics.csv"
+    if not path.is_file():
+        return {}
+    with path.open(newline="") as file:
+        rows = list(csv.DictReader(file))
+    columns: dict[str, list[float]] = {}
+    for row in rows:
+        for key, value in row.items():
+            try:
+                columns.setdefault(key, []).append(float(value))
+            except (TypeError, ValueError):
+                continue
+    return columns
+
+
+class _Handler(BaseHTTPRequestHandler):
+    server: ViewerServer
+    protocol_version = "HTTP/1.1"
+
+    def log_message(self, format: str, *args: Any) -> None:
+        return  # quiet: the terminal shows the address, not every request
+
+    def _send(self, status: int, body: bytes, content_type: str) -> None:
+        self.send_response(status)
+        self.send_header("Content-Type", content_type)
+        self.send_header("Content-Length", str(len(body)))
+        self.send_header("Cache-Control", "no-store")
+        self.send_header("X-Content-Type-Options", "nosniff")
+        self.end_headers()
+        self.wfile.write(body)
+
+    def _error(self, status: HTTPStatus, message: str) -> None:
+        self._send(status, json.dumps({"error": message}).encode(), "application/json")
+
+    def _refuse_body(self) -> None:
+        self._error(HTTPStatus.METHOD_NOT_ALLOWED, "only GET")
+
+    do_POST = do_PUT = do_DELETE = do_PATCH = _refuse_body  # noqa: N815 - http.server's names
+
+    def do_GET(self) -> None:
+        if len(self.path) > MAX_REQUEST:
+            self._error(HTTPStatus.REQUEST_URI_TOO_LONG, "request too long")
+            return
+        parts = urlsplit(self.path)
+        route, query = parts.path, parse_qs(parts.query, max_num_fields=4)
+        out = self.server.out
+        try:
+            if route in STATIC:
+                name, content_type = STATIC[route]
+                body = (resources.files("motes.view") / "static" / name).read_bytes()
+                self._send(HTTPStatus.OK, body, content_type)
+            elif route == "/api/info":
+                self._send(HTTPStatus.OK, json.dumps(describe_run(out)).encode(),
+                           "application/json")
+            elif route == "/api/diagnostics":
+                self._send(HTTPStatus.OK, json.dumps(read_diagnostics(out)).encode(),
+                           "application/json")
+            elif (match := FRAME_ROUTE.match(route)) is not None:
+                self._frame(int(match.group(1)), query)
+            else:
+                self._error(HTTPStatus.NOT_FOUND, "no such page")
+        except (OSError, KeyError, ValueError) as error:
+            self._error(HTTPStatus.INTERNAL_SERVER_ERROR, f"cannot read the run: {error}")
+
+    def _frame(self, index: int, query: dict[str, list[str]]) -> None:
+        field = query.get("field", ["color"])[0]
+        if not FIELD_NAME.match(field):
+            self._error(HTTPStatus.BAD_REQUEST, "malformed field name")
+            return
+        count = int(run_info(self.server.out).get("frame_count", 0))
+        if index >= count:
+            self._error(HTTPStatus.NOT_FOUND, f"frame {index} does not exist ({count} frames)")
+            return
+        try:
+            body = frame_payload(self.server.out, index, field)
+        except KeyError:
+            self._error(HTTPStatus.NOT_FOUND, f"no field {field!r}")
+            return
+        self._send(HTTPStatus.OK, body, "application/octet-stream")
+
+
+class ViewerServer(ThreadingHTTPServer):
+    """Serves one run folder. ``daemon_threads`` so Ctrl-C ends it promptly."""
+
+    daemon_threads = True
+
+    def __init__(self, out: Path, host: str = "127.0.0.1", port: int = 0) -> None:
+        self.out = Path(out)
+        super().__init__((host, port), _Handler)
+
+    @property
+    def url(self) -> str:
+        host, port = self.server_address[:2]
+        name = host.decode() if isinstance(host, bytes) else str(host)
+        return f"http://{name}:{port}/"
+
+    def start_background(self) -> threading.Thread:
+        """Serve from a daemon thread (tests, notebooks); stop with :meth:`shutdown`."""
+        thread = threading.Thread(target=self.serve_forever, daemon=True)
+        thread.start()
+        return thread
+
+
+def serve(out: Path, host: str = "127.0.0.1", port: int = 8765) -> ViewerServer:
+    """Check ``out`` is a readable run and return a server for it (not yet serving)."""
+    out = Path(out)
+    if not (out / "run.h5").is_file():
+        raise FileNotFoundError(f"{out}: no run.h5 here (not a motes run folder)")
+    try:
+        run_info(out)
+    except OSError as error:
+        raise ValueError(f"{out}/run.h5 cannot be read ({error})") from None
+    return ViewerServer(out, host, port)

@@ -1,0 +1,312 @@
+"use strict";
+// motes view: WebGL2 point sprites with sphere shading, a timeline and the diagnostics.
+// Frames come from /api/frame/<i>?field=<name> as: uint32 n, uint32 channels, float64 time,
+// n×3 float32 positions, n×channels float32 values.
+
+const COLORMAPS = {
+  // A few stops each, interpolated linearly (sRGB 0..1).
+  viridis: [[0.267, 0.005, 0.329], [0.283, 0.141, 0.458], [0.254, 0.265, 0.530],
+            [0.207, 0.372, 0.553], [0.164, 0.471, 0.558], [0.128, 0.567, 0.551],
+            [0.135, 0.659, 0.518], [0.267, 0.749, 0.441], [0.478, 0.821, 0.318],
+            [0.741, 0.873, 0.150], [0.993, 0.906, 0.144]],
+  inferno: [[0.001, 0.000, 0.014], [0.087, 0.045, 0.224], [0.258, 0.039, 0.406],
+            [0.416, 0.090, 0.433], [0.578, 0.148, 0.404], [0.735, 0.216, 0.330],
+            [0.865, 0.317, 0.226], [0.955, 0.469, 0.099], [0.988, 0.645, 0.040],
+            [0.973, 0.840, 0.209], [0.988, 0.998, 0.645]],
+  twilight: [[0.886, 0.851, 0.888], [0.616, 0.690, 0.799], [0.388, 0.454, 0.726],
+             [0.340, 0.199, 0.561], [0.184, 0.078, 0.212], [0.431, 0.123, 0.286],
+             [0.698, 0.345, 0.309], [0.822, 0.612, 0.514], [0.886, 0.851, 0.888]],
+  gray: [[0.1, 0.1, 0.1], [0.95, 0.95, 0.95]],
+};
+
+const VERTEX = `#version 300 es
+in vec3 position; in vec3 color;
+uniform mat4 view; uniform mat4 projection; uniform float pointSize; uniform float scale;
+out vec3 vColor;
+void main() {
+  vec4 eye = view * vec4(position, 1.0);
+  gl_Position = projection * eye;
+  gl_PointSize = clamp(pointSize * scale / max(-eye.z, 1e-4), 1.0, 64.0);
+  vColor = color;
+}`;
+const FRAGMENT = `#version 300 es
+precision mediump float;
+in vec3 vColor; out vec4 outColor;
+void main() {
+  vec2 p = gl_PointCoord * 2.0 - 1.0;
+  float r2 = dot(p, p);
+  if (r2 > 1.0) discard;
+  vec3 n = vec3(p.x, -p.y, sqrt(1.0 - r2));
+  float diffuse = max(dot(n, normalize(vec3(0.4, 0.6, 0.7))), 0.0);
+  outColor = vec4(vColor * (0.3 + 0.7 * diffuse) + 0.15 * pow(diffuse, 24.0), 1.0);
+}`;
+
+const state = { info: null, frame: 0, playing: false, speed: 1, size: 1, field: "color",
+  map: "viridis", range: null, visible: { particles: true }, data: null, cache: new Map(),
+  yaw: 0.6, pitch: 0.5, distance: 3, target: [0, 0, 0], draws: 0, ready: false,
+  diagnostics: {}, column: null, loading: null };
+window.motesViewer = state;
+
+const $ = (id) => document.getElementById(id);
+const canvas = $("canvas");
+const gl = canvas.getContext("webgl2", { antialias: true, preserveDrawingBuffer: true });
+
+function compile(type, source) {
+  const shader = gl.createShader(type);
+  gl.shaderSource(shader, source);
+  gl.compileShader(shader);
+  if (!gl.getShaderParameter(shader, gl.COMPILE_STATUS)) throw new Error(gl.getShaderInfoLog(shader));
+  return shader;
+}
+const program = gl.createProgram();
+gl.attachShader(program, compile(gl.VERTEX_SHADER, VERTEX));
+gl.attachShader(program, compile(gl.FRAGMENT_SHADER, FRAGMENT));
+gl.linkProgram(program);
+const where = (name) => gl.getUniformLocation(program, name);
+const buffers = { position: gl.createBuffer(), color: gl.createBuffer() };
+const vao = gl.createVertexArray();
+gl.bindVertexArray(vao);
+for (const [name, buffer] of Object.entries(buffers)) {
+  const location = gl.getAttribLocation(program, name);
+  gl.bindBuffer(gl.ARRAY_BUFFER, buffer);
+  gl.enableVertexAttribArray(location);
+  gl.vertexAttribPointer(location, 3, gl.FLOAT, false, 0, 0);
+}
+
+function colormap(name, t) {
+  const stops = COLORMAPS[name];
+  const x = Math.min(Math.max(t, 0), 1) * (stops.length - 1);
+  const i = Math.min(Math.floor(x), stops.length - 2), f = x - i;
+  return [0, 1, 2].map((k) => stops[i][k] * (1 - f) + stops[i + 1][k] * f);
+}
+
+function extent(values) {
+  let low = Infinity, high = -Infinity;
+  for (const v of values) { if (v < low) low = v; if (v > high) high = v; }
+  return low <= high ? [low, high] : [0, 1];
+}
+
+function colors(data) {
+  const n = data.n, out = new Float32Array(n * 3);
+  if (data.channels === 3) { out.set(data.values); return out; }
+  if (!state.range) {
+    state.range = state.field === "heading" ? [-Math.PI, Math.PI] : extent(data.values);
+    $("low").value = state.range[0].toPrecision(4);
+    $("high").value = state.range[1].toPrecision(4);
+  }
+  const [low, high] = state.range, span = high > low ? high - low : 1;
+  const lut = [];
+  for (let k = 0; k < 256; k++) lut.push(colormap(state.map, k / 255));
+  for (let i = 0; i < n; i++) {
+    const c = lut[Math.max(0, Math.min(255, Math.round(((data.values[i] - low) / span) * 255)))];
+    out[3 * i] = c[0]; out[3 * i + 1] = c[1]; out[3 * i + 2] = c[2];
+  }
+  return out;
+}
+
+async function fetchFrame(index) {
+  const key = `${index}:${state.field}`;
+  if (state.cache.has(key)) return state.cache.get(key);
+  const response = await fetch(`api/frame/${index}?field=${encodeURIComponent(state.field)}`);
+  if (!response.ok) throw new Error(`frame ${index}: HTTP ${response.status}`);
+  const buffer = await response.arrayBuffer();
+  const head = new DataView(buffer);
+  const n = head.getUint32(0, true), channels = head.getUint32(4, true);
+  const data = { index, n, channels, time: head.getFloat64(8, true),
+    positions: new Float32Array(buffer, 16, n * 3),
+    values: new Float32Array(buffer, 16 + 12 * n, n * channels) };
+  state.cache.set(key, data);
+  if (state.cache.size > 12) state.cache.delete(state.cache.keys().next().value);
+  return data;
+}
+
+function upload(data) {
+  gl.bindBuffer(gl.ARRAY_BUFFER, buffers.position);
+  gl.bufferData(gl.ARRAY_BUFFER, data.positions, gl.DYNAMIC_DRAW);
+  gl.bindBuffer(gl.ARRAY_BUFFER, buffers.color);
+  gl.bufferData(gl.ARRAY_BUFFER, colors(data), gl.DYNAMIC_DRAW);
+  state.data = data;
+}
+
+async function show(index) {
+  const info = state.info;
+  if (!info || info.frames === 0) return;
+  index = Math.max(0, Math.min(info.frames - 1, index));
+  state.frame = index;
+  $("frame").value = index;
+  const data = await fetchFrame(index);
+  if (state.frame !== index) return; // a later request won
+  upload(data);
+  $("frameText").textContent = `${index} / ${info.frames - 1}  t = ${data.time.toPrecision(4)} s`;
+  draw();
+  plot();
+  if (state.playing && index + 1 < info.frames) fetchFrame(index + 1).catch(() => {});
+}
+
+function matrices() {
+  const w = canvas.clientWidth, h = canvas.clientHeight;
+  const aspect = w / Math.max(h, 1), fov = 0.7, near = state.distance / 100, far = state.distance * 100;
+  const f = 1 / Math.tan(fov / 2);
+  const projection = [f / aspect, 0, 0, 0, 0, f, 0, 0, 0, 0, (far + near) / (near - far), -1,
+    0, 0, (2 * far * near) / (near - far), 0];
+  const cp = Math.cos(state.pitch), sp = Math.sin(state.pitch);
+  const cy = Math.cos(state.yaw), sy = Math.sin(state.yaw);
+  const eye = [state.target[0] + state.distance * cp * sy, state.target[1] - state.distance * cp * cy,
+    state.target[2] + state.distance * sp];
+  const z = normalize(eye.map((e, k) => e - state.target[k]));
+  const x = normalize(cross([0, 0, 1], z)), y = cross(z, x);
+  const view = [x[0], y[0], z[0], 0, x[1], y[1], z[1], 0, x[2], y[2], z[2], 0,
+    -dot(x, eye), -dot(y, eye), -dot(z, eye), 1];
+  return { view, projection, scale: h / (2 * Math.tan(fov / 2)), x, y };
+}
+const dot = (a, b) => a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+const cross = (a, b) => [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]];
+function normalize(a) { const l = Math.hypot(...a) || 1; return a.map((v) => v / l); }
+
+function draw() {
+  const ratio = window.devicePixelRatio || 1;
+  const w = Math.round(canvas.clientWidth * ratio), h = Math.round(canvas.clientHeight * ratio);
+  if (canvas.width !== w || canvas.height !== h) { canvas.width = w; canvas.height = h; }
+  gl.viewport(0, 0, w, h);
+  gl.clearColor(0.063, 0.071, 0.086, 1);
+  gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT);
+  if (!state.data || !state.visible.particles) return;
+  gl.enable(gl.DEPTH_TEST);
+  gl.useProgram(program);
+  const m = matrices();
+  gl.uniformMatrix4fv(where("view"), false, m.view);
+  gl.uniformMatrix4fv(where("projection"), false, m.projection);
+  gl.uniform1f(where("scale"), m.scale * ratio);
+  const radius = state.info.radius || 0.01;
+  gl.uniform1f(where("pointSize"), 2 * radius * state.size);
+  gl.bindVertexArray(vao);
+  gl.drawArrays(gl.POINTS, 0, state.data.n);
+  state.draws += 1;
+}
+
+function plot() {
+  const c = $("plot"), ctx = c.getContext("2d");
+  c.width = c.clientWidth; c.height = c.clientHeight;
+  ctx.fillStyle = "#14161b"; ctx.fillRect(0, 0, c.width, c.height);
+  const ys = state.diagnostics[state.column];
+  if (!ys || ys.length < 1) return;
+  const xs = state.diagnostics.time || ys.map((_, i) => i);
+  const [x0, x1] = extent(xs), [y0, y1] = extent(ys);
+  const px = (x) => 40 + ((x - x0) / (x1 - x0 || 1)) * (c.width - 50);
+  const py = (y) => c.height - 18 - ((y - y0) / (y1 - y0 || 1)) * (c.height - 30);
+  ctx.strokeStyle = "#6fb0ff"; ctx.beginPath();
+  ys.forEach((y, i) => (i ? ctx.lineTo(px(xs[i]), py(y)) : ctx.moveTo(px(xs[i]), py(y))));
+  ctx.stroke();
+  ctx.fillStyle = "#8a93a3";
+  ctx.fillText(`${state.column}  [${y0.toPrecision(4)}, ${y1.toPrecision(4)}]`, 44, 12);
+  if (state.data) {
+    ctx.strokeStyle = "#ffb347"; ctx.beginPath();
+    const x = px(state.data.time); ctx.moveTo(x, 0); ctx.lineTo(x, c.height); ctx.stroke();
+  }
+}
+
+function frameBounds(info) {
+  const [low, high] = info.bounds;
+  state.target = low.map((v, k) => 0.5 * (v + high[k]));
+  const size = Math.hypot(...high.map((v, k) => v - low[k])) || 1;
+  state.distance = 1.4 * size;
+  if (info.dim === 2) { state.yaw = 0; state.pitch = Math.PI / 2 - 1e-3; }
+}
+
+async function refreshInfo(first) {
+  const response = await fetch("api/info");
+  const info = await response.json();
+  if (state.info && state.info.radius) info.radius = state.info.radius;
+  const grew = state.info && info.frames > state.info.frames;
+  state.info = info;
+  $("frame").max = Math.max(0, info.frames - 1);
+  if (first) {
+    frameBounds(info);
+    $("field").innerHTML = info.fields.map((f) => `<option>${f}</option>`).join("");
+    state.field = info.fields[0] || "speed";
+    $("models").innerHTML = info.models.map((m) =>
+      `<label><input type="checkbox" data-model="${m}" checked>${m}</label>`).join("");
+    document.querySelectorAll("[data-model]").forEach((box) => box.addEventListener("change",
+      () => { state.visible[box.dataset.model] = box.checked; draw(); }));
+  }
+  if (first || grew) {
+    state.diagnostics = await (await fetch("api/diagnostics")).json();
+    const columns = Object.keys(state.diagnostics).filter((k) => !["frame", "step", "time"].includes(k));
+    if (first || !state.column) {
+      $("column").innerHTML = columns.map((k) => `<option>${k}</option>`).join("");
+      state.column = columns[0] || null;
+    }
+  }
+}
+
+let last = 0;
+function tick(now) {
+  if (state.playing && state.info && !state.loading) {
+    // Play simulated time at the run's frame rate, but never slower than 10 or faster
+    // than 60 frames a second (MD and Vicsek runs store a frame every few steps).
+    const fps = Math.min(60, Math.max(10, state.info.fps));
+    const interval = 1000 / (fps * state.speed);
+    if (now - last >= interval) {
+      last = now;
+      if (state.frame + 1 < state.info.frames) {
+        state.loading = show(state.frame + 1).finally(() => { state.loading = null; });
+      } else { setPlaying(false); }
+    }
+  }
+  requestAnimationFrame(tick);
+}
+
+function setPlaying(playing) { state.playing = playing; $("play").textContent = playing ? "❚❚" : "▶"; }
+
+function wire() {
+  $("play").onclick = () => setPlaying(!state.playing);
+  $("back").onclick = () => show(state.frame - 1);
+  $("next").onclick = () => show(state.frame + 1);
+  $("frame").oninput = (e) => show(Number(e.target.value));
+  $("speed").onchange = (e) => { state.speed = Number(e.target.value); };
+  $("size").oninput = (e) => { state.size = Number(e.target.value); draw(); };
+  $("field").onchange = (e) => { state.field = e.target.value; state.range = null; show(state.frame); };
+  $("map").onchange = (e) => { state.map = e.target.value; state.data && upload(state.data); draw(); };
+  const setRange = () => { state.range = [Number($("low").value), Number($("high").value)];
+    state.data && upload(state.data); draw(); };
+  $("low").onchange = setRange; $("high").onchange = setRange;
+  $("auto").onclick = () => { state.range = null; state.data && upload(state.data); draw(); };
+  $("column").onchange = (e) => { state.column = e.target.value; plot(); };
+  window.addEventListener("keydown", (e) => { if (e.code === "Space") { setPlaying(!state.playing); e.preventDefault(); } });
+  window.addEventListener("resize", () => { draw(); plot(); });
+  let drag = null;
+  canvas.addEventListener("contextmenu", (e) => e.preventDefault());
+  canvas.addEventListener("pointerdown", (e) => { drag = { x: e.clientX, y: e.clientY, pan: e.button !== 0 || e.shiftKey }; });
+  window.addEventListener("pointerup", () => { drag = null; });
+  window.addEventListener("pointermove", (e) => {
+    if (!drag) return;
+    const dx = e.clientX - drag.x, dy = e.clientY - drag.y;
+    drag.x = e.clientX; drag.y = e.clientY;
+    if (drag.pan) {
+      const m = matrices(), k = state.distance / canvas.clientHeight;
+      state.target = state.target.map((t, i) => t - k * (dx * m.x[i] - dy * m.y[i]));
+    } else {
+      state.yaw += dx * 0.01;
+      state.pitch = Math.max(-1.55, Math.min(1.55, state.pitch + dy * 0.01));
+    }
+    draw();
+  });
+  canvas.addEventListener("wheel", (e) => { state.distance *= Math.exp(e.deltaY * 0.001); draw(); e.preventDefault(); }, { passive: false });
+}
+
+async function main() {
+  wire();
+  await refreshInfo(true);
+  if (state.info.frames === 0) { $("status").textContent = "no frames yet"; }
+  else {
+    const first = await fetchFrame(0);
+    const [low, high] = state.info.bounds;
+    state.info.radius = state.info.radius || 0.004 * (Math.hypot(...high.map((v, k) => v - low[k])) || 1);
+    await show(0);
+    $("status").textContent = `${first.n.toLocaleString()} particles, ${state.info.frames} frames`;
+  }
+  state.ready = true;
+  setInterval(() => refreshInfo(false).catch(() => {}), 2000); // follow a run being written
+  requestAnimationFrame(tick);
+}
+main().catch((error) => { $("status").textContent = String(error); console.error(error); });

@@ -1,0 +1,89 @@
+"""The viewer page in a real headless browser (Debian's chromium through selenium).
+
+Skipped, saying why, where chromium, chromedriver or selenium is missing.
+"""
+
+from __future__ import annotations
+
+import base64
+import io
+import shutil
+import time
+
+import numpy as np
+import pytest
+
+selenium = pytest.importorskip("selenium", reason="selenium is not installed")
+if shutil.which("chromium") is None or shutil.which("chromedriver") is None:
+    pytest.skip("headless browser tests need Debian's chromium and chromium-driver "
+                "(apt-get install chromium chromium-driver)", allow_module_level=True)
+
+from selenium import webdriver  # noqa: E402
+from selenium.webdriver.chrome.service import Service  # noqa: E402
+
+BACKGROUND = np.array([16, 18, 22])  # clear colour 0.063, 0.071, 0.086
+
+
+@pytest.fixture
+def browser():
+    options = webdriver.ChromeOptions()
+    options.binary_location = shutil.which("chromium")
+    for flag in ("--headless=new", "--no-sandbox", "--disable-gpu-sandbox",
+                 "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
+                 "--window-size=1000,700"):
+        options.add_argument(flag)
+    options.set_capability("goog:loggingPrefs", {"browser": "ALL"})
+    driver = webdriver.Chrome(service=Service(shutil.which("chromedriver")), options=options)
+    yield driver
+    driver.quit()
+
+
+def _wait(driver, script, timeout=30.0):
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        if driver.execute_script(script):
+            return
+        time.sleep(0.05)
+    raise AssertionError(f"timed out waiting for: {script}")
+
+
+def _canvas(driver) -> np.ndarray:
+    import imageio.v3 as iio
+
+    url = driver.execute_script("return document.getElementById('canvas').toDataURL()")
+    return np.asarray(iio.imread(io.BytesIO(base64.b64decode(url.split(",", 1)[1]))))[..., :3]
+
+
+def _drawn(image: np.ndarray) -> np.ndarray:
+    return np.any(np.abs(image.astype(int) - BACKGROUND) > 8, axis=-1)
+
+
+def test_page_draws_moves_with_the_timeline_and_colours_by_field(browser, viewer, tmp_path):
+    browser.get(viewer.url)
+    _wait(browser, "return window.motesViewer && window.motesViewer.ready")
+    errors = [e for e in browser.get_log("browser") if e["level"] == "SEVERE"]
+    assert errors == []
+    first = _canvas(browser)
+    assert _drawn(first).sum() > 200  # particles on the canvas
+
+    browser.execute_script("""
+        const s = document.getElementById('frame'); s.value = 12;
+        s.dispatchEvent(new Event('input'));""")
+    _wait(browser, "return window.motesViewer.frame === 12 && window.motesViewer.data.index === 12")
+    time.sleep(0.2)
+    later = _canvas(browser)
+    assert (_drawn(first) ^ _drawn(later)).sum() > 50  # the particles moved
+
+    browser.execute_script("""
+        const f = document.getElementById('field'); f.value = 'speed';
+        f.dispatchEvent(new Event('change'));""")
+    _wait(browser, "return window.motesViewer.data.channels === 1")
+    time.sleep(0.2)
+    recoloured = _canvas(browser)
+    mask = _drawn(later) & _drawn(recoloured)
+    assert mask.sum() > 100
+    difference = np.abs(later.astype(int) - recoloured.astype(int))[mask].mean()
+    assert difference > 10  # same particles, other colours
+    browser.save_screenshot(str(tmp_path / "viewer.png"))
+    errors = [e for e in browser.get_log("browser") if e["level"] == "SEVERE"]
+    assert errors == []

@@ -1,0 +1,98 @@
+"""The viewer server: it serves what run.h5 holds and refuses traversal, bad indices, big asks."""
+
+from __future__ import annotations
+
+import http.client
+import json
+import struct
+from urllib.parse import urlsplit
+
+import numpy as np
+import pytest
+
+from motes.io.runfile import read_frame, run_info
+
+
+def _get(server, target: str, method: str = "GET") -> tuple[int, bytes]:
+    address = urlsplit(server.url)
+    connection = http.client.HTTPConnection(address.hostname, address.port, timeout=10)
+    connection.putrequest(method, target, skip_accept_encoding=True)
+    connection.putheader("Content-Length", "0")
+    connection.endheaders()
+    response = connection.getresponse()
+    body = response.read()
+    connection.close()
+    return response.status, body
+
+
+def test_binds_to_loopback_by_default(viewer):
+    assert viewer.server_address[0] == "127.0.0.1"
+
+
+def test_page_and_info(viewer, small_run):
+    status, page = _get(viewer, "/")
+    assert status == 200 and b"viewer.js" in page
+    status, script = _get(viewer, "/viewer.js")
+    assert status == 200 and b"webgl2" in script
+    status, body = _get(viewer, "/api/info")
+    info = json.loads(body)
+    assert info["frames"] == int(run_info(small_run)["frame_count"]) == 13
+    assert {"color", "speed"} <= set(info["fields"])
+
+
+@pytest.mark.parametrize("field", ["speed", "color", "radius"])
+def test_frames_are_float32_positions_and_the_chosen_field(viewer, small_run, field):
+    status, body = _get(viewer, f"/api/frame/5?field={field}")
+    assert status == 200
+    n, channels, time = struct.unpack_from("<IId", body)
+    frame = read_frame(small_run, 5)
+    assert time == frame.time and n == frame.arrays["position"].shape[0]
+    positions = np.frombuffer(body, np.float32, n * 3, 16).reshape(n, 3)
+    np.testing.assert_array_equal(positions, frame.arrays["position"].astype(np.float32))
+    values = np.frombuffer(body, np.float32, n * channels, 16 + 12 * n)
+    expected = (np.linalg.norm(frame.arrays["velocity"], axis=1) if field == "speed"
+                else frame.arrays[field])
+    np.testing.assert_array_equal(values, np.asarray(expected, np.float32).ravel())
+    assert len(body) == 16 + 12 * n + 4 * n * channels
+
+
+@pytest.mark.parametrize("target", [
+    "/../run.h5", "/static/../../run.h5", "/%2e%2e/%2e%2e/etc/passwd", "/run.h5",
+    "/frames/000000", "/api/../run.h5", "//etc/passwd", "/checkpoint.h5", "/api/frame/1/../..",
+])
+def test_paths_outside_the_routes_are_refused(viewer, target):
+    status, body = _get(viewer, target)
+    assert status == 404
+    assert b"HDF" not in body and b"root:" not in body
+
+
+@pytest.mark.parametrize("target", [
+    "/api/frame/-1", "/api/frame/abc", "/api/frame/1.5", "/api/frame/99",
+    "/api/frame/" + "9" * 30, "/api/frame/3?field=../../x", "/api/frame/3?field=nope",
+    "/api/frame/3?field=" + "a" * 200,
+])
+def test_malformed_frame_requests_are_refused(viewer, target):
+    status, _ = _get(viewer, target)
+    assert status in (400, 404)
+
+
+def test_oversized_requests_and_other_methods_are_refused(viewer):
+    status, _ = _get(viewer, "/api/info?" + "x" * 5000)
+    assert status == 414
+    status, _ = _get(viewer, "/api/info", method="POST")
+    assert status == 405
+
+
+def test_missing_or_corrupt_output_gives_one_line_errors(tmp_path):
+    from typer.testing import CliRunner
+
+    from motes.cli import app
+
+    runner = CliRunner()
+    result = runner.invoke(app, ["view", str(tmp_path / "nothing")])
+    assert result.exit_code == 2
+    assert "no run.h5" in result.output and "Traceback" not in result.output
+    (tmp_path / "bad").mkdir()
+    (tmp_path / "bad" / "run.h5").write_bytes(b"not hdf5")
+    result = runner.invoke(app, ["view", str(tmp_path / "bad")])
+    assert result.exit_code == 2 and "cannot be read" in result.output
