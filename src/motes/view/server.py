@@ -106,6 +106,9 @@ def read_diagnostics(out: Path) -> dict[str, list[float]]:
 class _Handler(BaseHTTPRequestHandler):
     server: ViewerServer
     protocol_version = "HTTP/1.1"
+    # Headers and body go out as separate writes; with Nagle's algorithm on, a keep-alive
+    # connection then waits for the browser's delayed ACK before every frame.
+    disable_nagle_algorithm = True
 
     def log_message(self, format: str, *args: Any) -> None:
         return  # quiet: the terminal shows the address, not every request
