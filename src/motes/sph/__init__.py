@@ -1,4 +1,4 @@
-"""Smoothed particle hydrodynamics: kernels (solvers follow, issue 7)."""
+"""Smoothed particle hydrodynamics: kernels and a weakly compressible fluid (issue 7, begun)."""
 
 from motes.sph.kernels import KERNELS, Kernel
 
