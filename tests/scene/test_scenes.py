@@ -123,3 +123,12 @@ def test_docs_scenes_md_is_generated_from_the_current_schema():
     committed = Path(__file__).parents[2] / "docs" / "scenes.md"
     assert committed.read_text() == scene_reference(), (
         "regenerate with: python -m motes.scene.docs > docs/scenes.md")
+
+
+def test_a_folder_named_like_a_builtin_does_not_shadow_it(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "bounce").mkdir()  # e.g. an output folder
+    assert load_scene("bounce").origin == "bounce (built-in)"
+    (tmp_path / "notascene").mkdir()
+    with pytest.raises(SceneError, match="is a folder, not a scene file"):
+        load_scene("notascene")

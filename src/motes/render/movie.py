@@ -152,13 +152,23 @@ def render_still(out: Path, settings: MovieSettings, index: int = -1) -> NDArray
     return view.draw(frame, settings, limits)
 
 
+def movie_rate(fps: float) -> float:
+    """Frames per second to play a run at: its own rate, within [10, 60].
+
+    Runs that store a frame every many steps (molecular dynamics, the Vicsek model) have
+    rates far below what a movie can show; they play as a time-lapse at 10 frames/s.
+    """
+    return min(60.0, max(10.0, float(fps)))
+
+
 def render_run(out: Path, settings: MovieSettings, kind: str, *, path: Path | None = None,
                progress: Callable[[int, int], None] | None = None) -> Path:
     """Render every frame in ``OUT/run.h5`` to ``OUT/movie.<kind>`` (or ``path``)."""
     view = _RunView.of(out, settings)
-    sink = open_sink(out, kind, view.fps)
+    rate = movie_rate(view.fps)
+    sink = open_sink(out, kind, rate)
     if path is not None:
-        sink = type(sink)(path, kind, view.fps)
+        sink = type(sink)(path, kind, rate)
     limits = None
     try:
         for index in range(view.count):

@@ -48,7 +48,10 @@ def builtin_scenes() -> dict[str, str]:
 def _read_source(source: str | Path) -> tuple[str, str]:
     """Text and display name of a scene file or built-in name."""
     path = Path(source)
-    if path.suffix == ".toml" or path.exists() or "/" in str(source):
+    builtin = resources.files("motes.scene") / "builtin" / f"{source}.toml"
+    # A bare built-in name wins over a folder of the same name (an output folder, say).
+    shadowed = path.is_dir() and "/" not in str(source) and builtin.is_file()
+    if not shadowed and (path.suffix == ".toml" or path.exists() or "/" in str(source)):
         if not path.exists():
             raise SceneError(f"{path}: no such scene file")
         if path.is_dir():
