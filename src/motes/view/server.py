@@ -57,9 +57,24 @@ def describe_run(out: Path) -> dict[str, Any]:
         if "color" in arrays:
             fields.insert(0, "color")
     bounds = np.asarray(info.get("bounds", np.zeros((2, 3))), dtype=float).tolist()
+    segments = np.asarray(info.get("segments", np.zeros((0, 2, 3))), dtype=float).reshape(-1, 2, 3)
+    spheres = np.asarray(info.get("spheres", np.zeros((0, 4))), dtype=float).reshape(-1, 4)
     return {"frames": count, "dim": int(info.get("dim", 3)), "fps": float(info.get("fps", 30)),
             "bounds": bounds, "fields": fields, "particles": particles, "radius": radius,
-            "models": ["particles"]}
+            "models": ["particles"], "lines": _prop_lines(segments, spheres).tolist()}
+
+
+def _prop_lines(segments: np.ndarray, spheres: np.ndarray, sides: int = 48) -> np.ndarray:
+    """Scene furniture as line segments (m, 2, 3): box edges, and three great circles per
+    collider sphere."""
+    lines = [segments]
+    angle = np.linspace(0.0, 2.0 * np.pi, sides + 1)
+    ring = np.column_stack([np.cos(angle), np.sin(angle), np.zeros_like(angle)])
+    for x, y, z, r in spheres:
+        for plane in ((0, 1, 2), (0, 2, 1), (2, 0, 1)):
+            points = ring[:, plane] * r + np.array([x, y, z])
+            lines.append(np.stack([points[:-1], points[1:]], axis=1))
+    return np.concatenate(lines) if lines else np.zeros((0, 2, 3))
 
 
 def frame_payload(out: Path, index: int, field: str) -> bytes:

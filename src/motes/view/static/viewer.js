@@ -41,6 +41,13 @@ void main() {
   outColor = vec4(vColor * (0.3 + 0.7 * diffuse) + 0.15 * pow(diffuse, 24.0), 1.0);
 }`;
 
+const LINE_VERTEX = `#version 300 es
+in vec3 position; uniform mat4 view; uniform mat4 projection;
+void main() { gl_Position = projection * view * vec4(position, 1.0); }`;
+const LINE_FRAGMENT = `#version 300 es
+precision mediump float; out vec4 outColor;
+void main() { outColor = vec4(0.55, 0.6, 0.68, 1.0); }`;
+
 const state = { info: null, frame: 0, playing: false, speed: 1, size: 1, field: "color",
   map: "viridis", range: null, visible: { particles: true }, data: null, cache: new Map(),
   yaw: 0.6, pitch: 0.5, distance: 3, target: [0, 0, 0], draws: 0, ready: false,
@@ -63,6 +70,23 @@ gl.attachShader(program, compile(gl.VERTEX_SHADER, VERTEX));
 gl.attachShader(program, compile(gl.FRAGMENT_SHADER, FRAGMENT));
 gl.linkProgram(program);
 const where = (name) => gl.getUniformLocation(program, name);
+// Scene furniture (box edges, collider spheres as great circles), drawn as lines.
+const lineProgram = gl.createProgram();
+gl.attachShader(lineProgram, compile(gl.VERTEX_SHADER, LINE_VERTEX));
+gl.attachShader(lineProgram, compile(gl.FRAGMENT_SHADER, LINE_FRAGMENT));
+gl.linkProgram(lineProgram);
+const lineBuffer = gl.createBuffer();
+const lineArray = gl.createVertexArray();
+let lineCount = 0;
+function uploadLines(lines) {
+  gl.bindVertexArray(lineArray);
+  gl.bindBuffer(gl.ARRAY_BUFFER, lineBuffer);
+  gl.bufferData(gl.ARRAY_BUFFER, new Float32Array(lines.flat(2)), gl.STATIC_DRAW);
+  const location = gl.getAttribLocation(lineProgram, "position");
+  gl.enableVertexAttribArray(location);
+  gl.vertexAttribPointer(location, 3, gl.FLOAT, false, 0, 0);
+  lineCount = lines.length * 2;
+}
 const buffers = { position: gl.createBuffer(), color: gl.createBuffer() };
 const vao = gl.createVertexArray();
 gl.bindVertexArray(vao);
@@ -170,10 +194,17 @@ function draw() {
   gl.viewport(0, 0, w, h);
   gl.clearColor(0.063, 0.071, 0.086, 1);
   gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT);
-  if (!state.data || !state.visible.particles) return;
   gl.enable(gl.DEPTH_TEST);
-  gl.useProgram(program);
   const m = matrices();
+  if (lineCount) {
+    gl.useProgram(lineProgram);
+    gl.uniformMatrix4fv(gl.getUniformLocation(lineProgram, "view"), false, m.view);
+    gl.uniformMatrix4fv(gl.getUniformLocation(lineProgram, "projection"), false, m.projection);
+    gl.bindVertexArray(lineArray);
+    gl.drawArrays(gl.LINES, 0, lineCount);
+  }
+  if (!state.data || !state.visible.particles) return;
+  gl.useProgram(program);
   gl.uniformMatrix4fv(where("view"), false, m.view);
   gl.uniformMatrix4fv(where("projection"), false, m.projection);
   gl.uniform1f(where("scale"), m.scale * ratio);
@@ -222,6 +253,7 @@ async function refreshInfo(first) {
   $("frame").max = Math.max(0, info.frames - 1);
   if (first) {
     frameBounds(info);
+    uploadLines(info.lines || []);
     $("field").innerHTML = info.fields.map((f) => `<option>${f}</option>`).join("");
     state.field = info.fields[0] || "speed";
     $("models").innerHTML = info.models.map((m) =>
