@@ -164,28 +164,25 @@ class ParticleSystem:
         ctx = self.context(t, y)
         f0 = np.zeros((n, d))
         single = np.empty((n, d))
+        base = np.zeros((n, d))  # the Jacobian-less forces at y, for their differences
         largest = 0.0  # the largest single force: the scale of the solve's residual
+        stiffness, damping = None, None
+        others = []
         for force in self.forces:
             single.fill(0.0)
             force.accumulate(ctx, single)
             f0 += single
             largest = max(largest, float(np.linalg.norm(single)))
-        f0_flat = f0.reshape(-1)
-        stiffness, damping = None, None
-        others = []
-        for force in self.forces:
             if isinstance(force, DifferentiableForce):
                 k, c = force.jacobians(ctx, definite=True)
                 stiffness = k if stiffness is None else stiffness + k
                 damping = c if damping is None else damping + c
             else:
                 others.append(force)
+                base += single
+        f0_flat = f0.reshape(-1)
         mass = np.repeat(self.particles.mass, d)
         epsilon = np.sqrt(np.finfo(float).eps) * (1.0 + float(np.linalg.norm(x0)))
-        base = np.zeros((n, d))
-        if others:
-            for force in others:
-                force.accumulate(ctx, base)
 
         def other_derivative(dx: NDArray[np.float64], dv: NDArray[np.float64]
                              ) -> NDArray[np.float64]:

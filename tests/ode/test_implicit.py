@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-import scipy.sparse as sp
 
 from motes.cloth import cloth_grid
 from motes.forces import DampedSprings, Gravity, LinearDrag
@@ -91,7 +90,6 @@ def test_filtered_cg_converges_to_its_tolerance_and_honours_the_filter():
     # On the free unknowns it solves the reduced system exactly.
     reduced = matrix[7:, 7:]
     np.testing.assert_allclose(result.x[7:], np.linalg.solve(reduced, b[7:]), rtol=1e-6)
-    assert sp.issparse(sp.csr_matrix(matrix))
 
 
 def test_pinned_particles_do_not_move():
@@ -126,3 +124,25 @@ def test_backward_euler_is_stable_for_stiff_cloth_where_explicit_methods_blow_up
         simulation = Simulation(system=system, method=method, dt=1 / 60, fps=60)
         with pytest.raises(SimulationError, match="blew up"):
             simulation.run(frames=120)
+
+
+def test_forces_without_jacobians_are_differentiated_by_finite_differences():
+    """A Jacobian-less force (f = −k x − c v, written as a user callable) takes the same
+    backward-Euler step as the exact implicit Euler of that linear system."""
+    from motes.forces import CallableForce
+    from motes.ode import BackwardEuler
+
+    rng = np.random.default_rng(8)
+    stiffness, damping, dt = 400.0, 3.0, 0.05
+    particles = Particles(3)
+    particles.add(rng.normal(size=(5, 3)), rng.normal(size=(5, 3)), rng.uniform(0.5, 2.0, 5))
+    force = CallableForce(function=lambda t, x, v, m: -stiffness * x - damping * v)
+    system = ParticleSystem(particles=particles, forces=[force])
+    y = system.state().copy()
+    stepped, _ = BackwardEuler(tolerance=1e-12).step(system, 0.0, y, dt)
+    # Exact: (M + h c + h² k) v₁ = M v₀ − h k x₀, x₁ = x₀ + h v₁, per particle.
+    x0, v0 = y[:15].reshape(5, 3), y[15:].reshape(5, 3)
+    m = particles.mass[:, None]
+    v1 = (m * v0 - dt * stiffness * x0) / (m + dt * damping + dt * dt * stiffness)
+    np.testing.assert_allclose(stepped[15:].reshape(5, 3), v1, rtol=1e-6, atol=1e-9)
+    np.testing.assert_allclose(stepped[:15].reshape(5, 3), x0 + dt * v1, rtol=1e-6, atol=1e-9)

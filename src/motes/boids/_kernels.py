@@ -10,7 +10,7 @@ import math
 import numba as nb
 import numpy as np
 
-from motes.neighbors._kernels import _nearest_image
+from motes.neighbors._kernels import _nearest_image, minimum_image
 
 # Slots of the packed steering parameters (see motes.boids.flock.Flock._parameters).
 RADIUS, COS_HALF_FOV, SEPARATION_RADIUS, MAX_SPEED, MAX_ACCEL = 0, 1, 2, 3, 4
@@ -272,12 +272,7 @@ def steer(position, velocity, mass, ids, leader, starts, indices, periodic, box,
             d0 = position[j, 0] - x0
             d1 = position[j, 1] - x1
             d2 = position[j, 2] - x2
-            if periodic[0]:
-                d0 = _nearest_image(d0, box[0])
-            if periodic[1]:
-                d1 = _nearest_image(d1, box[1])
-            if periodic[2]:
-                d2 = _nearest_image(d2, box[2])
+            d0, d1, d2 = minimum_image(d0, d1, d2, periodic, box)
             r_sq = d0 * d0 + d1 * d1 + d2 * d2
             if r_sq >= radius_sq or r_sq == 0.0:
                 continue
@@ -366,12 +361,7 @@ def _goal_velocity(x0, x1, x2, goals, max_speed, dim, periodic, box):
     f0, f1, f2 = 0.0, 0.0, 0.0
     for k in range(goals.shape[0]):
         d0, d1, d2 = goals[k, 0] - x0, goals[k, 1] - x1, goals[k, 2] - x2
-        if periodic[0]:
-            d0 = _nearest_image(d0, box[0])
-        if periodic[1]:
-            d1 = _nearest_image(d1, box[1])
-        if periodic[2]:
-            d2 = _nearest_image(d2, box[2])
+        d0, d1, d2 = minimum_image(d0, d1, d2, periodic, box)
         distance = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
         if distance < 1e-12:
             continue

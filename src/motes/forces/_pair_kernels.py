@@ -5,7 +5,7 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
-from motes.neighbors._kernels import _nearest_image
+from motes.neighbors._kernels import minimum_image
 
 
 @nb.njit(parallel=True, fastmath=True, cache=True)
@@ -33,12 +33,7 @@ def lennard_jones(position, starts, indices, periodic, box, epsilon, sigma, cuto
             d0 = x0 - position[j, 0]
             d1 = x1 - position[j, 1]
             d2 = x2 - position[j, 2]
-            if periodic[0]:
-                d0 = _nearest_image(d0, box[0])
-            if periodic[1]:
-                d1 = _nearest_image(d1, box[1])
-            if periodic[2]:
-                d2 = _nearest_image(d2, box[2])
+            d0, d1, d2 = minimum_image(d0, d1, d2, periodic, box)
             r_sq = d0 * d0 + d1 * d1 + d2 * d2
             if r_sq >= cut_sq:
                 continue
@@ -72,12 +67,7 @@ def soft_repulsion(position, starts, indices, periodic, box, stiffness, radius, 
             d0 = position[i, 0] - position[j, 0]
             d1 = position[i, 1] - position[j, 1]
             d2 = position[i, 2] - position[j, 2]
-            if periodic[0]:
-                d0 = _nearest_image(d0, box[0])
-            if periodic[1]:
-                d1 = _nearest_image(d1, box[1])
-            if periodic[2]:
-                d2 = _nearest_image(d2, box[2])
+            d0, d1, d2 = minimum_image(d0, d1, d2, periodic, box)
             r_sq = d0 * d0 + d1 * d1 + d2 * d2
             if r_sq >= radius * radius or r_sq == 0.0:
                 continue

@@ -26,6 +26,21 @@ def _nearest_image(value, length):
 
 
 @nb.njit(cache=True, inline="always")
+def minimum_image(d0, d1, d2, periodic, box):
+    """A displacement ``(d0, d1, d2)`` shifted to its nearest image along periodic axes.
+
+    ``periodic`` and ``box`` have three entries (2-D callers pad z); see ``_nearest_image``.
+    """
+    if periodic[0]:
+        d0 = _nearest_image(d0, box[0])
+    if periodic[1]:
+        d1 = _nearest_image(d1, box[1])
+    if periodic[2]:
+        d2 = _nearest_image(d2, box[2])
+    return d0, d1, d2
+
+
+@nb.njit(cache=True, inline="always")
 def _wrap(value, length):
     """Minimum-image displacement along a periodic axis, for any separation."""
     return value - length * np.floor(value / length + 0.5)

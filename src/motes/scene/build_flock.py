@@ -106,18 +106,11 @@ def build_flock_scene(scene: SceneBase) -> BuiltScene:
         domain = Domain(lower=scene.world.lower, upper=scene.world.upper, periodic=[True] * dim)
     elif scene.world is not None:
         obstacles.append(Box(lower=scene.world.lower, upper=scene.world.upper, inside=True))
-    flock = Flock(
-        radius=settings.radius, field_of_view=settings.field_of_view,
-        separation_radius=settings.separation_radius, max_speed=settings.max_speed,
-        max_accel=settings.max_accel, avoidance=settings.avoidance,
-        separation=settings.separation, alignment=settings.alignment,
-        cohesion=settings.cohesion, goal=settings.goal, migration=settings.migration,
-        wander=settings.wander, arbitration=settings.arbitration, lookahead=settings.lookahead,
-        margin=settings.margin, obstacles=obstacles,
-        goals=[Goal(**g.model_dump()) for g in scene.goals],
-        migrate=settings.migrate or [1.0] + [0.0] * (dim - 1),
-        leader_weight=settings.leader_weight, wander_rate=settings.wander_rate,
-        seed=scene.seed)
+    # [flock] names Flock's parameters one for one; min_speed goes to the speed limit.
+    steering = settings.model_dump(exclude={"min_speed", "migrate"})
+    flock = Flock(**steering, obstacles=obstacles,
+                  goals=[Goal(**g.model_dump()) for g in scene.goals],
+                  migrate=settings.migrate or [1.0] + [0.0] * (dim - 1), seed=scene.seed)
     system = ParticleSystem(
         particles=particles, forces=[flock],
         neighbors=NeighborSearch(domain=domain, skin=scene.neighbor_skin),

@@ -90,18 +90,3 @@ def accelerations(position, velocity, mass, density, pressure, boundary_volume, 
         out[i, 1] = a1
         out[i, 2] = a2
 
-
-@nb.njit(parallel=True, cache=True)
-def boundary_volumes(position, starts, indices, h, sigma, out):
-    """``V_b = 1 / Σ_k W(x_b − x_k)`` over boundary samples (Akinci et al. 2012)."""
-    for b in nb.prange(position.shape[0]):
-        w0, _ = _cubic(0.0, h, sigma)
-        total = w0
-        for q in range(starts[b], starts[b + 1]):
-            k = indices[q]
-            d0 = position[b, 0] - position[k, 0]
-            d1 = position[b, 1] - position[k, 1]
-            d2 = position[b, 2] - position[k, 2]
-            w, _ = _cubic(math.sqrt(d0 * d0 + d1 * d1 + d2 * d2), h, sigma)
-            total += w
-        out[b] = 1.0 / total

@@ -89,9 +89,15 @@ class WCSPHFluid:
         self._search = NeighborSearch(skin=0.0)
         self._volumes = np.zeros(len(self._boundary))
         if len(self._boundary):
+            # V_b = 1 / Σ_k W_bk (Akinci et al. 2012) is the "density" of the boundary
+            # samples alone, each of unit mass.
+            count = len(self._boundary)
             lists = NeighborSearch().build(self._boundary[:, : self.dim], self.support)
-            _kernels.boundary_volumes(self._boundary, lists.starts, lists.indices,
-                                      self.support, self._sigma(self.dim), self._volumes)
+            number_density = np.empty(count)
+            _kernels.densities(self._boundary, np.ones(count), np.zeros(0), count,
+                               lists.starts, lists.indices, self.support,
+                               self._sigma(self.dim), self.rest_density, number_density)
+            self._volumes = 1.0 / number_density
 
     @property
     def support(self) -> float:

@@ -158,7 +158,7 @@ class _Handler(BaseHTTPRequestHandler):
                 body = (resources.files("motes.view") / "static" / name).read_bytes()
                 self._send(HTTPStatus.OK, body, content_type)
             elif route == "/api/info":
-                self._send(HTTPStatus.OK, json.dumps(describe_run(out)).encode(),
+                self._send(HTTPStatus.OK, json.dumps(self.server.describe()).encode(),
                            "application/json")
             elif route == "/api/diagnostics":
                 self._send(HTTPStatus.OK, json.dumps(read_diagnostics(out)).encode(),
@@ -194,7 +194,22 @@ class ViewerServer(ThreadingHTTPServer):
 
     def __init__(self, out: Path, host: str = "127.0.0.1", port: int = 0) -> None:
         self.out = Path(out)
+        self._description: dict[str, Any] | None = None
+        self._lock = threading.Lock()
         super().__init__((host, port), _Handler)
+
+    def describe(self) -> dict[str, Any]:
+        """:func:`describe_run`, with only the frame count re-read after the first frame.
+
+        The page polls this to follow a live run; the fields, sizes and props do not change
+        as frames are added, so frame 0 is read once, not on every poll.
+        """
+        with self._lock:
+            if self._description is None or not self._description["frames"]:
+                self._description = describe_run(self.out)
+                return dict(self._description)
+            frames = int(run_info(self.out).get("frame_count", 0))
+            return {**self._description, "frames": frames}
 
     @property
     def url(self) -> str:
