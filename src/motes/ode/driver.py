@@ -88,13 +88,13 @@ def advance(
     -------
     AdvanceStats
     """
-    adaptive = isinstance(stepper, EmbeddedRK)
+    adaptive = stepper.adaptive
     stats = AdvanceStats(t=t, dt_next=dt if dt is not None else 0.0)
     if t_end < t:
         raise ValueError(f"t_end {t_end} is before t {t}")
     if dt is None:
         if not isinstance(stepper, EmbeddedRK):
-            raise ValueError(f"{stepper.name} is a fixed-step method and needs dt")
+            raise ValueError(f"{stepper.name} needs a first step dt")
         dt, nfev = initial_step(
             system, t, system.state(), stepper.tableau.order, stepper.rtol, stepper.atol
         )

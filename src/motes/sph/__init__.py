@@ -1,5 +1,17 @@
-"""Smoothed particle hydrodynamics: kernels and a weakly compressible fluid (issue 7, begun)."""
+"""Smoothed particle hydrodynamics: kernels, boundaries, the fluid, pressure solvers, stepping.
 
+Build a :class:`SPHFluid` (spacing, rest density, a pressure solver from
+:data:`PRESSURE_SOLVERS`, boundary samples from :mod:`motes.sph.boundary`), put the fluid
+particles (mass ``fluid.particle_mass``) in a :class:`motes.system.ParticleSystem` with
+the external forces, and step it with ``Simulation(method=SPHStepper(fluid), dt=...)``.
+"""
+
+from motes.sph.boundary import container_samples, fluid_block, mesh_samples, sphere_samples
+from motes.sph.fluid import SPHFluid
 from motes.sph.kernels import KERNELS, Kernel
+from motes.sph.pressure import DFSPH, PRESSURE_SOLVERS, WCSPH, PressureSolver
+from motes.sph.stepper import SPHStepper
 
-__all__ = ["KERNELS", "Kernel"]
+__all__ = ["DFSPH", "KERNELS", "PRESSURE_SOLVERS", "WCSPH", "Kernel", "PressureSolver",
+           "SPHFluid", "SPHStepper", "container_samples", "fluid_block", "mesh_samples",
+           "sphere_samples"]

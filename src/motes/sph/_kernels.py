@@ -1,8 +1,10 @@
 """Numba kernels of the SPH fluid: gathers per fluid particle over fluid and boundary neighbours.
 
 Arrays are (n, 3) (z = 0 in 2-D). Neighbour lists come from one search over the fluid
-particles followed by the boundary particles: indices ``≥ n_fluid`` are boundary samples.
-The cubic spline kernel (support h) is inlined: ``W = σ/h^d f(q)``, see motes.sph.kernels.
+particles followed by the boundary samples: indices ``≥ n_fluid`` are boundary samples, at
+rest. The cubic spline kernel (support h) is inlined: ``W = σ/h^d f(q)``, see
+motes.sph.kernels. Volumes: ``V_j = m_j/ρ0`` for fluid, ``V_b`` (Akinci et al. 2012) for
+boundary samples.
 """
 
 from __future__ import annotations
@@ -20,6 +22,19 @@ def _cubic(r, h, sigma):
     if q <= 0.5:
         return sigma * (6.0 * q**3 - 6.0 * q**2 + 1.0), sigma / h * (18.0 * q * q - 12.0 * q)
     return sigma * 2.0 * (1.0 - q) ** 3, -sigma / h * 6.0 * (1.0 - q) ** 2
+
+
+@nb.njit(inline="always")
+def _gradient(position, i, j, h, sigma):
+    """``∇W(x_i − x_j)`` and ``x_i − x_j``; zero gradient outside the support or at r = 0."""
+    d0 = position[i, 0] - position[j, 0]
+    d1 = position[i, 1] - position[j, 1]
+    d2 = position[i, 2] - position[j, 2]
+    r = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
+    if r >= h or r == 0.0:
+        return 0.0, 0.0, 0.0, d0, d1, d2
+    _, dw = _cubic(r, h, sigma)
+    return dw * d0 / r, dw * d1 / r, dw * d2 / r, d0, d1, d2
 
 
 @nb.njit(parallel=True, fastmath=True, cache=True)
@@ -43,14 +58,106 @@ def densities(position, mass, boundary_volume, n_fluid, starts, indices, h, sigm
 
 
 @nb.njit(parallel=True, fastmath=True, cache=True)
-def accelerations(position, velocity, mass, density, pressure, boundary_volume, n_fluid,
-                  starts, indices, h, sigma, rest_density, viscosity, dim, out):
-    """Pressure and viscosity accelerations (Becker & Teschner 2007; Monaghan 2005).
+def dfsph_factors(position, mass, boundary_volume, n_fluid, starts, indices, h, sigma,
+                  rest_density, alpha, count):
+    """DFSPH's factor ``α_i = 1 / (g̃_i·g_i + Σ_fluid |V_j ∇W_ij|²)`` (0 if ≤ 1e-9 m⁻²).
 
-    Pressure: ``a_i = −Σ_j m_j (p_i/ρ_i² + p_j/ρ_j²) ∇W_ij − Σ_b ρ0 V_b (p_i/ρ_i² + p_i/ρ0²)
-    ∇W_ib`` (boundary pressure mirrored, Akinci et al. 2012). Viscosity: ``a_i = 2(d+2) ν
-    Σ_j (m_j/ρ_j) (v_ij·x_ij)/(|x_ij|² + 0.01 h²) ∇W_ij`` (fluid neighbours; boundaries at
-    rest, with their pseudo-mass, give the no-slip walls).
+    Bender & Koschier 2017, eq. 9 with ρ0 factored out, ``g_i = Σ_j V_j ∇W_ij`` over fluid
+    and boundary, and ``g̃_i`` the same with boundary terms doubled: the boundary samples
+    carry the mirrored pressure κ_b = κ_i (see :func:`apply_pressure`), so a unit κ_i
+    moves particle i by ``−Δt g̃_i``. ``count`` gets the neighbours inside the support.
+    """
+    for i in nb.prange(n_fluid):
+        s0 = 0.0
+        s1 = 0.0
+        s2 = 0.0
+        b0 = 0.0
+        b1 = 0.0
+        b2 = 0.0
+        squares = 0.0
+        inside = 0
+        for q in range(starts[i], starts[i + 1]):
+            j = indices[q]
+            g0, g1, g2, d0, d1, d2 = _gradient(position, i, j, h, sigma)
+            if d0 * d0 + d1 * d1 + d2 * d2 < h * h:
+                inside += 1
+            volume = mass[j] / rest_density if j < n_fluid else boundary_volume[j - n_fluid]
+            s0 += volume * g0
+            s1 += volume * g1
+            s2 += volume * g2
+            if j < n_fluid:
+                squares += volume * volume * (g0 * g0 + g1 * g1 + g2 * g2)
+            else:
+                b0 += volume * g0
+                b1 += volume * g1
+                b2 += volume * g2
+        denominator = s0 * (s0 + b0) + s1 * (s1 + b1) + s2 * (s2 + b2) + squares
+        alpha[i] = 1.0 / denominator if denominator > 1e-9 else 0.0
+        count[i] = inside
+
+
+@nb.njit(parallel=True, fastmath=True, cache=True)
+def velocity_divergence(position, velocity, mass, boundary_volume, n_fluid, starts, indices,
+                        h, sigma, rest_density, out):
+    """``(Dρ/Dt)_i / ρ0 = Σ_j V_j (v_i − v_j)·∇W_ij + Σ_b V_b v_i·∇W_ib``, 1/s."""
+    for i in nb.prange(n_fluid):
+        total = 0.0
+        for q in range(starts[i], starts[i + 1]):
+            j = indices[q]
+            g0, g1, g2, _, _, _ = _gradient(position, i, j, h, sigma)
+            if j < n_fluid:
+                volume = mass[j] / rest_density
+                v0 = velocity[i, 0] - velocity[j, 0]
+                v1 = velocity[i, 1] - velocity[j, 1]
+                v2 = velocity[i, 2] - velocity[j, 2]
+            else:
+                volume = boundary_volume[j - n_fluid]
+                v0 = velocity[i, 0]
+                v1 = velocity[i, 1]
+                v2 = velocity[i, 2]
+            total += volume * (v0 * g0 + v1 * g1 + v2 * g2)
+        out[i] = total
+
+
+@nb.njit(parallel=True, fastmath=True, cache=True)
+def apply_pressure(position, mass, boundary_volume, n_fluid, starts, indices, h, sigma,
+                   rest_density, stiffness, scale, velocity):
+    """``v_i −= scale (Σ_j V_j (k_i + k_j) ∇W_ij + Σ_b V_b 2 k_i ∇W_ib)`` (DFSPH corrections).
+
+    ``k`` is the pressure value ``κ̂`` of the solve times its time factor (see
+    motes.sph.pressure). Boundary samples carry the mirrored pressure ``k_b = k_i``
+    (Akinci et al. 2012, as in the WCSPH force): a zero normal pressure gradient at the
+    wall, so that the pressure next to a floor is the hydrostatic ρgH (SPlisHSPlasH's
+    DFSPH counts ``k_i`` once, which treats the wall as a zero-pressure region and
+    doubles the pressure of the fluid's bottom row).
+    """
+    for i in nb.prange(n_fluid):
+        a0 = 0.0
+        a1 = 0.0
+        a2 = 0.0
+        ki = stiffness[i]
+        for q in range(starts[i], starts[i + 1]):
+            j = indices[q]
+            g0, g1, g2, _, _, _ = _gradient(position, i, j, h, sigma)
+            if j < n_fluid:
+                weight = mass[j] / rest_density * (ki + stiffness[j])
+            else:
+                weight = boundary_volume[j - n_fluid] * 2.0 * ki
+            a0 += weight * g0
+            a1 += weight * g1
+            a2 += weight * g2
+        velocity[i, 0] -= scale * a0
+        velocity[i, 1] -= scale * a1
+        velocity[i, 2] -= scale * a2
+
+
+@nb.njit(parallel=True, fastmath=True, cache=True)
+def pressure_accelerations(position, mass, density, pressure, boundary_volume, n_fluid,
+                           starts, indices, h, sigma, rest_density, out):
+    """Symmetric pressure acceleration (Becker & Teschner 2007), boundary pressure mirrored.
+
+    ``a_i = −Σ_j m_j (p_i/ρ_i² + p_j/ρ_j²) ∇W_ij − Σ_b ρ0 V_b (p_i/ρ_i² + p_i/ρ0²) ∇W_ib``
+    (Akinci et al. 2012).
     """
     for i in nb.prange(n_fluid):
         a0 = 0.0
@@ -59,34 +166,78 @@ def accelerations(position, velocity, mass, density, pressure, boundary_volume, 
         pi = pressure[i] / (density[i] * density[i])
         for q in range(starts[i], starts[i + 1]):
             j = indices[q]
-            d0 = position[i, 0] - position[j, 0]
-            d1 = position[i, 1] - position[j, 1]
-            d2 = position[i, 2] - position[j, 2]
-            r2 = d0 * d0 + d1 * d1 + d2 * d2
-            r = math.sqrt(r2)
-            if r >= h or r == 0.0:
-                continue
-            _, dw = _cubic(r, h, sigma)
-            g0, g1, g2 = dw * d0 / r, dw * d1 / r, dw * d2 / r
+            g0, g1, g2, _, _, _ = _gradient(position, i, j, h, sigma)
             if j < n_fluid:
-                factor = -mass[j] * (pi + pressure[j] / (density[j] * density[j]))
-                v0 = velocity[i, 0] - velocity[j, 0]
-                v1 = velocity[i, 1] - velocity[j, 1]
-                v2 = velocity[i, 2] - velocity[j, 2]
-                neighbour_mass = mass[j] / density[j]
+                factor = mass[j] * (pi + pressure[j] / (density[j] * density[j]))
             else:
-                pseudo = rest_density * boundary_volume[j - n_fluid]
-                factor = -pseudo * (pi + pressure[i] / (rest_density * rest_density))
-                v0 = velocity[i, 0]
-                v1 = velocity[i, 1]
-                v2 = velocity[i, 2]
-                neighbour_mass = pseudo / rest_density
-            visc = 2.0 * (dim + 2) * viscosity * neighbour_mass * (
-                v0 * d0 + v1 * d1 + v2 * d2) / (r2 + 0.01 * h * h)
-            a0 += (factor + visc) * g0
-            a1 += (factor + visc) * g1
-            a2 += (factor + visc) * g2
+                factor = rest_density * boundary_volume[j - n_fluid] * (
+                    pi + pressure[i] / (rest_density * rest_density))
+            a0 -= factor * g0
+            a1 -= factor * g1
+            a2 -= factor * g2
         out[i, 0] = a0
         out[i, 1] = a1
         out[i, 2] = a2
 
+
+@nb.njit(parallel=True, fastmath=True, cache=True)
+def viscosity_accelerations(position, velocity, mass, density, boundary_volume, n_fluid,
+                            starts, indices, h, sigma, rest_density, viscosity,
+                            boundary_viscosity, dim, out):
+    """Laminar viscosity of kinematic viscosity ν by Monaghan's (2005) Laplacian estimate.
+
+    ``a_i = 2(d+2) ν Σ_j (m_j/ρ_j) (v_ij·x_ij)/(|x_ij|² + 0.01 h²) ∇W_ij``, plus the same
+    term with ``ν_b`` against boundary samples at rest (Akinci et al. 2012's friction;
+    ``ν_b = 0`` is free slip). Adds into ``out``.
+    """
+    for i in nb.prange(n_fluid):
+        a0 = 0.0
+        a1 = 0.0
+        a2 = 0.0
+        for q in range(starts[i], starts[i + 1]):
+            j = indices[q]
+            g0, g1, g2, d0, d1, d2 = _gradient(position, i, j, h, sigma)
+            r2 = d0 * d0 + d1 * d1 + d2 * d2
+            if j < n_fluid:
+                v0 = velocity[i, 0] - velocity[j, 0]
+                v1 = velocity[i, 1] - velocity[j, 1]
+                v2 = velocity[i, 2] - velocity[j, 2]
+                weight = viscosity * mass[j] / density[j]
+            else:
+                v0 = velocity[i, 0]
+                v1 = velocity[i, 1]
+                v2 = velocity[i, 2]
+                weight = boundary_viscosity * boundary_volume[j - n_fluid]
+            factor = 2.0 * (dim + 2) * weight * (v0 * d0 + v1 * d1 + v2 * d2) / (
+                r2 + 0.01 * h * h)
+            a0 += factor * g0
+            a1 += factor * g1
+            a2 += factor * g2
+        out[i, 0] += a0
+        out[i, 1] += a1
+        out[i, 2] += a2
+
+
+@nb.njit(parallel=True, fastmath=True, cache=True)
+def xsph_velocities(position, velocity, mass, density, n_fluid, starts, indices, h, sigma,
+                    strength, out):
+    """XSPH smoothing (Monaghan 1989): ``v̂_i = v_i + ε Σ_j (m_j/ρ_j)(v_j − v_i) W_ij``."""
+    for i in nb.prange(n_fluid):
+        s0 = 0.0
+        s1 = 0.0
+        s2 = 0.0
+        for q in range(starts[i], starts[i + 1]):
+            j = indices[q]
+            if j >= n_fluid:
+                continue
+            d0 = position[i, 0] - position[j, 0]
+            d1 = position[i, 1] - position[j, 1]
+            d2 = position[i, 2] - position[j, 2]
+            w, _ = _cubic(math.sqrt(d0 * d0 + d1 * d1 + d2 * d2), h, sigma)
+            weight = strength * mass[j] / density[j] * w
+            s0 += weight * (velocity[j, 0] - velocity[i, 0])
+            s1 += weight * (velocity[j, 1] - velocity[i, 1])
+            s2 += weight * (velocity[j, 2] - velocity[i, 2])
+        out[i, 0] = velocity[i, 0] + s0
+        out[i, 1] = velocity[i, 1] + s1
+        out[i, 2] = velocity[i, 2] + s2

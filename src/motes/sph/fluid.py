@@ -1,11 +1,12 @@
-"""A weakly compressible SPH fluid with Akinci boundary particles, as a motes force.
+"""The SPH fluid model: particles, boundary samples, kernel sums and non-pressure forces.
 
-Becker & Teschner, "Weakly compressible SPH for free surface flows", SCA 2007: the Tait
-equation ``p = B ((ρ/ρ0)^γ − 1)``, γ = 7, ``B = ρ0 c_s² / γ``; densities clamped at ρ0 (no
-tension at the free surface, as SPlisHSPlasH does). Boundaries are static samples with
-Akinci et al. 2012 volumes. The fluid is evaluated as one force on the system's particles
-(all of them fluid), so any integrator and any other motes force combine with it;
-``symplectic_euler`` with a step below ``0.4 h / c_s`` is the usual choice.
+:class:`SPHFluid` holds what every pressure solver shares — the neighbour lists over
+fluid and boundary samples, the densities, the Akinci boundary volumes — and the
+non-pressure accelerations of the fluid (viscosity, XSPH). Time stepping is
+:class:`motes.sph.stepper.SPHStepper`; pressure is a :class:`motes.sph.pressure.PressureSolver`.
+The fluid particles are all the particles of the :class:`motes.system.ParticleSystem`
+being stepped, each of mass ``ρ0 · spacing^d``; the system's own forces (gravity, wind,
+any motes force) are the external forces.
 """
 
 from __future__ import annotations
@@ -16,132 +17,180 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from motes.forces.base import ForceContext
 from motes.forces.pair import three_columns
-from motes.neighbors.grid import NeighborSearch
+from motes.neighbors.grid import NeighborList, NeighborSearch
 from motes.sph import _kernels
+from motes.sph.boundary import boundary_volumes
 from motes.sph.kernels import KERNELS
+from motes.sph.pressure import WCSPH, PressureSolver
 
-__all__ = ["WCSPHFluid", "wall_samples"]
-
-
-def wall_samples(lower: ArrayLike, upper: ArrayLike, spacing: float, layers: int = 2,
-                 open_top: bool = True) -> NDArray[np.float64]:
-    """Boundary particles on the walls of a box container (inside at ``lower``–``upper``).
-
-    ``layers`` rows of samples ``spacing`` apart just outside the walls (the top left open
-    when ``open_top``; the last axis is "up").
-    """
-    lower, upper = np.asarray(lower, float), np.asarray(upper, float)
-    dim = lower.shape[0]
-    pad = layers * spacing
-    axes = [np.arange(lower[k] - pad + 0.5 * spacing, upper[k] + pad, spacing)
-            for k in range(dim)]
-    grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, dim)
-    inside = np.all((grid > lower) & (grid < upper), axis=1)
-    above = grid[:, -1] > upper[-1] if open_top else np.zeros(len(grid), bool)
-    return np.asarray(grid[~inside & ~above])
+__all__ = ["SPHFluid"]
 
 
 @dataclass(kw_only=True)
-class WCSPHFluid:
-    """Weakly compressible SPH (Tait equation) on every particle of a system.
+class SPHFluid:
+    """A Lagrangian fluid of equal particles sampled ``spacing`` apart.
 
     Parameters
     ----------
     spacing : float
-        Particle spacing (diameter) of the fluid sampling, m; the kernel support is
-        ``h = 2 × spacing`` (cubic spline, as SPlisHSPlasH).
+        Particle spacing (diameter), m; the kernel support is ``h = 2 × spacing`` (cubic
+        spline, as SPlisHSPlasH).
+    dim : int
+        2 or 3.
     rest_density : float
         ρ0, kg/m^d.
-    sound_speed : float
-        c_s, m/s: about 10 × the fastest flow speed keeps density errors near 1 %.
+    pressure : PressureSolver
+        :class:`~motes.sph.pressure.WCSPH` or :class:`~motes.sph.pressure.DFSPH`.
     viscosity : float
-        Kinematic artificial viscosity ν, m²/s.
+        Kinematic viscosity ν among fluid particles, m²/s (Monaghan 2005's Laplacian;
+        also the artificial viscosity that keeps WCSPH quiet).
+    boundary_viscosity : float
+        ν against boundary samples, m²/s (0: free-slip walls).
+    xsph : float
+        XSPH strength ε (Monaghan 1989), 0 to ~0.5; smooths the velocities used to move.
     boundary : array_like, shape (m, d)
-        Static boundary samples (see :func:`wall_samples`).
-    dim : int
-        Spatial dimension of the fluid (2 or 3).
+        Static boundary samples (see :mod:`motes.sph.boundary`).
+    boundary_volume : array_like, shape (m,), optional
+        Their volumes, m^d; Akinci et al. 2012's ``1/Σ_k W_bk`` when omitted (right for
+        one layer of samples on a surface). Samples on the fluid's own lattice, two layers
+        deep (:func:`~motes.sph.boundary.container_samples`), are frozen fluid: give them
+        :attr:`lattice_volume` each, and a fluid block resting on them starts at ρ0 (the Akinci
+        volumes of such a wall are 20–40 % larger, for its samples miss the fluid side).
+
+    Attributes
+    ----------
+    density : ndarray, shape (n,)
+        ρ_i at the start of the last step, kg/m^d.
+    lists : NeighborList
+        Neighbours of the fluid particles (indices ≥ n are boundary samples).
     """
 
     spacing: float
     dim: int = 3
     rest_density: float = 1000.0
-    sound_speed: float = 20.0
+    pressure: PressureSolver = field(default_factory=WCSPH)
     viscosity: float = 1e-3
+    boundary_viscosity: float = 0.0
+    xsph: float = 0.0
     boundary: ArrayLike = field(default_factory=lambda: np.zeros((0, 3)))
-    exponent: float = 7.0
+    boundary_volume: ArrayLike | None = None
     density: NDArray[np.float64] = field(init=False, repr=False,
                                          default_factory=lambda: np.zeros(0))
-    pressure: NDArray[np.float64] = field(init=False, repr=False,
-                                          default_factory=lambda: np.zeros(0))
+    position: NDArray[np.float64] = field(init=False, repr=False,
+                                          default_factory=lambda: np.zeros((0, 3)))
+    mass: NDArray[np.float64] = field(init=False, repr=False,
+                                      default_factory=lambda: np.zeros(0))
+    lists: NeighborList | None = field(init=False, repr=False, default=None)
+    _volume: NDArray[np.float64] = field(init=False, repr=False)
     _boundary: NDArray[np.float64] = field(init=False, repr=False)
-    _volumes: NDArray[np.float64] = field(init=False, repr=False)
     _search: NeighborSearch = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
-        if not (self.spacing > 0 and self.rest_density > 0 and self.sound_speed > 0):
-            raise ValueError("spacing, rest_density and sound_speed must be > 0")
+        if not (self.spacing > 0 and self.rest_density > 0):
+            raise ValueError("spacing and rest_density must be > 0")
         if self.dim not in (2, 3):
             raise ValueError(f"dim must be 2 or 3, got {self.dim}")
-        self._boundary = three_columns(np.asarray(self.boundary, dtype=np.float64).reshape(
-            -1, np.asarray(self.boundary).shape[-1] if np.size(self.boundary) else 3))
+        if self.viscosity < 0 or self.boundary_viscosity < 0 or not 0 <= self.xsph <= 1:
+            raise ValueError("viscosities must be ≥ 0 and xsph in [0, 1]")
+        samples = np.asarray(self.boundary, dtype=np.float64)
+        samples = samples.reshape(-1, samples.shape[-1] if samples.size else self.dim)
+        if samples.shape[1] != self.dim:
+            raise ValueError(f"boundary samples have {samples.shape[1]} coordinates, the "
+                             f"fluid is {self.dim}-D")
+        self._boundary = three_columns(samples)
+        if self.boundary_volume is None:
+            self._volume = boundary_volumes(samples, self.support, self.dim)
+        else:
+            self._volume = np.asarray(self.boundary_volume, dtype=np.float64).reshape(-1)
+            if self._volume.shape[0] != samples.shape[0] or np.any(self._volume <= 0):
+                raise ValueError("boundary_volume needs one positive volume per sample")
         self._search = NeighborSearch(skin=0.0)
-        self._volumes = np.zeros(len(self._boundary))
-        if len(self._boundary):
-            # V_b = 1 / Σ_k W_bk (Akinci et al. 2012) is the "density" of the boundary
-            # samples alone, each of unit mass.
-            count = len(self._boundary)
-            lists = NeighborSearch().build(self._boundary[:, : self.dim], self.support)
-            number_density = np.empty(count)
-            _kernels.densities(self._boundary, np.ones(count), np.zeros(0), count,
-                               lists.starts, lists.indices, self.support,
-                               self._sigma(self.dim), self.rest_density, number_density)
-            self._volumes = 1.0 / number_density
 
     @property
     def support(self) -> float:
         """Kernel support h, m."""
         return 2.0 * self.spacing
 
-    def _sigma(self, dim: int) -> float:
-        return KERNELS["cubic"].normalisation[dim] / self.support**dim
+    @property
+    def sigma(self) -> float:
+        """Cubic-spline normalisation σ_d / h^d."""
+        return KERNELS["cubic"].normalisation[self.dim] / self.support**self.dim
 
     @property
-    def stiffness(self) -> float:
-        """Tait's B = ρ0 c_s² / γ, Pa."""
-        return self.rest_density * self.sound_speed**2 / self.exponent
+    def lattice_volume(self) -> float:
+        """``1 / Σ_k W(x_k)`` over a square lattice of the spacing, m^d.
 
-    def evaluate(self, ctx: ForceContext) -> NDArray[np.float64]:
-        """Accelerations (n, 3) at ``ctx``; leaves ``density`` and ``pressure`` per particle."""
-        n, dim = ctx.n, ctx.dim
-        position = np.concatenate([three_columns(ctx.position), self._boundary])
-        velocity = three_columns(ctx.velocity)
-        lists = self._search.build(position[:, :dim], self.support)
-        h, sigma = self.support, self._sigma(dim)
+        The volume of one particle of a fluid at rest on the lattice: within 0.1 % of
+        ``spacing^d`` for the cubic spline of support 2·spacing.
+        """
+        reach = np.arange(-2, 3) * self.spacing
+        offsets = np.stack(np.meshgrid(*[reach] * self.dim), axis=-1).reshape(-1, self.dim)
+        weights = KERNELS["cubic"].value(np.linalg.norm(offsets, axis=1), self.support,
+                                         self.dim)
+        return float(1.0 / weights.sum())
+
+    @property
+    def particle_mass(self) -> float:
+        """``ρ0 · lattice_volume``: a block sampled on the lattice starts at ρ0, kg."""
+        return self.rest_density * self.lattice_volume
+
+    @property
+    def n(self) -> int:
+        """Fluid particles in the last update."""
+        return int(self.density.shape[0])
+
+    @property
+    def boundary_samples(self) -> NDArray[np.float64]:
+        """The boundary samples, shape (m, d)."""
+        return np.asarray(self._boundary[:, : self.dim])
+
+    def update(self, position: NDArray[np.float64], mass: NDArray[np.float64]) -> None:
+        """Neighbour lists and densities for fluid positions (n, d) and masses (n,)."""
+        n = position.shape[0]
+        self.position = np.concatenate([three_columns(position), self._boundary])
+        self.mass = mass
+        self.lists = self._search.build(self.position[:, : self.dim], self.support)
         self.density = np.empty(n)
-        _kernels.densities(position, ctx.mass, self._volumes, n, lists.starts, lists.indices,
-                           h, sigma, self.rest_density, self.density)
-        ratio = np.maximum(self.density / self.rest_density, 1.0)
-        self.pressure = self.stiffness * (ratio**self.exponent - 1.0)
-        acceleration = np.empty((n, 3))
-        _kernels.accelerations(position, velocity, ctx.mass, self.density, self.pressure,
-                               self._volumes, n, lists.starts, lists.indices, h, sigma,
-                               self.rest_density, self.viscosity, dim, acceleration)
-        return acceleration
+        _kernels.densities(self.position, mass, self._volume, n, self.lists.starts,
+                           self.lists.indices, self.support, self.sigma, self.rest_density,
+                           self.density)
 
-    def accumulate(self, ctx: ForceContext, out: NDArray[np.float64]) -> None:
-        """Add ``m a`` of pressure and viscosity into ``out`` (n, d), newtons."""
-        if ctx.n == 0:
+    def kernel_arguments(self) -> tuple[Any, ...]:
+        """``(position, mass, boundary_volume, n, starts, indices, h, σ, ρ0)`` for the kernels."""
+        assert self.lists is not None, "call update() first"
+        return (self.position, self.mass, self._volume, self.n, self.lists.starts,
+                self.lists.indices, self.support, self.sigma, self.rest_density)
+
+    def nonpressure_accelerations(self, velocity: NDArray[np.float64],
+                                  out: NDArray[np.float64]) -> None:
+        """Add the viscous accelerations for velocities (n, 3) into ``out`` (n, 3), m/s²."""
+        if self.viscosity == 0 and self.boundary_viscosity == 0:
             return
-        out += ctx.mass[:, None] * self.evaluate(ctx)[:, : ctx.dim]
+        assert self.lists is not None, "call update() first"
+        _kernels.viscosity_accelerations(
+            self.position, velocity, self.mass, self.density, self._volume, self.n,
+            self.lists.starts, self.lists.indices, self.support, self.sigma,
+            self.rest_density, self.viscosity, self.boundary_viscosity, self.dim, out)
 
-    def stable_step(self) -> float:
-        """The acoustic CFL limit ``0.4 h / c_s``, s."""
-        return 0.4 * self.support / self.sound_speed
+    def smoothed(self, velocity: NDArray[np.float64]) -> NDArray[np.float64]:
+        """XSPH velocities (n, 3) (``velocity`` itself when ``xsph`` is 0)."""
+        if self.xsph == 0:
+            return velocity
+        assert self.lists is not None, "call update() first"
+        out = np.empty_like(velocity)
+        _kernels.xsph_velocities(self.position, velocity, self.mass, self.density, self.n,
+                                 self.lists.starts, self.lists.indices, self.support,
+                                 self.sigma, self.xsph, out)
+        return out
+
+    def volume(self) -> float:
+        """Fluid volume ``Σ m_i / ρ_i`` at the last update, m^d."""
+        return float(np.sum(self.mass / self.density)) if self.n else 0.0
 
     def state_summary(self) -> dict[str, Any]:
-        """Mean and max relative density error of the last evaluation (compression only)."""
+        """Mean and max relative compression ``max(ρ/ρ0 − 1, 0)``, volume and solver record."""
         error = np.maximum(self.density / self.rest_density - 1.0, 0.0)
         return {"mean_density_error": float(error.mean()) if error.size else 0.0,
-                "max_density_error": float(error.max()) if error.size else 0.0}
+                "max_density_error": float(error.max()) if error.size else 0.0,
+                "volume": self.volume(), **self.pressure.summary()}

@@ -1,0 +1,283 @@
+"""Pressure solvers of the SPH fluid: WCSPH (state equation) and DFSPH (two velocity solves).
+
+How to add a pressure solver
+----------------------------
+Subclass :class:`PressureSolver`, set ``name``, and implement :meth:`~PressureSolver.
+density_solve`: given the fluid (neighbour lists and densities at the step's start
+positions, see :class:`motes.sph.fluid.SPHFluid`) and the velocities after the
+non-pressure forces, change the velocities in place so that moving by them keeps the
+density at ρ0. Override :meth:`~PressureSolver.divergence_solve` if the solver also
+corrects the velocity field at the start of the step, :meth:`~PressureSolver.max_step`
+if it limits the step (an acoustic CFL), and :meth:`get_state` / :meth:`set_state` for
+what it carries between steps (a warm start). Then add it to :data:`PRESSURE_SOLVERS`;
+the generic tests in ``tests/sph`` run every registered solver on the hydrostatic column.
+
+All arrays are (n, 3), z = 0 in 2-D.
+"""
+
+from __future__ import annotations
+
+import math
+from abc import ABC, abstractmethod
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any, ClassVar
+
+import numpy as np
+from numpy.typing import NDArray
+
+from motes.sph import _kernels as _compiled
+
+if TYPE_CHECKING:
+    from motes.sph.fluid import SPHFluid
+
+__all__ = ["DFSPH", "PRESSURE_SOLVERS", "WCSPH", "PressureSolver"]
+
+# The kernels take the fluid's argument tuple unpacked, which Numba's typing stubs reject.
+_kernels: Any = _compiled
+
+
+class PressureSolver(ABC):
+    """Makes the velocity field of an :class:`~motes.sph.fluid.SPHFluid` incompressible."""
+
+    name: ClassVar[str]
+
+    def divergence_solve(  # noqa: B027 - an optional stage, none by default
+            self, fluid: SPHFluid, velocity: NDArray[np.float64], dt: float) -> None:
+        """Correct ``velocity`` at the start of the step (before non-pressure forces)."""
+
+    @abstractmethod
+    def density_solve(self, fluid: SPHFluid, velocity: NDArray[np.float64],
+                      dt: float) -> None:
+        """Correct the predicted ``velocity`` so that ``x + dt v`` has density ρ0."""
+
+    def max_step(self, fluid: SPHFluid) -> float:
+        """A step limit of the solver's own, s (none by default)."""
+        return math.inf
+
+    def summary(self) -> dict[str, Any]:
+        """Numbers worth logging about the last step (iterations, residuals)."""
+        return {}
+
+    def get_state(self) -> dict[str, Any]:
+        """What the solver carries between steps, for checkpoints."""
+        return {}
+
+    def set_state(self, state: dict[str, Any]) -> None:  # noqa: B027 - nothing by default
+        """Restore :meth:`get_state`."""
+
+    def reset(self) -> None:  # noqa: B027 - nothing by default
+        """Forget per-particle memory (particles were added, removed or reordered)."""
+
+
+@dataclass(kw_only=True)
+class WCSPH(PressureSolver):
+    """Weakly compressible SPH: pressure from the Tait equation (Becker & Teschner 2007).
+
+    ``p = B ((ρ/ρ0)^γ − 1)``, ``B = ρ0 c_s² / γ``, γ = 7, with densities clamped at ρ0
+    (no tension at the free surface, as SPlisHSPlasH); the symmetric pressure
+    acceleration with mirrored boundary pressure (Akinci et al. 2012) is added as
+    ``v += Δt a_p`` — with the stepper's ``x += Δt v`` after it, symplectic Euler.
+
+    Parameters
+    ----------
+    sound_speed : float
+        c_s, m/s: ten times the fastest flow keeps density errors near 1 % (the error is
+        about (v/c_s)²).
+    exponent : float
+        γ.
+    courant : float
+        λ of the acoustic step limit ``Δt ≤ λ · spacing / c_s``.
+    """
+
+    name: ClassVar[str] = "wcsph"
+    sound_speed: float = 20.0
+    exponent: float = 7.0
+    courant: float = 0.4
+    pressure: NDArray[np.float64] = field(init=False, repr=False,
+                                          default_factory=lambda: np.zeros(0))
+
+    def __post_init__(self) -> None:
+        if not (self.sound_speed > 0 and self.exponent > 0 and self.courant > 0):
+            raise ValueError("sound_speed, exponent and courant must be > 0")
+
+    def stiffness(self, rest_density: float) -> float:
+        """Tait's B = ρ0 c_s² / γ, Pa."""
+        return rest_density * self.sound_speed**2 / self.exponent
+
+    def density_solve(self, fluid: SPHFluid, velocity: NDArray[np.float64],
+                      dt: float) -> None:
+        ratio = np.maximum(fluid.density / fluid.rest_density, 1.0)
+        self.pressure = self.stiffness(fluid.rest_density) * (ratio**self.exponent - 1.0)
+        position, mass, volume, n, starts, indices, h, sigma, rest = fluid.kernel_arguments()
+        acceleration = np.empty((n, 3))
+        _kernels.pressure_accelerations(position, mass, fluid.density, self.pressure, volume,
+                                        n, starts, indices, h, sigma, rest, acceleration)
+        velocity += dt * acceleration
+
+    def max_step(self, fluid: SPHFluid) -> float:
+        return self.courant * fluid.spacing / self.sound_speed
+
+
+@dataclass(kw_only=True)
+class DFSPH(PressureSolver):
+    """Divergence-free SPH (Bender & Koschier, "Divergence-Free SPH for Incompressible and
+    Viscous Fluids", TVCG 2017).
+
+    Two Jacobi-style solves per step share the factor ``α_i = 1/(|Σ_j V_j∇W_ij|² +
+    Σ_j |V_j∇W_ij|²)`` (ρ0 factored out; eq. 9): the **divergence solve** at the start of
+    the step drives ``Dρ/Dt`` to zero, the **constant-density solve** after the
+    non-pressure forces drives the predicted density ``ρ*/ρ0 = ρ/ρ0 + Δt Σ V_j v_ij·∇W_ij``
+    to one. Each iteration adds ``κ̂_i = ω s_i α_i / Δt^k`` (``s`` the clamped residual: only
+    compression, and no divergence correction for particles with too few neighbours) and
+    moves the velocities by ``Δv_i = −Δt Σ_j V_j (κ̂_i + κ̂_j) ∇W_ij − Δt Σ_b V_b κ̂_i ∇W_ib``.
+    Both start from the previous step's pressures (warm start).
+
+    Parameters
+    ----------
+    density_tolerance : float
+        Mean relative density error that ends the constant-density solve (0.01 %).
+    divergence_tolerance : float
+        Mean ``Δt · Dρ/Dt / ρ0`` that ends the divergence solve (0.1 %).
+    min_iterations, max_iterations : int
+        Bounds of each solve.
+    divergence : bool
+        Run the divergence solve at all.
+    relaxation : float
+        ω of the relaxed Jacobi update ``δk = ω s α``. The Jacobi iteration matrix
+        ``diag(α) A`` of a fluid at rest on a lattice has eigenvalues up to 2.17 (2-D)
+        and 2.62 (3-D) (measured, ``tests/sph``): beyond 2, the unrelaxed loop
+        (ω = 1, as in SPlisHSPlasH) amplifies the highest-frequency pressure mode, which
+        the compression-only clamp turns into jitter. ω = 0.6 damps every mode.
+    warm_start : float
+        Fraction of the last step's pressure the density solve starts from (the
+        divergence solve starts from half that, as SPlisHSPlasH).
+    """
+
+    name: ClassVar[str] = "dfsph"
+    density_tolerance: float = 1e-4
+    divergence_tolerance: float = 1e-3
+    min_iterations: int = 2
+    max_iterations: int = 100
+    divergence: bool = True
+    relaxation: float = 0.6
+    warm_start: float = 1.0
+    density_iterations: int = field(init=False, default=0)
+    divergence_iterations: int = field(init=False, default=0)
+    density_residual: float = field(init=False, default=0.0)
+    pressure: NDArray[np.float64] = field(init=False, repr=False,
+                                          default_factory=lambda: np.zeros(0))
+    """The pressure of the last constant-density solve, ``p_i = κ̂_i ρ_i² / ρ0``, Pa."""
+    _alpha: NDArray[np.float64] = field(init=False, repr=False,
+                                        default_factory=lambda: np.zeros(0))
+    _count: NDArray[np.int64] = field(init=False, repr=False,
+                                      default_factory=lambda: np.zeros(0, np.int64))
+    _density_pressure: NDArray[np.float64] = field(init=False, repr=False,
+                                                   default_factory=lambda: np.zeros(0))
+    _divergence_pressure: NDArray[np.float64] = field(init=False, repr=False,
+                                                      default_factory=lambda: np.zeros(0))
+
+    def __post_init__(self) -> None:
+        if not (self.density_tolerance > 0 and self.divergence_tolerance > 0):
+            raise ValueError("tolerances must be > 0")
+        if not 0 < self.relaxation < 2:
+            raise ValueError(f"relaxation must be in (0, 2), got {self.relaxation}")
+        if not 1 <= self.min_iterations <= self.max_iterations:
+            raise ValueError("need 1 ≤ min_iterations ≤ max_iterations")
+
+    def _factors(self, fluid: SPHFluid) -> None:
+        args = fluid.kernel_arguments()
+        n = fluid.n
+        self._alpha, self._count = np.empty(n), np.empty(n, np.int64)
+        _kernels.dfsph_factors(*args, self._alpha, self._count)
+        for name in ("_density_pressure", "_divergence_pressure"):
+            if getattr(self, name).shape[0] != n:
+                setattr(self, name, np.zeros(n))
+
+    def _solve(self, fluid: SPHFluid, velocity: NDArray[np.float64], dt: float,
+               memory: NDArray[np.float64], warm_start: float,
+               source: NDArray[np.float64] | None, tolerance: float,
+               active: NDArray[np.bool_] | None, min_iterations: int
+               ) -> tuple[int, float, NDArray[np.float64]]:
+        """The shared Jacobi loop; returns iterations, final mean residual and total ``k``.
+
+        ``k = κ̂ Δt^p`` is kept free of the step size. Residual ``s = max(source + Δt div v,
+        0)`` for the density solve (``source`` = ρ/ρ0 − 1) and ``max(Δt div v, 0)`` for the
+        divergence solve (``source`` None); ``δk = ω s α`` moves the velocities by
+        ``−(1/Δt) Σ V (δk_i + δk_j) ∇W``. The warm start applies ``warm_start × memory``
+        to the particles that are compressed now; ``memory`` then keeps this solve's own
+        increments only (as SPlisHSPlasH), so that a warm start never compounds.
+        """
+        args = fluid.kernel_arguments()
+        n = fluid.n
+        divergence = np.empty(n)
+
+        def residual_of() -> NDArray[np.float64]:
+            _kernels.velocity_divergence(args[0], velocity, *args[1:], divergence)
+            residual = dt * divergence if source is None else source + dt * divergence
+            np.maximum(residual, 0.0, out=residual)
+            if active is not None:
+                residual[~active] = 0.0
+            return residual
+
+        residual = residual_of()
+        total = np.where(residual > 0, warm_start * memory, 0.0)
+        if np.any(total):
+            _kernels.apply_pressure(*args, total, 1.0 / dt, velocity)
+            residual = residual_of()
+        memory[:] = 0.0
+        iterations, error = 0, float(residual.mean()) if n else 0.0
+        while iterations < self.max_iterations and (
+                iterations < min_iterations or error > tolerance):
+            increment = self.relaxation * residual * self._alpha
+            _kernels.apply_pressure(*args, increment, 1.0 / dt, velocity)
+            memory += increment
+            iterations += 1
+            residual = residual_of()
+            error = float(residual.mean()) if n else 0.0
+        return iterations, error, total + memory
+
+    def divergence_solve(self, fluid: SPHFluid, velocity: NDArray[np.float64],
+                         dt: float) -> None:
+        self._factors(fluid)
+        if not self.divergence or fluid.n == 0:
+            self.divergence_iterations = 0
+            return
+        # Particles near the free surface lack neighbours; their divergence is not physical.
+        active = self._count >= (20 if fluid.dim == 3 else 7)
+        self.divergence_iterations, _, _ = self._solve(
+            fluid, velocity, dt, self._divergence_pressure, 0.5 * self.warm_start, None,
+            self.divergence_tolerance, active, min_iterations=1)
+
+    def density_solve(self, fluid: SPHFluid, velocity: NDArray[np.float64],
+                      dt: float) -> None:
+        if self._alpha.shape[0] != fluid.n:
+            self._factors(fluid)
+        if fluid.n == 0:
+            return
+        source = fluid.density / fluid.rest_density - 1.0
+        self.density_iterations, self.density_residual, total = self._solve(
+            fluid, velocity, dt, self._density_pressure, self.warm_start, source,
+            self.density_tolerance, None, self.min_iterations)
+        # Δv = −Δt Σ m_j/ρ0 (κ̂_i + κ̂_j) ∇W matches −Δt Σ m_j (p_i/ρ_i² + p_j/ρ_j²) ∇W.
+        self.pressure = total / dt**2 * fluid.density**2 / fluid.rest_density
+
+    def summary(self) -> dict[str, Any]:
+        return {"density_iterations": self.density_iterations,
+                "divergence_iterations": self.divergence_iterations,
+                "predicted_density_error": self.density_residual}
+
+    def get_state(self) -> dict[str, Any]:
+        return {"density_pressure": self._density_pressure.copy(),
+                "divergence_pressure": self._divergence_pressure.copy()}
+
+    def set_state(self, state: dict[str, Any]) -> None:
+        self._density_pressure = np.array(state["density_pressure"], dtype=np.float64)
+        self._divergence_pressure = np.array(state["divergence_pressure"], dtype=np.float64)
+
+    def reset(self) -> None:
+        self._density_pressure = np.zeros(0)
+        self._divergence_pressure = np.zeros(0)
+
+
+PRESSURE_SOLVERS: dict[str, type[PressureSolver]] = {"wcsph": WCSPH, "dfsph": DFSPH}
+"""Pressure solvers by name."""

@@ -1,0 +1,104 @@
+"""One SPH time step, written out (after SPlisHSPlasH's step sequence), with the CFL rule.
+
+Per step, from positions x and velocities v at time t:
+
+1. neighbour search and densities at x (fluid and boundary samples);
+2. the pressure solver's divergence solve on v (DFSPH; nothing for WCSPH);
+3. non-pressure accelerations: the system's forces (gravity, wind, any motes force) and
+   the fluid's viscosity;
+4. ``v* = v + Δt a``;
+5. the pressure solver's density solve on v* (WCSPH: ``v* += Δt a_p`` from the Tait
+   equation; DFSPH: the constant-density solve);
+6. ``x' = x + Δt v̂*`` (v̂ the XSPH-smoothed velocity, or v* itself), ``v' = v*``;
+7. the next step from the CFL rule ``Δt = λ · spacing / max|v'|`` (Koschier et al. 2019,
+   λ = 0.4), clamped to ``[min_step, max_step]`` and to the solver's own limit.
+
+The stepper is ``adaptive`` in the driver's sense: every step is accepted and proposes
+the next step size, and frame times are still hit exactly.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any, ClassVar
+
+import numpy as np
+from numpy.typing import NDArray
+
+from motes.ode.base import OdeSystem, StepInfo, Stepper
+from motes.sph.fluid import SPHFluid
+from motes.system import ParticleSystem
+
+__all__ = ["SPHStepper"]
+
+
+class SPHStepper(Stepper):
+    """Advance a :class:`~motes.system.ParticleSystem` of fluid particles by SPH steps.
+
+    Parameters
+    ----------
+    fluid : SPHFluid
+    courant : float
+        λ of the CFL rule.
+    min_step, max_step : float
+        Bounds of the step size, s.
+    """
+
+    name: ClassVar[str] = "sph"
+    order: ClassVar[int] = 1
+    adaptive: ClassVar[bool] = True
+
+    def __init__(self, fluid: SPHFluid, courant: float = 0.4, min_step: float = 1e-6,
+                 max_step: float = 5e-3) -> None:
+        if not (courant > 0 and 0 < min_step <= max_step):
+            raise ValueError("need courant > 0 and 0 < min_step ≤ max_step")
+        self.fluid, self.courant = fluid, courant
+        self.min_step, self.max_step = min_step, max_step
+        self._out: NDArray[np.float64] | None = None
+        self._derivative: NDArray[np.float64] | None = None
+
+    def step(self, system: OdeSystem, t: float, y: NDArray[np.float64], dt: float
+             ) -> tuple[NDArray[np.float64], StepInfo]:
+        if not isinstance(system, ParticleSystem):
+            raise TypeError("the SPH stepper advances a ParticleSystem of fluid particles")
+        fluid, particles = self.fluid, system.particles
+        n, dim = particles.n, particles.dim
+        size = n * dim
+        if self._out is None or self._out.shape != y.shape:
+            self._out, self._derivative = np.empty_like(y), np.empty_like(y)
+        out, derivative = self._out, self._derivative
+        assert derivative is not None
+        position = y[:size].reshape(n, dim)
+        fluid.update(position, particles.mass)
+        velocity = np.zeros((n, 3))
+        velocity[:, :dim] = y[size:].reshape(n, dim)
+        fluid.pressure.divergence_solve(fluid, velocity, dt)
+        # The system's forces see the divergence-free velocities, as the fluid's own do.
+        out[:size] = y[:size]
+        out[size:] = velocity[:, :dim].reshape(-1)
+        system.derivative(t, out, derivative)
+        acceleration = np.zeros((n, 3))
+        acceleration[:, :dim] = derivative[size:].reshape(n, dim)
+        fluid.nonpressure_accelerations(velocity, acceleration)
+        velocity += dt * acceleration
+        fluid.pressure.density_solve(fluid, velocity, dt)
+        moving = fluid.smoothed(velocity)
+        out[:size] = (position + dt * moving[:, :dim]).reshape(-1)
+        out[size:] = velocity[:, :dim].reshape(-1)
+        speed = float(np.sqrt((velocity**2).sum(axis=1).max())) if n else 0.0
+        return out, StepInfo(accepted=True, nfev=1, dt_next=self.next_step(speed))
+
+    def next_step(self, max_speed: float) -> float:
+        """The CFL step for the fastest particle speed, within the bounds, s."""
+        limit = self.courant * self.fluid.spacing / max_speed if max_speed > 0 else math.inf
+        limit = min(limit, self.fluid.pressure.max_step(self.fluid), self.max_step)
+        return max(self.min_step, limit)
+
+    def reset(self) -> None:
+        self.fluid.pressure.reset()
+
+    def get_state(self) -> dict[str, Any]:
+        return {"pressure": self.fluid.pressure.get_state()}
+
+    def set_state(self, state: dict[str, Any]) -> None:
+        self.fluid.pressure.set_state(state.get("pressure", {}))

@@ -1,0 +1,47 @@
+"""Boundary samples and fluid blocks: spacing, coverage and Akinci volumes."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from scipy.spatial import cKDTree
+
+from motes.mesh import TriangleMesh
+from motes.sph import SPHFluid, container_samples, fluid_block, mesh_samples, sphere_samples
+from motes.sph.boundary import boundary_volumes
+
+
+def test_fluid_block_fills_its_box_with_one_particle_per_cell():
+    block = fluid_block([0, 0, 0], [0.1, 0.05, 0.02], 0.01)
+    assert block.shape == (10 * 5 * 2, 3)
+    assert block.min() == pytest.approx(0.005) and block[:, 0].max() == pytest.approx(0.095)
+    with pytest.raises(ValueError, match="thinner than one spacing"):
+        fluid_block([0, 0], [0.1, 0.005], 0.01)
+
+
+def test_container_walls_leave_the_inside_and_the_top_open():
+    walls = container_samples([0, 0], [0.1, 0.2], 0.01, layers=2)
+    inside = np.all((walls > [0, 0]) & (walls < [0.1, 0.2]), axis=1)
+    assert not inside.any() and walls[:, 1].max() < 0.2
+    assert walls[:, 1].min() == pytest.approx(-0.015)
+
+
+def test_sphere_and_mesh_samples_are_about_one_spacing_apart():
+    spacing = 0.01
+    sphere = sphere_samples([0, 0, 0], 0.1, spacing)
+    np.testing.assert_allclose(np.linalg.norm(sphere, axis=1), 0.1)
+    square = TriangleMesh(vertices=np.array([[0, 0, 0], [0.1, 0, 0], [0.1, 0.1, 0], [0, 0.1, 0.]]),
+                          triangles=np.array([[0, 1, 2], [0, 2, 3]]))
+    for samples in (sphere, mesh_samples(square, spacing)):
+        nearest, _ = cKDTree(samples).query(samples, k=2)
+        assert 0.5 * spacing <= nearest[:, 1].min() and nearest[:, 1].max() <= 1.2 * spacing
+
+
+def test_akinci_volumes_of_a_full_lattice_are_the_lattice_volume():
+    # Deep inside a lattice the kernel sum is complete, so V_b is the fluid's own volume.
+    spacing = 0.01
+    lattice = fluid_block([0, 0], [0.2, 0.2], spacing)
+    volumes = boundary_volumes(lattice, 2 * spacing, 2)
+    centre = np.all(np.abs(lattice - 0.1) < 0.05, axis=1)
+    np.testing.assert_allclose(volumes[centre], SPHFluid(spacing=spacing, dim=2).lattice_volume)
+    assert np.all(volumes[~centre] >= volumes[centre].min() - 1e-15)

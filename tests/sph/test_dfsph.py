@@ -1,0 +1,71 @@
+"""DFSPH's factor α and the relaxed Jacobi loop, checked on a fluid block at rest."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from motes.sph import DFSPH, SPHFluid, container_samples, fluid_block
+from motes.sph import _kernels
+
+DT = 1e-3
+
+
+def _block(dim: int) -> SPHFluid:
+    spacing = 0.01
+    size = [0.05] * (dim - 1) + [0.06]
+    walls = container_samples([0.0] * dim, size[:-1] + [0.2], spacing)
+    probe = SPHFluid(spacing=spacing, dim=dim)
+    fluid = SPHFluid(spacing=spacing, dim=dim, pressure=DFSPH(), boundary=walls,
+                     boundary_volume=np.full(len(walls), probe.lattice_volume))
+    block = fluid_block([0.0] * dim, size, spacing)
+    fluid.update(block, np.full(len(block), fluid.particle_mass))
+    return fluid
+
+
+def _response(fluid: SPHFluid) -> tuple[np.ndarray, np.ndarray]:
+    """The matrix A of ``Δ(Δt div v) = −A k`` column by column, and α."""
+    solver = fluid.pressure
+    assert isinstance(solver, DFSPH)
+    alpha, count = np.empty(fluid.n), np.empty(fluid.n, np.int64)
+    args = fluid.kernel_arguments()
+    _kernels.dfsph_factors(*args, alpha, count)
+    matrix = np.empty((fluid.n, fluid.n))
+    divergence = np.empty(fluid.n)
+    for i in range(fluid.n):
+        velocity, unit = np.zeros((fluid.n, 3)), np.zeros(fluid.n)
+        unit[i] = 1.0
+        _kernels.apply_pressure(*args, unit, 1.0 / DT, velocity)
+        _kernels.velocity_divergence(args[0], velocity, *args[1:], divergence)
+        matrix[:, i] = -DT * divergence
+    return matrix, alpha
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_alpha_is_the_inverse_of_the_diagonal_response(dim):
+    matrix, alpha = _response(_block(dim))
+    np.testing.assert_allclose(np.diag(matrix) * alpha, 1.0, rtol=1e-10)
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_default_relaxation_makes_the_jacobi_loop_contract(dim):
+    matrix, alpha = _response(_block(dim))
+    eigenvalues = np.linalg.eigvals(alpha[:, None] * matrix).real
+    # Unrelaxed Jacobi (ω = 1) would amplify the top mode; ω λ must stay below 2.
+    assert eigenvalues.max() > 2.0
+    assert 0 < DFSPH().relaxation * eigenvalues.max() < 2.0
+    assert eigenvalues.min() > 0
+
+
+def test_density_solve_removes_the_compression_of_a_falling_step():
+    fluid = _block(2)
+    solver = fluid.pressure
+    velocity = np.zeros((fluid.n, 3))
+    velocity[:, 1] = -9.81 * DT  # gravity's velocity after one step from rest
+    solver.density_solve(fluid, velocity, DT)
+    divergence = np.empty(fluid.n)
+    args = fluid.kernel_arguments()
+    _kernels.velocity_divergence(args[0], velocity, *args[1:], divergence)
+    predicted = np.maximum(fluid.density / fluid.rest_density - 1 + DT * divergence, 0)
+    assert predicted.mean() <= solver.density_tolerance
+    assert solver.summary()["density_iterations"] >= solver.min_iterations

@@ -1,0 +1,76 @@
+"""A 2-D water column at rest in a tank, for every registered pressure solver.
+
+Checked against hydrostatics: the density stays at ρ0 (within 1 % for WCSPH, 0.1 % for
+DFSPH — the issue's bounds), the bottom row's pressure averages ρ g H, and no particle
+crosses a wall in 10 s.
+
+The bottom row carries the floor's load: a particle half a spacing above two rows of
+lattice wall samples feels ``2 V Σ_b V_b ∂W/∂y = 1.011 dx`` per unit pressure (2-D,
+computed from the kernel), so its pressure is the floor pressure ρ g H, not the
+pressure ρ g (H − dx/2) at its own height. The free surface's deficient neighbourhoods
+add about 0.7 dx of effective depth (+5.4 % at H = 12 dx, +3.6 % at 20 dx, measured with
+DFSPH), so the column is 20 spacings tall.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from motes.forces import Gravity
+from motes.simulation import Simulation
+from motes.sph import (
+    DFSPH,
+    PRESSURE_SOLVERS,
+    WCSPH,
+    PressureSolver,
+    SPHFluid,
+    SPHStepper,
+    container_samples,
+    fluid_block,
+)
+from motes.state import Particles
+from motes.system import ParticleSystem
+
+SPACING, WIDTH, HEIGHT, REST, G = 0.01, 0.05, 0.2, 1000.0, 9.81
+DENSITY_BOUND = {"wcsph": 0.01, "dfsph": 0.001}
+SOLVERS: dict[str, PressureSolver] = {"wcsph": WCSPH(sound_speed=20.0), "dfsph": DFSPH()}
+
+
+def _column(solver: PressureSolver) -> tuple[Simulation, SPHFluid]:
+    walls = container_samples([0.0, 0.0], [WIDTH, 2 * HEIGHT], SPACING)
+    probe = SPHFluid(spacing=SPACING, dim=2)
+    fluid = SPHFluid(spacing=SPACING, dim=2, rest_density=REST, pressure=solver,
+                     viscosity=5e-3, boundary=walls,
+                     boundary_volume=np.full(len(walls), probe.lattice_volume))
+    block = fluid_block([0.0, 0.0], [WIDTH, HEIGHT], SPACING)
+    particles = Particles(2, capacity=len(block))
+    particles.add(block, None, fluid.particle_mass)
+    system = ParticleSystem(particles=particles, forces=[Gravity(acceleration=(0.0, -G))])
+    stepper = SPHStepper(fluid, max_step=2e-3)
+    return Simulation(system=system, method=stepper, dt=1e-4, fps=20), fluid
+
+
+def test_every_solver_is_tested():
+    assert set(SOLVERS) == set(PRESSURE_SOLVERS) == set(DENSITY_BOUND)
+
+
+@pytest.mark.parametrize("name", sorted(PRESSURE_SOLVERS))
+def test_column_at_rest_holds_density_pressure_and_walls(name):
+    simulation, fluid = _column(SOLVERS[name])
+    particles = simulation.system.particles
+    worst, bottom_pressure = 0.0, []
+    for frame in range(200):  # 10 s
+        simulation.advance_frame()
+        x = particles.position
+        assert np.all((x[:, 0] > 0) & (x[:, 0] < WIDTH) & (x[:, 1] > 0)), f"leak at {frame}"
+        if frame >= 20:  # after the first second's settling
+            worst = max(worst, fluid.state_summary()["mean_density_error"])
+        if frame >= 100:
+            bottom_pressure.append(fluid.pressure.pressure[x[:, 1] < SPACING].mean())
+    assert worst < DENSITY_BOUND[name]
+    assert fluid.state_summary()["max_density_error"] < 10 * DENSITY_BOUND[name]
+    hydrostatic = REST * G * HEIGHT
+    assert abs(np.mean(bottom_pressure) / hydrostatic - 1.0) < 0.05
+    # Every particle still carries its mass: the volume is the block's, to 1 %.
+    assert abs(fluid.volume() / (WIDTH * HEIGHT) - 1.0) < 0.01
