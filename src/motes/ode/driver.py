@@ -94,7 +94,7 @@ def advance(
         raise ValueError(f"t_end {t_end} is before t {t}")
     if dt is None:
         if not isinstance(stepper, EmbeddedRK):
-            raise ValueError(f"{stepper.name} needs a first step dt")
+            raise ValueError(f"{stepper.name} needs dt (a fixed step, or the first step)")
         dt, nfev = initial_step(
             system, t, system.state(), stepper.tableau.order, stepper.rtol, stepper.atol
         )
