@@ -80,14 +80,15 @@ def _diagnostics(simulation: Simulation) -> dict[str, float | int]:
     }
 
 
-def _drive(built: BuiltScene, scene_text: str, seed: int, out: Path, total_frames: int,
-           keep_frames: int, progress: Progress | None) -> RunResult:
+def _drive(built: BuiltScene, scene_text: str, model: str, seed: int, out: Path,
+           total_frames: int, keep_frames: int, progress: Progress | None) -> RunResult:
     checkpoint_every = built.checkpoint_every
     rows = built.observables or _diagnostics
     simulation = built.simulation
     particles = simulation.system.particles
     attributes: dict[str, Any] = {
-        "motes_version": __version__, "scene": scene_text, "seed": seed, "dim": particles.dim,
+        "motes_version": __version__, "scene": scene_text, "model": model, "seed": seed,
+        "dim": particles.dim,
         "fps": simulation.fps, "bounds": built.bounds, "spheres": built.spheres,
         "segments": built.segments,
     }
@@ -132,7 +133,8 @@ def run_scene(loaded: LoadedScene, out: Path, *, frames: int | None = None,
     elif duration is not None:
         total = max(1, round(duration * built.simulation.fps))
     text = loaded.resolved_toml()
-    return _drive(built, text, scene.seed, out, total, keep_frames=0, progress=progress)
+    return _drive(built, text, scene.model, scene.seed, out, total, keep_frames=0,
+                  progress=progress)
 
 
 def resume_run(out: Path, *, frames: int | None = None,
@@ -156,7 +158,7 @@ def resume_run(out: Path, *, frames: int | None = None,
     total = frames if frames is not None else max(built.frames, done)
     if total < done:
         raise ValueError(f"the run already has {done} frames; ask for more than that")
-    return _drive(built, state["scene"], scene.seed, out, total, keep_frames=done + 1,
+    return _drive(built, state["scene"], scene.model, scene.seed, out, total, keep_frames=done + 1,
                   progress=progress)
 
 

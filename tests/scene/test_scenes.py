@@ -22,7 +22,8 @@ def test_shown_scene_loads_back_to_the_same_scene(name):
 
 SHORT = {"particles": ("simulation.frames=3",),
          "md": ("steps=6", "thermo_every=2", "lattice.cells=4"),
-         "vicsek": ("steps=6", "output_every=2"), "flock": ("simulation.frames=3",)}
+         "vicsek": ("steps=6", "output_every=2"), "flock": ("simulation.frames=3",),
+         "fluid": ("simulation.frames=3", "fluid.spacing=0.0146")}
 """Overrides that make each model's built-in scenes run three frames quickly."""
 
 
@@ -30,7 +31,8 @@ ENERGY = {"bounce": "dissipated", "jelly": "dissipated", "droplets": "conserved"
           "lj-melt": "conserved", "fire": "emitting", "fountain": "emitting",
           "fireworks": "emitting", "genesis": "emitting", "vicsek": "self-driven",
           "flock": "self-driven", "cloth": "dissipated", "rope": "conserved",
-          "bead-on-wire": "conserved", "dreams": "emitting"}
+          "bead-on-wire": "conserved", "dreams": "emitting",
+          "dam-break-2d": "dissipated"}
 """What each built-in scene does with its total energy (a new scene must say)."""
 
 

@@ -5,8 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from motes.sph import DFSPH, SPHFluid, container_samples, fluid_block
-from motes.sph import _kernels
+from motes.sph import DFSPH, SPHFluid, _kernels, container_samples, fluid_block
 
 DT = 1e-3
 
@@ -14,7 +13,7 @@ DT = 1e-3
 def _block(dim: int) -> SPHFluid:
     spacing = 0.01
     size = [0.05] * (dim - 1) + [0.06]
-    walls = container_samples([0.0] * dim, size[:-1] + [0.2], spacing)
+    walls = container_samples([0.0] * dim, [*size[:-1], 0.2], spacing)
     probe = SPHFluid(spacing=spacing, dim=dim)
     fluid = SPHFluid(spacing=spacing, dim=dim, pressure=DFSPH(), boundary=walls,
                      boundary_volume=np.full(len(walls), probe.lattice_volume))

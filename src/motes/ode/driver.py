@@ -109,6 +109,12 @@ def advance(
             h = h_proposed
             if t + h > t_end or _close(t + h, t_end):
                 h = t_end - t
+            elif t + 2 * h > t_end and not _close(t + 2 * h, t_end):
+                # Two even steps rather than a full one and a sliver: a sliver of a step
+                # is wasted work for error-controlled methods and, for projection methods
+                # (SPH's density solve corrects the whole density error within the step),
+                # a velocity spike of order error / sliver.
+                h = 0.5 * (t_end - t)
             t_next = t + h
         else:
             t_next = start + (steps_taken + 1) * dt

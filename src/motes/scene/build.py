@@ -31,6 +31,7 @@ from motes.life import Burst, Curve, Life
 from motes.mesh import load_mesh
 from motes.neighbors.grid import NeighborSearch
 from motes.scene.build_flock import build_flock_scene, build_vicsek_scene
+from motes.scene.build_fluid import build_fluid_scene
 from motes.scene.build_md import build_md_scene
 from motes.scene.built import BuiltScene
 from motes.scene.schema import (
@@ -456,6 +457,7 @@ SCENE_BUILDERS: dict[str, Callable[[SceneBase], BuiltScene]] = {
     "md": build_md_scene,
     "vicsek": build_vicsek_scene,
     "flock": build_flock_scene,
+    "fluid": build_fluid_scene,
 }
 """Builders by scene model name, beside :data:`motes.scene.schema.SCENE_MODELS`."""
 

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from itertools import product
-
 import numpy as np
 from numpy.typing import NDArray
 
@@ -12,7 +10,7 @@ from motes.boids.observables import cluster_count, nearest_neighbor_distance, po
 from motes.collide import Box, Plane, Sphere
 from motes.neighbors.grid import Domain, NeighborSearch
 from motes.projections import SpatialSort, SpeedLimit
-from motes.scene.built import BuiltScene
+from motes.scene.built import BuiltScene, box_edges
 from motes.scene.flock_schema import (
     BoxObstacle,
     FlockScene,
@@ -65,7 +63,7 @@ def build_vicsek_scene(scene: SceneBase) -> BuiltScene:
                             fps=1.0 / (scene.output_every * scene.dt))
     bounds = np.array([[0.0, 0.0, 0.0], [scene.box, scene.box, 0.0]])
     return BuiltScene(simulation=simulation, bounds=bounds, spheres=np.zeros((0, 4)),
-                      segments=_box_edges(bounds), frames=scene.steps // scene.output_every,
+                      segments=box_edges(bounds), frames=scene.steps // scene.output_every,
                       checkpoint_every=scene.checkpoint_every,
                       observables=lambda sim: _flock_row(sim, scene.radius, domain))
 
@@ -76,15 +74,6 @@ def _obstacle(spec: SphereObstacle | BoxObstacle | PlaneObstacle) -> Sphere | Pl
     if isinstance(spec, PlaneObstacle):
         return Plane(point=spec.point, normal=spec.normal)
     return Box(lower=spec.lower, upper=spec.upper, inside=False)
-
-
-def _box_edges(bounds: NDArray[np.float64]) -> NDArray[np.float64]:
-    """The 12 (or 4, when flat) edges of an axis-aligned box, shape (m, 2, 3)."""
-    corners = np.array(list(product(*zip(bounds[0], bounds[1], strict=True))))
-    corners = np.unique(corners, axis=0)
-    edges = [[a, b] for i, a in enumerate(corners) for b in corners[i + 1:]
-             if np.count_nonzero(a != b) == 1]
-    return np.array(edges, dtype=np.float64).reshape(-1, 2, 3)
 
 
 def build_flock_scene(scene: SceneBase) -> BuiltScene:
@@ -131,7 +120,7 @@ def build_flock_scene(scene: SceneBase) -> BuiltScene:
         if isinstance(shape, BoxObstacle):
             corners = np.zeros((2, 3))
             corners[0, :dim], corners[1, :dim] = shape.lower, shape.upper
-            segments.append(_box_edges(corners))
+            segments.append(box_edges(corners))
     return BuiltScene(simulation=simulation, bounds=bounds, spheres=spheres,
                       segments=np.concatenate(segments), frames=run.frames,
                       checkpoint_every=run.checkpoint_every,

@@ -4,13 +4,14 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from itertools import product
 
 import numpy as np
 from numpy.typing import NDArray
 
 from motes.simulation import Simulation
 
-__all__ = ["BuiltScene"]
+__all__ = ["BuiltScene", "box_edges"]
 
 
 @dataclass
@@ -42,3 +43,12 @@ class BuiltScene:
     frames: int
     checkpoint_every: int
     observables: Callable[[Simulation], dict[str, float | int]] | None = None
+
+
+def box_edges(bounds: NDArray[np.float64]) -> NDArray[np.float64]:
+    """The 12 (or 4, when flat) edges of an axis-aligned box, shape (m, 2, 3)."""
+    corners = np.array(list(product(*zip(bounds[0], bounds[1], strict=True))))
+    corners = np.unique(corners, axis=0)
+    edges = [[a, b] for i, a in enumerate(corners) for b in corners[i + 1:]
+             if np.count_nonzero(a != b) == 1]
+    return np.array(edges, dtype=np.float64).reshape(-1, 2, 3)

@@ -95,7 +95,9 @@ class SPHStepper(Stepper):
         return max(self.min_step, limit)
 
     def reset(self) -> None:
-        self.fluid.pressure.reset()
+        # A collider nudged a few particles: the solver's warm start is still the best
+        # guess there is (its arrays are re-sized whenever the particle count changes).
+        pass
 
     def get_state(self) -> dict[str, Any]:
         return {"pressure": self.fluid.pressure.get_state()}

@@ -1,0 +1,103 @@
+"""The 2-D dam break against Martin & Moyce's measured surge front, and its refinement study.
+
+Martin, J. C. & Moyce, W. J. (1952), "An experimental study of the collapse of liquid
+columns on a rigid horizontal plane", Phil. Trans. R. Soc. Lond. A 244, 312–324, Fig. 3:
+the front Z = x/a of a column of width a and height 2a (n² = 2) against T = t √(2g/a).
+The points below were read off the figure (as tabulated in PySPH's
+``examples/db_exp_data.py``), for their two column widths a = 2.25 in and 1.125 in.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+__all__ = ["MARTIN_MOYCE", "FrontCurve", "front_curve", "martin_moyce", "refinement_study"]
+
+MARTIN_MOYCE: dict[str, tuple[tuple[float, ...], tuple[float, ...]]] = {
+    "a = 2.25 in": ((0.832, 1.219, 1.997, 2.547, 3.345, 4.034),
+                    (1.217, 1.474, 2.292, 2.995, 4.134, 4.944)),
+    "a = 1.125 in": ((0.849, 1.212, 1.602, 2.283, 2.950, 3.598),
+                     (1.245, 1.443, 1.884, 2.689, 3.728, 4.528)),
+}
+"""(T, Z) read from Martin & Moyce 1952, Fig. 3 (n² = 2)."""
+
+WIDTH = 0.146
+"""The column width a of the built-in ``dam-break-2d`` scene, m."""
+
+
+def martin_moyce(until: float = math.inf) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Both data sets merged and sorted by T, up to ``until``: (T, Z)."""
+    points = sorted((t, z) for ts, zs in MARTIN_MOYCE.values()
+                    for t, z in zip(ts, zs, strict=True) if t <= until)
+    data = np.array(points, dtype=np.float64).reshape(-1, 2)
+    return data[:, 0], data[:, 1]
+
+
+@dataclass
+class FrontCurve:
+    """The simulated front of one run: T, Z per frame, and what it cost."""
+
+    spacing: float
+    solver: str
+    particles: int
+    T: NDArray[np.float64]
+    Z: NDArray[np.float64]
+    steps: int
+    seconds: float
+    leaked: int = 0
+    """Particles found outside the tank in any frame."""
+    extras: dict[str, Any] = field(default_factory=dict)
+
+    def at(self, T: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Z interpolated at the given T."""
+        return np.interp(T, self.T, self.Z)
+
+    def deviation(self, until: float = 3.0) -> NDArray[np.float64]:
+        """``Z_sim / Z_measured − 1`` at every measured point with T ≤ ``until``."""
+        T, Z = martin_moyce(until)
+        return self.at(T) / Z - 1.0
+
+
+def front_curve(resolution: int = 20, solver: str = "dfsph", until: float = 3.0,
+                overrides: Sequence[str] = ()) -> FrontCurve:
+    """Run the built-in ``dam-break-2d`` with ``a / resolution`` spacing up to T = ``until``."""
+    from motes.scene.build import build_scene
+    from motes.scene.load import load_scene
+
+    gravity = 9.81
+    fps = 100.0
+    duration = until / math.sqrt(2 * gravity / WIDTH)
+    frames = max(1, math.ceil(duration * fps))
+    loaded = load_scene("dam-break-2d", (f"fluid.spacing={WIDTH / resolution}",
+                                         f"fluid.solver={solver}", f"simulation.fps={fps}",
+                                         f"simulation.frames={frames}", *overrides))
+    built = build_scene(loaded.scene)
+    simulation = built.simulation
+    particles = simulation.system.particles
+    dim = particles.dim
+    lower, upper = built.bounds[0, :dim], built.bounds[1, :dim]
+    scale = math.sqrt(2 * gravity / WIDTH)
+    T, Z, leaked = [0.0], [float(particles.position[:, 0].max()) / WIDTH], 0
+    start = time.perf_counter()
+    for _ in range(frames):
+        simulation.advance_frame()
+        x = particles.position
+        leaked = max(leaked, int(np.count_nonzero(np.any((x < lower) | (x > upper), axis=1))))
+        T.append(simulation.t * scale)
+        Z.append(float(x[:, 0].max()) / WIDTH)
+    return FrontCurve(spacing=WIDTH / resolution, solver=solver, particles=particles.n,
+                      T=np.array(T), Z=np.array(Z), steps=simulation.steps,
+                      seconds=time.perf_counter() - start, leaked=leaked)
+
+
+def refinement_study(resolutions: Sequence[int] = (20, 40, 80), solver: str = "dfsph",
+                     until: float = 3.0) -> list[FrontCurve]:
+    """One :func:`front_curve` per resolution (a / spacing)."""
+    return [front_curve(r, solver, until) for r in resolutions]

@@ -1,0 +1,150 @@
+"""Build ``model = "fluid"`` scenes: fluid blocks, a tank and obstacles, stepped by SPH."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+
+import numpy as np
+from numpy.typing import NDArray
+
+from motes.collide import Box
+from motes.forces import Gravity
+from motes.mesh import load_mesh
+from motes.scene.built import BuiltScene, box_edges
+from motes.scene.fluid_schema import FluidScene
+from motes.scene.schema import SceneBase
+from motes.simulation import Simulation
+from motes.sph import (
+    DFSPH,
+    WCSPH,
+    PressureSolver,
+    SPHFluid,
+    SPHStepper,
+    container_samples,
+    fluid_block,
+    mesh_samples,
+    sphere_samples,
+)
+from motes.sph.boundary import boundary_volumes
+from motes.state import FieldSpec, Particles
+from motes.system import ParticleSystem
+
+__all__ = ["build_fluid_scene"]
+
+
+def _gravity(scene: FluidScene) -> NDArray[np.float64]:
+    if scene.gravity is not None:
+        return np.asarray(scene.gravity, dtype=np.float64)
+    gravity = np.zeros(scene.dim)
+    gravity[-1] = -9.81
+    return gravity
+
+
+def _solver(scene: FluidScene, gravity: NDArray[np.float64]) -> PressureSolver:
+    settings = scene.fluid
+    if settings.solver == "dfsph":
+        return DFSPH(density_tolerance=settings.density_tolerance,
+                     divergence_tolerance=settings.divergence_tolerance,
+                     max_iterations=settings.max_iterations)
+    sound_speed = settings.sound_speed
+    if sound_speed is None:
+        # Becker & Teschner 2007: c_s ≈ 10 v_max keeps density errors near 1 %; a column
+        # of height H falls at up to √(2 g H).
+        height = max(b.upper[-1] - b.lower[-1] for b in scene.blocks)
+        sound_speed = 10.0 * math.sqrt(2.0 * max(float(np.linalg.norm(gravity)), 1e-9) * height)
+    return WCSPH(sound_speed=sound_speed)
+
+
+def _boundary(scene: FluidScene, lattice_volume: float
+              ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Samples and volumes: the tank's lattice walls are frozen fluid, obstacles Akinci's."""
+    spacing, dim = scene.fluid.spacing, scene.dim
+    samples, volumes = [np.zeros((0, dim))], [np.zeros(0)]
+    if scene.container is not None:
+        walls = container_samples(scene.container.lower, scene.container.upper, spacing,
+                                  open_top=scene.container.open_top)
+        samples.append(walls)
+        volumes.append(np.full(len(walls), lattice_volume))
+    surfaces = [sphere_samples(s.center, s.radius, spacing, dim) for s in scene.spheres]
+    for spec in scene.meshes:
+        mesh = load_mesh(spec.path)
+        vertices = mesh.vertices * spec.scale + np.asarray(spec.offset)
+        surfaces.append(mesh_samples(type(mesh)(vertices=vertices, triangles=mesh.triangles),
+                                     spacing))
+    for surface in surfaces:
+        samples.append(surface)
+        volumes.append(boundary_volumes(surface, 2.0 * spacing, dim))
+    return np.concatenate(samples), np.concatenate(volumes)
+
+
+def _front_row(fluid: SPHFluid, axis: int | None
+               ) -> Callable[[Simulation], dict[str, float | int]]:
+    def row(sim: Simulation) -> dict[str, float | int]:
+        system = sim.system
+        summary = fluid.state_summary()
+        values: dict[str, float | int] = {
+            "frame": sim.frame, "time": sim.t, "step": sim.steps,
+            "particles": system.particles.n, "kinetic": system.kinetic_energy(),
+            "potential": system.potential_energy(sim.t),
+            "mean_density_error": summary["mean_density_error"],
+            "max_density_error": summary["max_density_error"], "volume": summary["volume"],
+            "iterations": summary.get("density_iterations", 0)}
+        if axis is not None:
+            position = system.particles.position
+            values["front"] = float(position[:, axis].max()) if len(position) else 0.0
+        return values
+    return row
+
+
+def build_fluid_scene(scene: SceneBase) -> BuiltScene:
+    """Fluid blocks at rest (or moving) in the tank; gravity; the chosen pressure solver."""
+    assert isinstance(scene, FluidScene)
+    dim, settings = scene.dim, scene.fluid
+    gravity = _gravity(scene)
+    lattice = SPHFluid(spacing=settings.spacing, dim=dim).lattice_volume
+    samples, volumes = _boundary(scene, lattice)
+    fluid = SPHFluid(spacing=settings.spacing, dim=dim, rest_density=settings.rest_density,
+                     pressure=_solver(scene, gravity), viscosity=settings.viscosity,
+                     boundary_viscosity=settings.boundary_viscosity, xsph=settings.xsph,
+                     boundary=samples, boundary_volume=volumes)
+    blocks = [fluid_block(b.lower, b.upper, settings.spacing) for b in scene.blocks]
+    count = sum(len(b) for b in blocks)
+    particles = Particles(dim, capacity=count, fields={
+        "color": FieldSpec(shape=(3,), default=0.8),
+        "radius": FieldSpec(default=0.5 * settings.spacing)})
+    for spec, block in zip(scene.blocks, blocks, strict=True):
+        velocity = None if spec.velocity is None else np.tile(spec.velocity, (len(block), 1))
+        particles.add(block, velocity, fluid.particle_mass, color=np.array(scene.color))
+    colliders = []
+    if scene.container is not None:
+        # A safety net behind the boundary samples: a lone fast particle has too few
+        # neighbours for pressure (WCSPH clamps its density to ρ0) and could otherwise
+        # cross a wall; this stops its centre at the tank's inner face.
+        upper = list(scene.container.upper)
+        if scene.container.open_top:
+            upper[-1] = 1e30
+        colliders.append(Box(lower=scene.container.lower, upper=upper, restitution=0.0))
+    system = ParticleSystem(particles=particles, forces=[Gravity(acceleration=tuple(gravity))],
+                            colliders=colliders)
+    run = scene.simulation
+    stepper = SPHStepper(fluid, courant=run.courant, min_step=run.min_step,
+                         max_step=run.max_step)
+    first = min(run.max_step, fluid.pressure.max_step(fluid))
+    simulation = Simulation(system=system, method=stepper, dt=first, fps=run.fps)
+    if scene.container is not None:
+        bounds = np.zeros((2, 3))
+        bounds[0, :dim], bounds[1, :dim] = scene.container.lower, scene.container.upper
+    else:
+        lower = np.min([b.lower for b in scene.blocks], axis=0)
+        upper = np.max([b.upper for b in scene.blocks], axis=0)
+        bounds = np.zeros((2, 3))
+        bounds[0, :dim], bounds[1, :dim] = lower, upper
+    spheres = np.array([[*s.center, *([0.0] * (3 - dim)), s.radius] for s in scene.spheres],
+                       dtype=np.float64).reshape(-1, 4)
+    axis = None if scene.front_axis is None else "xyz".index(scene.front_axis)
+    return BuiltScene(simulation=simulation, bounds=bounds, spheres=spheres,
+                      segments=box_edges(bounds) if scene.container is not None
+                      else np.zeros((0, 2, 3)),
+                      frames=run.frames, checkpoint_every=run.checkpoint_every,
+                      observables=_front_row(fluid, axis))

@@ -1,0 +1,170 @@
+"""``model = "fluid"``: an SPH fluid (WCSPH or DFSPH) in a tank, around obstacles."""
+
+from __future__ import annotations
+
+from typing import Annotated, ClassVar, Literal
+
+from pydantic import Field, model_validator
+
+from motes.scene.schema import Color, NonNegative, Positive, SceneBase, Strict, Unit, Vector
+
+__all__ = ["ContainerSpec", "FluidBlockSpec", "FluidScene", "FluidSettings", "FluidStepping",
+           "MeshBoundarySpec", "SphereBoundarySpec"]
+
+
+class FluidSettings(Strict):
+    """``[fluid]``: the SPH model (see :class:`motes.sph.SPHFluid`)."""
+
+    solver: Literal["wcsph", "dfsph"] = "dfsph"
+    """Pressure solver: weakly compressible (Tait) or divergence-free SPH."""
+    spacing: Positive
+    """Particle spacing, m (kernel support 2 × spacing)."""
+    rest_density: Positive = 1000.0
+    """ρ0, kg/m³ (kg/m² in 2-D)."""
+    viscosity: NonNegative = 1e-3
+    """Kinematic viscosity ν among fluid particles, m²/s (also WCSPH's stabiliser)."""
+    boundary_viscosity: NonNegative = 0.0
+    """ν against walls and obstacles, m²/s (0: free slip)."""
+    xsph: Unit = 0.0
+    """XSPH velocity smoothing ε."""
+    sound_speed: Positive | None = None
+    """WCSPH's c_s, m/s; default 10 √(2 g H) for the tallest fluid block."""
+    density_tolerance: Positive = 1e-4
+    """DFSPH: mean density error ending the constant-density solve."""
+    divergence_tolerance: Positive = 1e-3
+    """DFSPH: mean Δt·Dρ/Dt/ρ0 ending the divergence solve."""
+    max_iterations: Annotated[int, Field(ge=1, le=10_000)] = 100
+    """DFSPH: most iterations per solve."""
+
+
+class FluidStepping(Strict):
+    """``[simulation]``: the CFL-adaptive step and the frame schedule."""
+
+    courant: Annotated[float, Field(gt=0.0, le=1.0)] = 0.4
+    """λ of the CFL rule Δt = λ · spacing / v_max."""
+    min_step: Positive = 1e-6
+    """Smallest step, s."""
+    max_step: Positive = 5e-3
+    """Largest step, s."""
+    fps: Annotated[float, Field(gt=0.0, le=1000.0)] = 30.0
+    """Frames per second."""
+    frames: Annotated[int, Field(ge=1, le=1_000_000)] = 60
+    """Frames to run."""
+    checkpoint_every: Annotated[int, Field(ge=1)] = 30
+    """Write checkpoint.h5 every this many frames (and at the end)."""
+
+
+class FluidBlockSpec(Strict):
+    """``[[blocks]]``: a box of fluid on the lattice (particles half a spacing in)."""
+
+    vector_fields: ClassVar[tuple[str, ...]] = ("lower", "upper", "velocity")
+    lower: Vector
+    """Lower corner, m."""
+    upper: Vector
+    """Upper corner, m."""
+    velocity: Vector | None = None
+    """Initial velocity, m/s (rest when omitted)."""
+
+
+class ContainerSpec(Strict):
+    """``[container]``: a box tank, walls sampled on the fluid lattice outside it."""
+
+    vector_fields: ClassVar[tuple[str, ...]] = ("lower", "upper")
+    lower: Vector
+    """Inner lower corner, m."""
+    upper: Vector
+    """Inner upper corner, m (the top along the last axis)."""
+    open_top: bool = False
+    """Leave the top open (particles may then leave the tank)."""
+
+
+class SphereBoundarySpec(Strict):
+    """``[[spheres]]``: a solid sphere (circle in 2-D) the fluid flows around."""
+
+    vector_fields: ClassVar[tuple[str, ...]] = ("center",)
+    center: Vector
+    """Centre, m."""
+    radius: Positive
+    """Radius, m."""
+
+
+class MeshBoundarySpec(Strict):
+    """``[[meshes]]``: a triangle mesh (OBJ or PLY, 3-D) sampled as a boundary surface."""
+
+    vector_fields: ClassVar[tuple[str, ...]] = ("offset",)
+    path: str
+    """The mesh file (relative to the working folder)."""
+    scale: Positive = 1.0
+    """Multiplies the vertex coordinates."""
+    offset: Vector = Field(default_factory=lambda: [0.0, 0.0, 0.0])
+    """Added after scaling, m."""
+
+
+class FluidScene(SceneBase):
+    """SPH fluid blocks released in a tank under gravity, with optional obstacles."""
+
+    model: Literal["fluid"] = "fluid"
+    dim: Literal[2, 3] = 2
+    """Spatial dimension; the last axis is up."""
+    fluid: FluidSettings
+    """The SPH model."""
+    simulation: FluidStepping = FluidStepping()
+    """Time stepping and frames."""
+    gravity: Vector | None = None
+    """Acceleration of gravity, m/s² (default 9.81 down the last axis)."""
+    blocks: list[FluidBlockSpec] = Field(min_length=1)
+    """Fluid blocks."""
+    container: ContainerSpec | None = None
+    """The tank."""
+    spheres: list[SphereBoundarySpec] = Field(default_factory=list)
+    """Solid spheres."""
+    meshes: list[MeshBoundarySpec] = Field(default_factory=list)
+    """Solid triangle meshes (3-D)."""
+    front_axis: Literal["x", "y", "z"] | None = None
+    """Write the surge front (largest coordinate of any particle along this axis) as the
+    ``front`` column of diagnostics.csv."""
+    color: Color = Field(default_factory=lambda: [0.25, 0.55, 0.95])
+    """Particle colour (when not coloured by a field)."""
+
+    @model_validator(mode="after")
+    def _consistent(self) -> FluidScene:
+        vectors: list[tuple[str, list[float]]] = []
+        if self.gravity is not None:
+            vectors.append(("gravity", self.gravity))
+        groups: list[tuple[str, list[Strict]]] = [
+            ("blocks", list(self.blocks)), ("spheres", list(self.spheres)),
+            ("meshes", list(self.meshes)),
+            ("container", [self.container] if self.container is not None else [])]
+        for key, items in groups:
+            for index, item in enumerate(items):
+                where = key if key == "container" else f"{key}[{index}]"
+                vectors += [(f"{where}.{name}", getattr(item, name))
+                            for name in type(item).vector_fields  # type: ignore[attr-defined]
+                            if getattr(item, name) is not None]
+        for path, vector in vectors:
+            expected = 3 if path.startswith("meshes") else self.dim
+            if len(vector) != expected:
+                raise ValueError(f"{path} must have {expected} components (dim = {self.dim}), "
+                                 f"got {len(vector)}")
+        if self.meshes and self.dim != 3:
+            raise ValueError("meshes need dim = 3")
+        spacing = self.fluid.spacing
+        boxes: list[tuple[str, list[float], list[float]]] = [
+            (f"blocks[{k}]", b.lower, b.upper) for k, b in enumerate(self.blocks)]
+        if self.container is not None:
+            boxes.append(("container", self.container.lower, self.container.upper))
+        for path, lower, upper in boxes:
+            if any(hi - lo < spacing for lo, hi in zip(lower, upper, strict=True)):
+                raise ValueError(f"{path}: upper must exceed lower by at least one spacing "
+                                 f"({spacing}) on every axis")
+        if self.container is not None:
+            lo, hi = self.container.lower, self.container.upper
+            for k, block in enumerate(self.blocks):
+                if any(b < c - 1e-12 for b, c in zip(block.lower, lo, strict=True)) or any(
+                        b > c + 1e-12 for b, c in zip(block.upper, hi, strict=True)):
+                    raise ValueError(f"blocks[{k}] reaches outside the container")
+        if self.simulation.min_step > self.simulation.max_step:
+            raise ValueError("simulation.min_step exceeds simulation.max_step")
+        if self.front_axis is not None and "xyz".index(self.front_axis) >= self.dim:
+            raise ValueError(f"front_axis {self.front_axis!r} does not exist in {self.dim}-D")
+        return self

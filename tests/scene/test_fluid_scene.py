@@ -1,0 +1,50 @@
+"""``model = "fluid"`` scenes: what a run writes, resuming, and bad input."""
+
+from __future__ import annotations
+
+import csv
+
+import h5py
+import numpy as np
+import pytest
+
+from motes.runner import resume_run, run_scene
+from motes.scene.load import load_scene
+
+SMALL = ("fluid.spacing=0.0146", "simulation.frames=4")
+
+
+def test_dam_break_run_names_the_model_and_writes_the_front(tmp_path):
+    run_scene(load_scene("dam-break-2d", SMALL), tmp_path)
+    with h5py.File(tmp_path / "run.h5") as file:
+        assert file.attrs["model"] == "fluid"
+    with open(tmp_path / "diagnostics.csv") as handle:
+        rows = list(csv.DictReader(handle))
+    assert len(rows) == 5
+    front = [float(r["front"]) for r in rows]
+    assert front[0] == pytest.approx(0.146 - 0.5 * 0.0146)  # the column's face, in metres
+    assert np.all(np.diff(front) >= 0) and front[-1] > front[0]
+    assert all(float(r["mean_density_error"]) < 1e-2 for r in rows)
+
+
+def test_resumed_fluid_run_continues_bit_for_bit(tmp_path):
+    whole, part = tmp_path / "whole", tmp_path / "part"
+    run_scene(load_scene("dam-break-2d", SMALL), whole)
+    run_scene(load_scene("dam-break-2d", (*SMALL[:1], "simulation.frames=2",
+                                          "simulation.checkpoint_every=1")), part)
+    resume_run(part, frames=4)
+    with h5py.File(whole / "run.h5") as a, h5py.File(part / "run.h5") as b:
+        last = sorted(a["frames"])[-1]
+        np.testing.assert_array_equal(a["frames"][last]["position"][()],
+                                      b["frames"][last]["position"][()])
+
+
+@pytest.mark.parametrize(("override", "message"), [
+    ("blocks[0].upper=[0.7, 0.2]", "reaches outside the container"),
+    ("blocks[0].upper=[0.146, 0.2, 0.1]", "must have 2 components"),
+    ("front_axis=z", "does not exist in 2-D"),
+    ("fluid.solver=iisph", "Input should be 'wcsph' or 'dfsph'"),
+])
+def test_bad_fluid_scenes_say_what_is_wrong(override, message):
+    with pytest.raises(ValueError, match=message):
+        load_scene("dam-break-2d", (override,))
