@@ -179,6 +179,52 @@ def lab_stiffness(
     Console().print(table)
 
 
+@lab_app.command("dam-break")
+def lab_dam_break(
+    resolutions: Annotated[list[int] | None, typer.Option(
+        "--resolution", help="Particles across the column width a (repeat for a study).")
+    ] = None,
+    solver: Annotated[str, typer.Option(help="Pressure solver: wcsph or dfsph.")] = "dfsph",
+    until: Annotated[float, typer.Option(help="Last non-dimensional time T.")] = 3.0,
+    as_json: Annotated[bool, typer.Option("--json", help="Print JSON instead of a table.")] = False,
+    plot: Annotated[Path | None, typer.Option(help="Write Z(T) against the data (PNG).")] = None,
+) -> None:
+    """The 2-D dam break's surge front against Martin & Moyce (1952), under refinement."""
+    from motes.lab.dam_break import WIDTH, martin_moyce, plot_study, refinement_study, study_json
+    from motes.sph import PRESSURE_SOLVERS
+
+    chosen = resolutions or [20, 40]
+    if solver not in PRESSURE_SOLVERS:
+        fail(f"--solver must be one of {', '.join(PRESSURE_SOLVERS)}, got {solver!r}")
+    if any(not 5 <= r <= 400 for r in chosen):
+        fail(f"--resolution must be between 5 and 400, got {chosen}")
+    if not 0.5 <= until <= 3.0:
+        fail(f"--until must be in [0.5, 3] (the tank is 4a long), got {until}")
+    if plot is not None:
+        _writable_file(plot)
+    curves = refinement_study(chosen, solver, until)
+    if plot is not None:
+        plot_study(curves, plot)
+    data = study_json(curves, until)
+    if as_json:
+        _print_json(data)
+        return
+    from rich.console import Console
+    from rich.table import Table
+
+    T, Z = martin_moyce(until)
+    table = Table(title=f"dam-break-2d ({solver}): Z_motes / Z_measured − 1, a = {WIDTH} m")
+    table.add_column("a / spacing")
+    table.add_column("particles", justify="right")
+    for t, z in zip(T, Z, strict=True):
+        table.add_column(f"T={t:.2f}\nZ={z:.2f}", justify="right")
+    table.add_column("wall s", justify="right")
+    for run in data["runs"]:
+        table.add_row(str(run["resolution"]), str(run["particles"]),
+                      *(f"{d:+.1%}" for d in run["deviation"]), f"{run['seconds']:.1f}")
+    Console().print(table)
+
+
 @lab_app.command("field")
 def lab_field(
     dt: Annotated[float, typer.Option(help="Step size.")] = 0.1,

@@ -13,12 +13,14 @@ import math
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["MARTIN_MOYCE", "FrontCurve", "front_curve", "martin_moyce", "refinement_study"]
+__all__ = ["MARTIN_MOYCE", "FrontCurve", "front_curve", "martin_moyce", "plot_study",
+           "refinement_study", "study_json"]
 
 MARTIN_MOYCE: dict[str, tuple[tuple[float, ...], tuple[float, ...]]] = {
     "a = 2.25 in": ((0.832, 1.219, 1.997, 2.547, 3.345, 4.034),
@@ -101,3 +103,36 @@ def refinement_study(resolutions: Sequence[int] = (20, 40, 80), solver: str = "d
                      until: float = 3.0) -> list[FrontCurve]:
     """One :func:`front_curve` per resolution (a / spacing)."""
     return [front_curve(r, solver, until) for r in resolutions]
+
+
+def study_json(curves: Sequence[FrontCurve], until: float = 3.0) -> dict[str, Any]:
+    """The study as plain data: per run its cost and deviations from the measurements."""
+    T, Z = martin_moyce(until)
+    return {"measured": {"T": T.tolist(), "Z": Z.tolist()},
+            "runs": [{"solver": c.solver, "resolution": round(WIDTH / c.spacing),
+                      "particles": c.particles, "steps": c.steps, "seconds": c.seconds,
+                      "leaked": c.leaked, "Z_at_measured_T": c.at(T).tolist(),
+                      "deviation": c.deviation(until).tolist()} for c in curves]}
+
+
+def plot_study(curves: Sequence[FrontCurve], path: str | Path) -> None:
+    """Z against T for every run over Martin & Moyce's points (PNG)."""
+    import matplotlib as mpl
+
+    mpl.use("Agg")
+    import matplotlib.pyplot as plt
+
+    figure, axes = plt.subplots(figsize=(6.4, 4.2), dpi=110)
+    for label, (T, Z) in MARTIN_MOYCE.items():
+        axes.plot(T, Z, "o", mfc="none", label=f"Martin & Moyce 1952, {label}")
+    for curve in curves:
+        axes.plot(curve.T, curve.Z, "-",
+                  label=f"motes {curve.solver}, a/{round(WIDTH / curve.spacing)} "
+                        f"({curve.particles} particles)")
+    axes.set(xlabel="T = t √(2g/a)", ylabel="Z = front / a", xlim=(0, 3.2), ylim=(1, 4.2),
+             title="2-D dam break: surge front")
+    axes.grid(alpha=0.3)
+    axes.legend(fontsize=7)
+    figure.tight_layout()
+    figure.savefig(path)
+    plt.close(figure)

@@ -130,7 +130,8 @@ def build_fluid_scene(scene: SceneBase) -> BuiltScene:
     run = scene.simulation
     stepper = SPHStepper(fluid, courant=run.courant, min_step=run.min_step,
                          max_step=run.max_step)
-    first = min(run.max_step, fluid.pressure.max_step(fluid))
+    # Start a tenth of the largest step and let the stepper's growth limit ramp it up.
+    first = max(run.min_step, 0.1 * min(run.max_step, fluid.pressure.max_step(fluid)))
     simulation = Simulation(system=system, method=stepper, dt=first, fps=run.fps)
     if scene.container is not None:
         bounds = np.zeros((2, 3))

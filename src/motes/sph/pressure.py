@@ -127,10 +127,11 @@ class DFSPH(PressureSolver):
     Σ_j |V_j∇W_ij|²)`` (ρ0 factored out; eq. 9): the **divergence solve** at the start of
     the step drives ``Dρ/Dt`` to zero, the **constant-density solve** after the
     non-pressure forces drives the predicted density ``ρ*/ρ0 = ρ/ρ0 + Δt Σ V_j v_ij·∇W_ij``
-    to one. Each iteration adds ``κ̂_i = ω s_i α_i / Δt^k`` (``s`` the clamped residual: only
-    compression, and no divergence correction for particles with too few neighbours) and
-    moves the velocities by ``Δv_i = −Δt Σ_j V_j (κ̂_i + κ̂_j) ∇W_ij − Δt Σ_b V_b κ̂_i ∇W_ib``.
-    Both start from the previous step's pressures (warm start).
+    to one. Each iteration adds ``ω s_i α_i / Δt^k`` to ``κ̂_i``, keeping ``κ̂_i ≥ 0`` (``s``
+    the residual; no divergence correction for particles with too few neighbours), and
+    moves the velocities by ``Δv_i = −Δt Σ_j V_j (κ̂_i + κ̂_j) ∇W_ij − 2 Δt Σ_b V_b κ̂_i
+    ∇W_ib`` (the boundary carries the mirrored pressure). Both start from the previous
+    step's pressures (warm start).
 
     Parameters
     ----------
@@ -150,7 +151,7 @@ class DFSPH(PressureSolver):
         the compression-only clamp turns into jitter. ω = 0.6 damps every mode.
     warm_start : float
         Fraction of the last step's pressure the density solve starts from (the
-        divergence solve starts from half that, as SPlisHSPlasH).
+        divergence solve starts from half that).
     """
 
     name: ClassVar[str] = "dfsph"
@@ -196,16 +197,18 @@ class DFSPH(PressureSolver):
     def _solve(self, fluid: SPHFluid, velocity: NDArray[np.float64], dt: float,
                memory: NDArray[np.float64], warm_start: float,
                source: NDArray[np.float64] | None, tolerance: float,
-               active: NDArray[np.bool_] | None, min_iterations: int
-               ) -> tuple[int, float, NDArray[np.float64]]:
-        """The shared Jacobi loop; returns iterations, final mean residual and total ``k``.
+               active: NDArray[np.bool_] | None, min_iterations: int) -> tuple[int, float]:
+        """The shared projected-Jacobi loop; returns iterations and the final error.
 
-        ``k = κ̂ Δt^p`` is kept free of the step size. Residual ``s = max(source + Δt div v,
-        0)`` for the density solve (``source`` = ρ/ρ0 − 1) and ``max(Δt div v, 0)`` for the
-        divergence solve (``source`` None); ``δk = ω s α`` moves the velocities by
-        ``−(1/Δt) Σ V (δk_i + δk_j) ∇W``. The warm start applies ``warm_start × memory``
-        to the particles that are compressed now; ``memory`` then keeps this solve's own
-        increments only (as SPlisHSPlasH), so that a warm start never compounds.
+        ``k = κ̂ Δt^p`` (kept free of the step size) starts from ``warm_start × memory`` and
+        ends in ``memory``. The residual is ``s = source + Δt div v`` for the density solve
+        (``source`` = ρ/ρ0 − 1) and ``Δt div v`` for the divergence solve (``source``
+        None); each iteration sets ``k ← max(k + ω s α, 0)`` and moves the velocities by
+        ``−(1/Δt) Σ V (δk_i + δk_j) ∇W`` for the change δk. Keeping ``k ≥ 0`` rather than
+        clamping the residual (SPlisHSPlasH) lets an over-pressure left by the warm start
+        relax again, so the whole pressure can be carried over without compounding; the
+        fluid still never pulls (no tension at the free surface). The error is the mean
+        complementarity residual: compression anywhere, expansion where k > 0.
         """
         args = fluid.kernel_arguments()
         n = fluid.n
@@ -214,27 +217,33 @@ class DFSPH(PressureSolver):
         def residual_of() -> NDArray[np.float64]:
             _kernels.velocity_divergence(args[0], velocity, *args[1:], divergence)
             residual = dt * divergence if source is None else source + dt * divergence
-            np.maximum(residual, 0.0, out=residual)
             if active is not None:
                 residual[~active] = 0.0
             return residual
 
+        def error_of(residual: NDArray[np.float64]) -> float:
+            if not n:
+                return 0.0
+            return float(np.where(pressure > 0, np.abs(residual),
+                                  np.maximum(residual, 0.0)).mean())
+
+        pressure = warm_start * memory
+        if active is not None:
+            pressure[~active] = 0.0
+        if np.any(pressure):
+            _kernels.apply_pressure(*args, pressure, 1.0 / dt, velocity)
         residual = residual_of()
-        total = np.where(residual > 0, warm_start * memory, 0.0)
-        if np.any(total):
-            _kernels.apply_pressure(*args, total, 1.0 / dt, velocity)
-            residual = residual_of()
-        memory[:] = 0.0
-        iterations, error = 0, float(residual.mean()) if n else 0.0
+        iterations, error = 0, error_of(residual)
         while iterations < self.max_iterations and (
                 iterations < min_iterations or error > tolerance):
-            increment = self.relaxation * residual * self._alpha
-            _kernels.apply_pressure(*args, increment, 1.0 / dt, velocity)
-            memory += increment
+            updated = np.maximum(pressure + self.relaxation * residual * self._alpha, 0.0)
+            _kernels.apply_pressure(*args, updated - pressure, 1.0 / dt, velocity)
+            pressure = updated
             iterations += 1
             residual = residual_of()
-            error = float(residual.mean()) if n else 0.0
-        return iterations, error, total + memory
+            error = error_of(residual)
+        memory[:] = pressure
+        return iterations, error
 
     def divergence_solve(self, fluid: SPHFluid, velocity: NDArray[np.float64],
                          dt: float) -> None:
@@ -244,7 +253,7 @@ class DFSPH(PressureSolver):
             return
         # Particles near the free surface lack neighbours; their divergence is not physical.
         active = self._count >= (20 if fluid.dim == 3 else 7)
-        self.divergence_iterations, _, _ = self._solve(
+        self.divergence_iterations, _ = self._solve(
             fluid, velocity, dt, self._divergence_pressure, 0.5 * self.warm_start, None,
             self.divergence_tolerance, active, min_iterations=1)
 
@@ -255,11 +264,11 @@ class DFSPH(PressureSolver):
         if fluid.n == 0:
             return
         source = fluid.density / fluid.rest_density - 1.0
-        self.density_iterations, self.density_residual, total = self._solve(
+        self.density_iterations, self.density_residual = self._solve(
             fluid, velocity, dt, self._density_pressure, self.warm_start, source,
             self.density_tolerance, None, self.min_iterations)
         # Δv = −Δt Σ m_j/ρ0 (κ̂_i + κ̂_j) ∇W matches −Δt Σ m_j (p_i/ρ_i² + p_j/ρ_j²) ∇W.
-        self.pressure = total / dt**2 * fluid.density**2 / fluid.rest_density
+        self.pressure = self._density_pressure / dt**2 * fluid.density**2 / fluid.rest_density
 
     def summary(self) -> dict[str, Any]:
         return {"density_iterations": self.density_iterations,

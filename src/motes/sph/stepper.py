@@ -11,7 +11,8 @@ Per step, from positions x and velocities v at time t:
    equation; DFSPH: the constant-density solve);
 6. ``x' = x + Δt v̂*`` (v̂ the XSPH-smoothed velocity, or v* itself), ``v' = v*``;
 7. the next step from the CFL rule ``Δt = λ · spacing / max|v'|`` (Koschier et al. 2019,
-   λ = 0.4), clamped to ``[min_step, max_step]`` and to the solver's own limit.
+   λ = 0.4), clamped to ``[min_step, max_step]``, to the solver's own limit and to
+   ``growth ×`` the last step.
 
 The stepper is ``adaptive`` in the driver's sense: every step is accepted and proposes
 the next step size, and frame times are still hit exactly.
@@ -42,6 +43,10 @@ class SPHStepper(Stepper):
         λ of the CFL rule.
     min_step, max_step : float
         Bounds of the step size, s.
+    growth : float
+        Largest factor by which one step may exceed the last. Starting small and growing
+        gives the pressure solve steps in which to build a tall column's hydrostatic
+        pressure (a/80 dam break: Jacobi cannot do it in one 2 ms step of 100 iterations).
     """
 
     name: ClassVar[str] = "sph"
@@ -49,10 +54,10 @@ class SPHStepper(Stepper):
     adaptive: ClassVar[bool] = True
 
     def __init__(self, fluid: SPHFluid, courant: float = 0.4, min_step: float = 1e-6,
-                 max_step: float = 5e-3) -> None:
-        if not (courant > 0 and 0 < min_step <= max_step):
-            raise ValueError("need courant > 0 and 0 < min_step ≤ max_step")
-        self.fluid, self.courant = fluid, courant
+                 max_step: float = 5e-3, growth: float = 1.25) -> None:
+        if not (courant > 0 and 0 < min_step <= max_step and growth >= 1):
+            raise ValueError("need courant > 0, 0 < min_step ≤ max_step and growth ≥ 1")
+        self.fluid, self.courant, self.growth = fluid, courant, growth
         self.min_step, self.max_step = min_step, max_step
         self._out: NDArray[np.float64] | None = None
         self._derivative: NDArray[np.float64] | None = None
@@ -86,12 +91,13 @@ class SPHStepper(Stepper):
         out[:size] = (position + dt * moving[:, :dim]).reshape(-1)
         out[size:] = velocity[:, :dim].reshape(-1)
         speed = float(np.sqrt((velocity**2).sum(axis=1).max())) if n else 0.0
-        return out, StepInfo(accepted=True, nfev=1, dt_next=self.next_step(speed))
+        return out, StepInfo(accepted=True, nfev=1, dt_next=self.next_step(speed, dt))
 
-    def next_step(self, max_speed: float) -> float:
+    def next_step(self, max_speed: float, last: float = math.inf) -> float:
         """The CFL step for the fastest particle speed, within the bounds, s."""
         limit = self.courant * self.fluid.spacing / max_speed if max_speed > 0 else math.inf
-        limit = min(limit, self.fluid.pressure.max_step(self.fluid), self.max_step)
+        limit = min(limit, self.fluid.pressure.max_step(self.fluid), self.max_step,
+                    self.growth * last)
         return max(self.min_step, limit)
 
     def reset(self) -> None:
