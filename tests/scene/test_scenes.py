@@ -23,7 +23,7 @@ def test_shown_scene_loads_back_to_the_same_scene(name):
 SHORT = {"particles": ("simulation.frames=3",),
          "md": ("steps=6", "thermo_every=2", "lattice.cells=4"),
          "vicsek": ("steps=6", "output_every=2"), "flock": ("simulation.frames=3",),
-         "fluid": ("simulation.frames=3", "fluid.spacing=0.0146")}
+         "fluid": ("simulation.frames=3", "simulation.fps=1000")}
 """Overrides that make each model's built-in scenes run three frames quickly."""
 
 
@@ -32,7 +32,8 @@ ENERGY = {"bounce": "dissipated", "jelly": "dissipated", "droplets": "conserved"
           "fireworks": "emitting", "genesis": "emitting", "vicsek": "self-driven",
           "flock": "self-driven", "cloth": "dissipated", "rope": "conserved",
           "bead-on-wire": "conserved", "dreams": "emitting",
-          "dam-break-2d": "dissipated"}
+          "dam-break-2d": "dissipated", "dam-break-3d": "dissipated",
+          "double-dam-break": "dissipated"}
 """What each built-in scene does with its total energy (a new scene must say)."""
 
 

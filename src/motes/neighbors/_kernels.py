@@ -228,7 +228,7 @@ def build_rows_by_cell(sorted_position, offsets, order, table, shifts, radius, c
     dim = sorted_position.shape[1]
     radius_sq = radius * radius
     counts = np.zeros(n + 1, dtype=np.int64)
-    rows = np.empty(n * capacity, dtype=np.int64)
+    rows = np.empty(min(n, queried) * capacity, dtype=np.int64)
     for cell in nb.prange(offsets.shape[0] - 1):
         for p in range(offsets[cell], offsets[cell + 1]):
             i = order[p]
@@ -259,7 +259,7 @@ def build_rows_by_cell(sorted_position, offsets, order, table, shifts, radius, c
 
 @nb.njit(parallel=True, cache=True)
 def compact_rows(counts, rows, capacity):
-    """CSR ``(starts, neighbours)`` from fixed-size rows."""
+    """CSR ``(starts, neighbours)`` from fixed-size rows (only non-empty rows are read)."""
     n = counts.shape[0] - 1
     starts = np.cumsum(counts)
     neighbours = np.empty(starts[-1], dtype=np.int64)

@@ -97,6 +97,67 @@ def dfsph_factors(position, mass, boundary_volume, n_fluid, starts, indices, h, 
 
 
 @nb.njit(parallel=True, fastmath=True, cache=True)
+def pair_gradients(position, n_fluid, starts, indices, h, sigma, out):
+    """``∇W(x_i − x_j)`` for every listed pair of the fluid rows, shape (pairs, 3).
+
+    The Jacobi loops of DFSPH reuse them in every iteration (SPlisHSPlasH precomputes
+    them likewise).
+    """
+    for i in nb.prange(n_fluid):
+        for q in range(starts[i], starts[i + 1]):
+            g0, g1, g2, _, _, _ = _gradient(position, i, indices[q], h, sigma)
+            out[q, 0] = g0
+            out[q, 1] = g1
+            out[q, 2] = g2
+
+
+@nb.njit(parallel=True, fastmath=True, cache=True)
+def divergence_from_gradients(velocity, mass, boundary_volume, n_fluid, starts, indices,
+                              gradients, rest_density, out):
+    """:func:`velocity_divergence` with the pair gradients given."""
+    for i in nb.prange(n_fluid):
+        total = 0.0
+        for q in range(starts[i], starts[i + 1]):
+            j = indices[q]
+            if j < n_fluid:
+                volume = mass[j] / rest_density
+                v0 = velocity[i, 0] - velocity[j, 0]
+                v1 = velocity[i, 1] - velocity[j, 1]
+                v2 = velocity[i, 2] - velocity[j, 2]
+            else:
+                volume = boundary_volume[j - n_fluid]
+                v0 = velocity[i, 0]
+                v1 = velocity[i, 1]
+                v2 = velocity[i, 2]
+            total += volume * (v0 * gradients[q, 0] + v1 * gradients[q, 1]
+                               + v2 * gradients[q, 2])
+        out[i] = total
+
+
+@nb.njit(parallel=True, fastmath=True, cache=True)
+def pressure_from_gradients(mass, boundary_volume, n_fluid, starts, indices, gradients,
+                            rest_density, stiffness, scale, velocity):
+    """:func:`apply_pressure` with the pair gradients given."""
+    for i in nb.prange(n_fluid):
+        a0 = 0.0
+        a1 = 0.0
+        a2 = 0.0
+        ki = stiffness[i]
+        for q in range(starts[i], starts[i + 1]):
+            j = indices[q]
+            if j < n_fluid:
+                weight = mass[j] / rest_density * (ki + stiffness[j])
+            else:
+                weight = boundary_volume[j - n_fluid] * 2.0 * ki
+            a0 += weight * gradients[q, 0]
+            a1 += weight * gradients[q, 1]
+            a2 += weight * gradients[q, 2]
+        velocity[i, 0] -= scale * a0
+        velocity[i, 1] -= scale * a1
+        velocity[i, 2] -= scale * a2
+
+
+@nb.njit(parallel=True, fastmath=True, cache=True)
 def velocity_divergence(position, velocity, mass, boundary_volume, n_fluid, starts, indices,
                         h, sigma, rest_density, out):
     """``(Dρ/Dt)_i / ρ0 = Σ_j V_j (v_i − v_j)·∇W_ij + Σ_b V_b v_i·∇W_ib``, 1/s."""

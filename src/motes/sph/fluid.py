@@ -83,7 +83,7 @@ class SPHFluid:
                                       default_factory=lambda: np.zeros(0))
     lists: NeighborList | None = field(init=False, repr=False, default=None)
     _volume: NDArray[np.float64] = field(init=False, repr=False)
-    _near_volume: NDArray[np.float64] = field(init=False, repr=False)
+    _gradients: NDArray[np.float64] | None = field(init=False, repr=False, default=None)
     _boundary: NDArray[np.float64] = field(init=False, repr=False)
     _search: NeighborSearch = field(init=False, repr=False)
 
@@ -149,27 +149,32 @@ class SPHFluid:
     def update(self, position: NDArray[np.float64], mass: NDArray[np.float64]) -> None:
         """Neighbour lists and densities for fluid positions (n, d) and masses (n,)."""
         n = position.shape[0]
-        # Only boundary samples within a support of the fluid's bounding box can be
-        # neighbours: a tank's walls far from the water cost the search nothing.
-        near = np.zeros(len(self._boundary), dtype=bool)
-        if n and len(self._boundary):
-            lower = position.min(axis=0) - self.support
-            upper = position.max(axis=0) + self.support
-            inside = self._boundary[:, : self.dim]
-            near = np.all((inside >= lower) & (inside <= upper), axis=1)
-        self.position = np.concatenate([three_columns(position), self._boundary[near]])
-        self._near_volume = self._volume[near]
+        # Boundary samples are only found, never queried: they cost the search a place in
+        # its cells, and — spanning the tank — they keep the cell grid (and its stencil
+        # table) the same from step to step.
+        self.position = np.concatenate([three_columns(position), self._boundary])
         self.mass = mass
+        self._gradients = None
         self.lists = self._search.build(self.position[:, : self.dim], self.support, queried=n)
         self.density = np.empty(n)
-        _kernels.densities(self.position, mass, self._near_volume, n, self.lists.starts,
+        _kernels.densities(self.position, mass, self._volume, n, self.lists.starts,
                            self.lists.indices, self.support, self.sigma, self.rest_density,
                            self.density)
+
+    def pair_gradients(self) -> NDArray[np.float64]:
+        """``∇W_ij`` of every listed pair at the last update, shape (pairs, 3), computed once."""
+        assert self.lists is not None, "call update() first"
+        if self._gradients is None:
+            self._gradients = np.empty((self.lists.indices.shape[0], 3))
+            _kernels.pair_gradients(self.position, self.n, self.lists.starts,
+                                    self.lists.indices, self.support, self.sigma,
+                                    self._gradients)
+        return self._gradients
 
     def kernel_arguments(self) -> tuple[Any, ...]:
         """``(position, mass, boundary_volume, n, starts, indices, h, σ, ρ0)`` for the kernels."""
         assert self.lists is not None, "call update() first"
-        return (self.position, self.mass, self._near_volume, self.n, self.lists.starts,
+        return (self.position, self.mass, self._volume, self.n, self.lists.starts,
                 self.lists.indices, self.support, self.sigma, self.rest_density)
 
     def nonpressure_accelerations(self, velocity: NDArray[np.float64],
@@ -179,7 +184,7 @@ class SPHFluid:
             return
         assert self.lists is not None, "call update() first"
         _kernels.viscosity_accelerations(
-            self.position, velocity, self.mass, self.density, self._near_volume, self.n,
+            self.position, velocity, self.mass, self.density, self._volume, self.n,
             self.lists.starts, self.lists.indices, self.support, self.sigma,
             self.rest_density, self.viscosity, self.boundary_viscosity, self.dim, out)
 

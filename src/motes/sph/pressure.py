@@ -210,12 +210,17 @@ class DFSPH(PressureSolver):
         fluid still never pulls (no tension at the free surface). The error is the mean
         complementarity residual: compression anywhere, expansion where k > 0.
         """
-        args = fluid.kernel_arguments()
-        n = fluid.n
+        _, mass, volume, n, starts, indices, _, _, rest = fluid.kernel_arguments()
+        gradients = fluid.pair_gradients()
         divergence = np.empty(n)
 
+        def push(change: NDArray[np.float64]) -> None:
+            _kernels.pressure_from_gradients(mass, volume, n, starts, indices, gradients, rest,
+                                             change, 1.0 / dt, velocity)
+
         def residual_of() -> NDArray[np.float64]:
-            _kernels.velocity_divergence(args[0], velocity, *args[1:], divergence)
+            _kernels.divergence_from_gradients(velocity, mass, volume, n, starts, indices,
+                                               gradients, rest, divergence)
             residual = dt * divergence if source is None else source + dt * divergence
             if active is not None:
                 residual[~active] = 0.0
@@ -231,13 +236,13 @@ class DFSPH(PressureSolver):
         if active is not None:
             pressure[~active] = 0.0
         if np.any(pressure):
-            _kernels.apply_pressure(*args, pressure, 1.0 / dt, velocity)
+            push(pressure)
         residual = residual_of()
         iterations, error = 0, error_of(residual)
         while iterations < self.max_iterations and (
                 iterations < min_iterations or error > tolerance):
             updated = np.maximum(pressure + self.relaxation * residual * self._alpha, 0.0)
-            _kernels.apply_pressure(*args, updated - pressure, 1.0 / dt, velocity)
+            push(updated - pressure)
             pressure = updated
             iterations += 1
             residual = residual_of()
