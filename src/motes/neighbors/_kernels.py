@@ -267,3 +267,22 @@ def compact_rows(counts, rows, capacity):
         for q in range(starts[i + 1] - starts[i]):
             neighbours[starts[i] + q] = rows[i * capacity + q]
     return starts, neighbours
+
+
+@nb.njit(cache=True)
+def bounds(position):
+    """Per-axis minimum and maximum of ``position`` (n ≥ 1, d) in one pass.
+
+    NumPy's ``min(axis=0)`` of an (n, 3) array walks it at ~40 ns an element.
+    """
+    dim = position.shape[1]
+    low = position[0].copy()
+    high = position[0].copy()
+    for i in range(1, position.shape[0]):
+        for k in range(dim):
+            value = position[i, k]
+            if value < low[k]:
+                low[k] = value
+            elif value > high[k]:
+                high[k] = value
+    return low, high

@@ -107,10 +107,15 @@ class NeighborSearch:
         Periodic box; None means open along every axis.
     skin : float
         Verlet skin, m; 0 rebuilds at every query.
+    cell_reach : int, optional
+        Cells of ``radius / cell_reach`` searched ``cell_reach`` cells deep; by default 2
+        for large 3-D boxes (dense LJ lists: 40 % fewer candidates) and 1 otherwise.
+        SPH, with ~30 neighbours in 3-D, is faster with 1.
     """
 
     domain: Domain | None = None
     skin: float = 0.0
+    cell_reach: int | None = None
     builds: int = 0
     _lists: NeighborList | None = field(default=None, repr=False)
     _reference: NDArray[np.float64] | None = field(default=None, repr=False)
@@ -164,18 +169,20 @@ class NeighborSearch:
             lower = np.asarray(self.domain.lower, float).copy()
             extent = box.copy()
         else:
-            lower = position.min(axis=0) if n else np.zeros(dim)
-            extent = (position.max(axis=0) - lower) if n else np.ones(dim)
+            lower, extent = np.zeros(dim), np.ones(dim)
+        if n and not periodic.all():
+            # One pass for the bounds of every open axis (column-wise reductions over a
+            # strided array cost as much again).
+            low, high = _kernels.bounds(position)
+            lower = np.where(periodic, lower, low)
+            extent = np.where(periodic, extent, np.maximum(high - low, radius))
         for k in range(dim):
-            if not periodic[k] and n:
-                lower[k] = position[:, k].min()
-                extent[k] = max(position[:, k].max() - lower[k], radius)
             if periodic[k] and extent[k] < 2 * radius:
                 raise ValueError(f"periodic box length {extent[k]:.4g} along axis {k} is less "
                                  f"than twice the search radius {radius:.4g}")
         # Cells of half the radius with a 5^d block test ~40 % fewer candidates than
         # radius-sized cells with a 3^d block; fall back when the box is too small for it.
-        reach = 2 if np.all(extent / radius >= 10) and dim == 3 else 1
+        reach = self.cell_reach or (2 if np.all(extent / radius >= 10) and dim == 3 else 1)
         cells = np.maximum(1, np.floor(reach * extent / radius)).astype(np.int64)
         # Bound the number of cells by the particle count so sparse systems stay cheap.
         while np.prod(cells) > max(8 * n, 27):

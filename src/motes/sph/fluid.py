@@ -106,7 +106,7 @@ class SPHFluid:
             self._volume = np.asarray(self.boundary_volume, dtype=np.float64).reshape(-1)
             if self._volume.shape[0] != samples.shape[0] or np.any(self._volume <= 0):
                 raise ValueError("boundary_volume needs one positive volume per sample")
-        self._search = NeighborSearch(skin=0.0)
+        self._search = NeighborSearch(skin=0.0, cell_reach=1)
 
     @property
     def support(self) -> float:
