@@ -45,3 +45,24 @@ def test_akinci_volumes_of_a_full_lattice_are_the_lattice_volume():
     centre = np.all(np.abs(lattice - 0.1) < 0.05, axis=1)
     np.testing.assert_allclose(volumes[centre], SPHFluid(spacing=spacing, dim=2).lattice_volume)
     assert np.all(volumes[~centre] >= volumes[centre].min() - 1e-15)
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_fluid_lists_hold_every_fluid_and_wall_neighbour_within_the_support(dim):
+    # The fluid is searched each step, the walls from their grid binned once: together
+    # they must give exactly the pairs a k-d tree finds, also for particles above the walls.
+    spacing = 0.01
+    size = [0.05] * (dim - 1) + [0.06]
+    walls = container_samples([0.0] * dim, [*size[:-1], 0.1], spacing)
+    rng = np.random.default_rng(3)
+    block = fluid_block([0.0] * dim, size, spacing) + rng.normal(0, 1e-3, (1, dim))
+    block[:5, -1] += 0.2  # a few splashed far above the tank
+    fluid = SPHFluid(spacing=spacing, dim=dim, boundary=walls)
+    fluid.update(block, np.full(len(block), fluid.particle_mass))
+    assert fluid.lists is not None
+    points = fluid.position[:, :dim]
+    tree = cKDTree(points)
+    for i in range(fluid.n):
+        expected = set(tree.query_ball_point(points[i], fluid.support * (1 - 1e-12))) - {i}
+        listed = fluid.lists.indices[fluid.lists.starts[i]:fluid.lists.starts[i + 1]]
+        assert set(listed.tolist()) == expected and len(listed) == len(expected)

@@ -111,11 +111,16 @@ class NeighborSearch:
         Cells of ``radius / cell_reach`` searched ``cell_reach`` cells deep; by default 2
         for large 3-D boxes (dense LJ lists: 40 % fewer candidates) and 1 otherwise.
         SPH, with ~30 neighbours in 3-D, is faster with 1.
+    grid_bounds : (lower, upper), optional
+        Fixed extent of the cell grid along open axes (points outside fall into the edge
+        cells, still correctly searched). A fixed grid keeps its stencil table from build
+        to build; by default the grid spans the points' bounding box.
     """
 
     domain: Domain | None = None
     skin: float = 0.0
     cell_reach: int | None = None
+    grid_bounds: tuple[Any, Any] | None = None
     builds: int = 0
     _lists: NeighborList | None = field(default=None, repr=False)
     _reference: NDArray[np.float64] | None = field(default=None, repr=False)
@@ -173,7 +178,10 @@ class NeighborSearch:
         if n and not periodic.all():
             # One pass for the bounds of every open axis (column-wise reductions over a
             # strided array cost as much again).
-            low, high = _kernels.bounds(position)
+            if self.grid_bounds is not None:
+                low, high = (np.asarray(b, dtype=np.float64) for b in self.grid_bounds)
+            else:
+                low, high = _kernels.bounds(position)
             lower = np.where(periodic, lower, low)
             extent = np.where(periodic, extent, np.maximum(high - low, radius))
         for k in range(dim):

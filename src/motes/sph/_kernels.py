@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 
 import numba as nb
+import numpy as np
 
 
 @nb.njit(inline="always")
@@ -302,3 +303,83 @@ def xsph_velocities(position, velocity, mass, density, n_fluid, starts, indices,
         out[i, 0] = velocity[i, 0] + s0
         out[i, 1] = velocity[i, 1] + s1
         out[i, 2] = velocity[i, 2] + s2
+
+
+@nb.njit(cache=True)
+def bin_static(points, lower, cell, dims):
+    """Sort static samples into a dense grid of cells: ``(order, offsets)``.
+
+    ``offsets`` (cells + 1,) delimits each cell's run in ``order``; cells are numbered
+    x-major over ``dims`` (3 entries; 1 along unused axes).
+    """
+    count = points.shape[0]
+    total = dims[0] * dims[1] * dims[2]
+    key = np.empty(count, dtype=np.int64)
+    for p in range(count):
+        c0 = min(max(int((points[p, 0] - lower[0]) / cell), 0), dims[0] - 1)
+        c1 = min(max(int((points[p, 1] - lower[1]) / cell), 0), dims[1] - 1)
+        c2 = min(max(int((points[p, 2] - lower[2]) / cell), 0), dims[2] - 1)
+        key[p] = (c0 * dims[1] + c1) * dims[2] + c2
+    order = np.argsort(key, kind="mergesort")
+    offsets = np.zeros(total + 1, dtype=np.int64)
+    for p in range(count):
+        offsets[key[p] + 1] += 1
+    for c in range(total):
+        offsets[c + 1] += offsets[c]
+    return order, offsets
+
+
+@nb.njit(inline="always")
+def _static_cell_range(x, lower, cell, dims, k):
+    c = int(np.floor((x - lower[k]) / cell))
+    return max(c - 1, 0), min(c + 1, dims[k] - 1)
+
+
+@nb.njit(parallel=True, fastmath=True, cache=True)
+def merge_static_neighbours(position, n_fluid, fluid_starts, fluid_indices, samples, order,
+                            offsets, lower, cell, dims, radius):
+    """CSR lists of each fluid particle: its fluid neighbours, then the static samples
+    within ``radius`` (numbered ``n_fluid + sample``). Cells of the static grid are at least
+    ``radius`` wide, so the 3^d block around a particle's cell holds every candidate."""
+    radius_sq = radius * radius
+    counts = np.zeros(n_fluid + 1, dtype=np.int64)
+    for i in nb.prange(n_fluid):
+        found = fluid_starts[i + 1] - fluid_starts[i]
+        a0, b0 = _static_cell_range(position[i, 0], lower, cell, dims, 0)
+        a1, b1 = _static_cell_range(position[i, 1], lower, cell, dims, 1)
+        a2, b2 = _static_cell_range(position[i, 2], lower, cell, dims, 2)
+        for c0 in range(a0, b0 + 1):
+            for c1 in range(a1, b1 + 1):
+                for c2 in range(a2, b2 + 1):
+                    c = (c0 * dims[1] + c1) * dims[2] + c2
+                    for q in range(offsets[c], offsets[c + 1]):
+                        b = order[q]
+                        d0 = position[i, 0] - samples[b, 0]
+                        d1 = position[i, 1] - samples[b, 1]
+                        d2 = position[i, 2] - samples[b, 2]
+                        if d0 * d0 + d1 * d1 + d2 * d2 < radius_sq:
+                            found += 1
+        counts[i + 1] = found
+    starts = np.cumsum(counts)
+    indices = np.empty(starts[-1], dtype=np.int64)
+    for i in nb.prange(n_fluid):
+        slot = starts[i]
+        for q in range(fluid_starts[i], fluid_starts[i + 1]):
+            indices[slot] = fluid_indices[q]
+            slot += 1
+        a0, b0 = _static_cell_range(position[i, 0], lower, cell, dims, 0)
+        a1, b1 = _static_cell_range(position[i, 1], lower, cell, dims, 1)
+        a2, b2 = _static_cell_range(position[i, 2], lower, cell, dims, 2)
+        for c0 in range(a0, b0 + 1):
+            for c1 in range(a1, b1 + 1):
+                for c2 in range(a2, b2 + 1):
+                    c = (c0 * dims[1] + c1) * dims[2] + c2
+                    for q in range(offsets[c], offsets[c + 1]):
+                        b = order[q]
+                        d0 = position[i, 0] - samples[b, 0]
+                        d1 = position[i, 1] - samples[b, 1]
+                        d2 = position[i, 2] - samples[b, 2]
+                        if d0 * d0 + d1 * d1 + d2 * d2 < radius_sq:
+                            indices[slot] = n_fluid + b
+                            slot += 1
+    return starts, indices

@@ -84,6 +84,10 @@ class SPHFluid:
     lists: NeighborList | None = field(init=False, repr=False, default=None)
     _volume: NDArray[np.float64] = field(init=False, repr=False)
     _gradients: NDArray[np.float64] | None = field(init=False, repr=False, default=None)
+    _grid_lower: NDArray[np.float64] = field(init=False, repr=False)
+    _grid_dims: NDArray[np.int64] = field(init=False, repr=False)
+    _grid_order: NDArray[np.int64] = field(init=False, repr=False)
+    _grid_offsets: NDArray[np.int64] = field(init=False, repr=False)
     _boundary: NDArray[np.float64] = field(init=False, repr=False)
     _search: NeighborSearch = field(init=False, repr=False)
 
@@ -107,6 +111,21 @@ class SPHFluid:
             if self._volume.shape[0] != samples.shape[0] or np.any(self._volume <= 0):
                 raise ValueError("boundary_volume needs one positive volume per sample")
         self._search = NeighborSearch(skin=0.0, cell_reach=1)
+        # The samples never move: bin them once into cells a support wide, and each step
+        # only the fluid is sorted and searched (SPlisHSPlasH's static point sets).
+        self._grid_lower = np.zeros(3)
+        self._grid_dims = np.ones(3, dtype=np.int64)
+        if len(self._boundary):
+            self._grid_lower = self._boundary.min(axis=0) - self.support
+            span = self._boundary.max(axis=0) + self.support - self._grid_lower
+            self._grid_dims = np.maximum(1, np.ceil(span / self.support)).astype(np.int64)
+        self._grid_order, self._grid_offsets = _kernels.bin_static(
+            self._boundary, self._grid_lower, self.support, self._grid_dims)
+        if len(self._boundary):
+            # The fluid's own grid spans the walls' box, fixed: its stencil is built once.
+            self._search.grid_bounds = (self._grid_lower[: self.dim],
+                                        (self._grid_lower + self._grid_dims * self.support)
+                                        [: self.dim])
 
     @property
     def support(self) -> float:
@@ -149,13 +168,16 @@ class SPHFluid:
     def update(self, position: NDArray[np.float64], mass: NDArray[np.float64]) -> None:
         """Neighbour lists and densities for fluid positions (n, d) and masses (n,)."""
         n = position.shape[0]
-        # Boundary samples are only found, never queried: they cost the search a place in
-        # its cells, and — spanning the tank — they keep the cell grid (and its stencil
-        # table) the same from step to step.
-        self.position = np.concatenate([three_columns(position), self._boundary])
+        if self.position.shape[0] != n + len(self._boundary):
+            self.position = np.concatenate([np.zeros((n, 3)), self._boundary])
+        self.position[:n, : self.dim] = position
         self.mass = mass
         self._gradients = None
-        self.lists = self._search.build(self.position[:, : self.dim], self.support, queried=n)
+        fluid = self._search.build(np.ascontiguousarray(position), self.support)
+        starts, indices = _kernels.merge_static_neighbours(
+            self.position, n, fluid.starts, fluid.indices, self._boundary, self._grid_order,
+            self._grid_offsets, self._grid_lower, self.support, self._grid_dims, self.support)
+        self.lists = NeighborList(starts=starts, indices=indices, radius=self.support)
         self.density = np.empty(n)
         _kernels.densities(self.position, mass, self._volume, n, self.lists.starts,
                            self.lists.indices, self.support, self.sigma, self.rest_density,
