@@ -63,6 +63,9 @@ def test_fluid_lists_hold_every_fluid_and_wall_neighbour_within_the_support(dim)
     points = fluid.position[:, :dim]
     tree = cKDTree(points)
     for i in range(fluid.n):
-        expected = set(tree.query_ball_point(points[i], fluid.support * (1 - 1e-12))) - {i}
+        # Pairs exactly one support apart (the lattice has them) may go either way: W = 0.
+        inner = set(tree.query_ball_point(points[i], fluid.support * (1 - 1e-9))) - {i}
+        outer = set(tree.query_ball_point(points[i], fluid.support * (1 + 1e-9))) - {i}
         listed = fluid.lists.indices[fluid.lists.starts[i]:fluid.lists.starts[i + 1]]
-        assert set(listed.tolist()) == expected and len(listed) == len(expected)
+        assert inner <= set(listed.tolist()) <= outer
+        assert len(set(listed.tolist())) == len(listed)
