@@ -29,13 +29,17 @@ def _response(fluid: SPHFluid) -> tuple[np.ndarray, np.ndarray]:
     alpha, count = np.empty(fluid.n), np.empty(fluid.n, np.int64)
     args = fluid.kernel_arguments()
     _kernels.dfsph_factors(*args, alpha, count)
+    _, mass, volume, n, starts, indices, _, _, rest = args
+    gradients = fluid.pair_gradients()
     matrix = np.empty((fluid.n, fluid.n))
     divergence = np.empty(fluid.n)
     for i in range(fluid.n):
         velocity, unit = np.zeros((fluid.n, 3)), np.zeros(fluid.n)
         unit[i] = 1.0
-        _kernels.apply_pressure(*args, unit, 1.0 / DT, velocity)
-        _kernels.velocity_divergence(args[0], velocity, *args[1:], divergence)
+        _kernels.apply_pressure(mass, volume, n, starts, indices, gradients, rest, unit,
+                                1.0 / DT, velocity)
+        _kernels.velocity_divergence(velocity, mass, volume, n, starts, indices, gradients,
+                                     rest, divergence)
         matrix[:, i] = -DT * divergence
     return matrix, alpha
 
@@ -63,8 +67,9 @@ def test_density_solve_removes_the_compression_of_a_falling_step():
     velocity[:, 1] = -9.81 * DT  # gravity's velocity after one step from rest
     solver.density_solve(fluid, velocity, DT)
     divergence = np.empty(fluid.n)
-    args = fluid.kernel_arguments()
-    _kernels.velocity_divergence(args[0], velocity, *args[1:], divergence)
+    _, mass, volume, n, starts, indices, _, _, rest = fluid.kernel_arguments()
+    _kernels.velocity_divergence(velocity, mass, volume, n, starts, indices,
+                                 fluid.pair_gradients(), rest, divergence)
     predicted = np.maximum(fluid.density / fluid.rest_density - 1 + DT * divergence, 0)
     assert predicted.mean() <= solver.density_tolerance
     assert solver.summary()["density_iterations"] >= solver.min_iterations

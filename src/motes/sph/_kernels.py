@@ -113,9 +113,12 @@ def pair_gradients(position, n_fluid, starts, indices, h, sigma, out):
 
 
 @nb.njit(parallel=True, fastmath=True, cache=True)
-def divergence_from_gradients(velocity, mass, boundary_volume, n_fluid, starts, indices,
-                              gradients, rest_density, out):
-    """:func:`velocity_divergence` with the pair gradients given."""
+def velocity_divergence(velocity, mass, boundary_volume, n_fluid, starts, indices,
+                        gradients, rest_density, out):
+    """``(Dρ/Dt)_i / ρ0 = Σ_j V_j (v_i − v_j)·∇W_ij + Σ_b V_b v_i·∇W_ib``, 1/s.
+
+    ``gradients`` from :func:`pair_gradients`.
+    """
     for i in nb.prange(n_fluid):
         total = 0.0
         for q in range(starts[i], starts[i + 1]):
@@ -136,9 +139,18 @@ def divergence_from_gradients(velocity, mass, boundary_volume, n_fluid, starts, 
 
 
 @nb.njit(parallel=True, fastmath=True, cache=True)
-def pressure_from_gradients(mass, boundary_volume, n_fluid, starts, indices, gradients,
-                            rest_density, stiffness, scale, velocity):
-    """:func:`apply_pressure` with the pair gradients given."""
+def apply_pressure(mass, boundary_volume, n_fluid, starts, indices, gradients,
+                   rest_density, stiffness, scale, velocity):
+    """``v_i −= scale (Σ_j V_j (k_i + k_j) ∇W_ij + Σ_b V_b 2 k_i ∇W_ib)`` (DFSPH corrections).
+
+    ``k`` is the pressure value ``κ̂`` of the solve times its time factor (see
+    motes.sph.pressure). Boundary samples carry the mirrored pressure ``k_b = k_i``
+    (Akinci et al. 2012, as in the WCSPH force): a zero normal pressure gradient at the
+    wall, so that the pressure next to a floor is the hydrostatic ρgH (SPlisHSPlasH's
+    DFSPH counts ``k_i`` once, which treats the wall as a zero-pressure region and
+    doubles the pressure of the fluid's bottom row).
+    ``gradients`` from :func:`pair_gradients`.
+    """
     for i in nb.prange(n_fluid):
         a0 = 0.0
         a1 = 0.0
@@ -153,61 +165,6 @@ def pressure_from_gradients(mass, boundary_volume, n_fluid, starts, indices, gra
             a0 += weight * gradients[q, 0]
             a1 += weight * gradients[q, 1]
             a2 += weight * gradients[q, 2]
-        velocity[i, 0] -= scale * a0
-        velocity[i, 1] -= scale * a1
-        velocity[i, 2] -= scale * a2
-
-
-@nb.njit(parallel=True, fastmath=True, cache=True)
-def velocity_divergence(position, velocity, mass, boundary_volume, n_fluid, starts, indices,
-                        h, sigma, rest_density, out):
-    """``(Dρ/Dt)_i / ρ0 = Σ_j V_j (v_i − v_j)·∇W_ij + Σ_b V_b v_i·∇W_ib``, 1/s."""
-    for i in nb.prange(n_fluid):
-        total = 0.0
-        for q in range(starts[i], starts[i + 1]):
-            j = indices[q]
-            g0, g1, g2, _, _, _ = _gradient(position, i, j, h, sigma)
-            if j < n_fluid:
-                volume = mass[j] / rest_density
-                v0 = velocity[i, 0] - velocity[j, 0]
-                v1 = velocity[i, 1] - velocity[j, 1]
-                v2 = velocity[i, 2] - velocity[j, 2]
-            else:
-                volume = boundary_volume[j - n_fluid]
-                v0 = velocity[i, 0]
-                v1 = velocity[i, 1]
-                v2 = velocity[i, 2]
-            total += volume * (v0 * g0 + v1 * g1 + v2 * g2)
-        out[i] = total
-
-
-@nb.njit(parallel=True, fastmath=True, cache=True)
-def apply_pressure(position, mass, boundary_volume, n_fluid, starts, indices, h, sigma,
-                   rest_density, stiffness, scale, velocity):
-    """``v_i −= scale (Σ_j V_j (k_i + k_j) ∇W_ij + Σ_b V_b 2 k_i ∇W_ib)`` (DFSPH corrections).
-
-    ``k`` is the pressure value ``κ̂`` of the solve times its time factor (see
-    motes.sph.pressure). Boundary samples carry the mirrored pressure ``k_b = k_i``
-    (Akinci et al. 2012, as in the WCSPH force): a zero normal pressure gradient at the
-    wall, so that the pressure next to a floor is the hydrostatic ρgH (SPlisHSPlasH's
-    DFSPH counts ``k_i`` once, which treats the wall as a zero-pressure region and
-    doubles the pressure of the fluid's bottom row).
-    """
-    for i in nb.prange(n_fluid):
-        a0 = 0.0
-        a1 = 0.0
-        a2 = 0.0
-        ki = stiffness[i]
-        for q in range(starts[i], starts[i + 1]):
-            j = indices[q]
-            g0, g1, g2, _, _, _ = _gradient(position, i, j, h, sigma)
-            if j < n_fluid:
-                weight = mass[j] / rest_density * (ki + stiffness[j])
-            else:
-                weight = boundary_volume[j - n_fluid] * 2.0 * ki
-            a0 += weight * g0
-            a1 += weight * g1
-            a2 += weight * g2
         velocity[i, 0] -= scale * a0
         velocity[i, 1] -= scale * a1
         velocity[i, 2] -= scale * a2

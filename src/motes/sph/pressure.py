@@ -215,11 +215,11 @@ class DFSPH(PressureSolver):
         divergence = np.empty(n)
 
         def push(change: NDArray[np.float64]) -> None:
-            _kernels.pressure_from_gradients(mass, volume, n, starts, indices, gradients, rest,
+            _kernels.apply_pressure(mass, volume, n, starts, indices, gradients, rest,
                                              change, 1.0 / dt, velocity)
 
         def residual_of() -> NDArray[np.float64]:
-            _kernels.divergence_from_gradients(velocity, mass, volume, n, starts, indices,
+            _kernels.velocity_divergence(velocity, mass, volume, n, starts, indices,
                                                gradients, rest, divergence)
             residual = dt * divergence if source is None else source + dt * divergence
             if active is not None:
