@@ -171,12 +171,12 @@ def apply_pressure(mass, boundary_volume, n_fluid, starts, indices, gradients,
 
 
 @nb.njit(parallel=True, fastmath=True, cache=True)
-def pressure_accelerations(position, mass, density, pressure, boundary_volume, n_fluid,
-                           starts, indices, h, sigma, rest_density, out):
+def pressure_accelerations(mass, density, pressure, boundary_volume, n_fluid, starts,
+                           indices, gradients, rest_density, out):
     """Symmetric pressure acceleration (Becker & Teschner 2007), boundary pressure mirrored.
 
     ``a_i = −Σ_j m_j (p_i/ρ_i² + p_j/ρ_j²) ∇W_ij − Σ_b ρ0 V_b (p_i/ρ_i² + p_i/ρ0²) ∇W_ib``
-    (Akinci et al. 2012).
+    (Akinci et al. 2012); ``gradients`` from :func:`pair_gradients`.
     """
     for i in nb.prange(n_fluid):
         a0 = 0.0
@@ -185,7 +185,7 @@ def pressure_accelerations(position, mass, density, pressure, boundary_volume, n
         pi = pressure[i] / (density[i] * density[i])
         for q in range(starts[i], starts[i + 1]):
             j = indices[q]
-            g0, g1, g2, _, _, _ = _gradient(position, i, j, h, sigma)
+            g0, g1, g2 = gradients[q, 0], gradients[q, 1], gradients[q, 2]
             if j < n_fluid:
                 factor = mass[j] * (pi + pressure[j] / (density[j] * density[j]))
             else:
@@ -201,13 +201,13 @@ def pressure_accelerations(position, mass, density, pressure, boundary_volume, n
 
 @nb.njit(parallel=True, fastmath=True, cache=True)
 def viscosity_accelerations(position, velocity, mass, density, boundary_volume, n_fluid,
-                            starts, indices, h, sigma, rest_density, viscosity,
-                            boundary_viscosity, dim, out):
+                            starts, indices, gradients, h, viscosity, boundary_viscosity,
+                            dim, out):
     """Laminar viscosity of kinematic viscosity ν by Monaghan's (2005) Laplacian estimate.
 
     ``a_i = 2(d+2) ν Σ_j (m_j/ρ_j) (v_ij·x_ij)/(|x_ij|² + 0.01 h²) ∇W_ij``, plus the same
     term with ``ν_b`` against boundary samples at rest (Akinci et al. 2012's friction;
-    ``ν_b = 0`` is free slip). Adds into ``out``.
+    ``ν_b = 0`` is free slip). Adds into ``out``; ``gradients`` from :func:`pair_gradients`.
     """
     for i in nb.prange(n_fluid):
         a0 = 0.0
@@ -215,8 +215,11 @@ def viscosity_accelerations(position, velocity, mass, density, boundary_volume, 
         a2 = 0.0
         for q in range(starts[i], starts[i + 1]):
             j = indices[q]
-            g0, g1, g2, d0, d1, d2 = _gradient(position, i, j, h, sigma)
+            d0 = position[i, 0] - position[j, 0]
+            d1 = position[i, 1] - position[j, 1]
+            d2 = position[i, 2] - position[j, 2]
             r2 = d0 * d0 + d1 * d1 + d2 * d2
+            g0, g1, g2 = gradients[q, 0], gradients[q, 1], gradients[q, 2]
             if j < n_fluid:
                 v0 = velocity[i, 0] - velocity[j, 0]
                 v1 = velocity[i, 1] - velocity[j, 1]

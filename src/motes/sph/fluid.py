@@ -207,8 +207,8 @@ class SPHFluid:
         assert self.lists is not None, "call update() first"
         _kernels.viscosity_accelerations(
             self.position, velocity, self.mass, self.density, self._volume, self.n,
-            self.lists.starts, self.lists.indices, self.support, self.sigma,
-            self.rest_density, self.viscosity, self.boundary_viscosity, self.dim, out)
+            self.lists.starts, self.lists.indices, self.pair_gradients(), self.support,
+            self.viscosity, self.boundary_viscosity, self.dim, out)
 
     def smoothed(self, velocity: NDArray[np.float64]) -> NDArray[np.float64]:
         """XSPH velocities (n, 3) (``velocity`` itself when ``xsph`` is 0)."""

@@ -108,10 +108,10 @@ class WCSPH(PressureSolver):
                       dt: float) -> None:
         ratio = np.maximum(fluid.density / fluid.rest_density, 1.0)
         self.pressure = self.stiffness(fluid.rest_density) * (ratio**self.exponent - 1.0)
-        position, mass, volume, n, starts, indices, h, sigma, rest = fluid.kernel_arguments()
+        _, mass, volume, n, starts, indices, _, _, rest = fluid.kernel_arguments()
         acceleration = np.empty((n, 3))
-        _kernels.pressure_accelerations(position, mass, fluid.density, self.pressure, volume,
-                                        n, starts, indices, h, sigma, rest, acceleration)
+        _kernels.pressure_accelerations(mass, fluid.density, self.pressure, volume, n, starts,
+                                        indices, fluid.pair_gradients(), rest, acceleration)
         velocity += dt * acceleration
 
     def max_step(self, fluid: SPHFluid) -> float:
