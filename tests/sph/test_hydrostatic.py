@@ -7,8 +7,8 @@ crosses a wall in 10 s.
 The bottom row carries the floor's load: a particle half a spacing above two rows of
 lattice wall samples feels ``2 V Σ_b V_b ∂W/∂y = 1.011 dx`` per unit pressure (2-D,
 computed from the kernel), so its pressure is the floor pressure ρ g H, not the
-pressure ρ g (H − dx/2) at its own height. Measured over the last 5 s: +2.9 % (WCSPH)
-and −3.6 % (DFSPH); worst mean density error after the first second 0.45 % and 0.029 %.
+pressure ρ g (H − dx/2) at its own height. Measured over the last 5 s: +2.5 % (WCSPH)
+and +2.3 % (DFSPH); worst mean density error after the first second 0.45 % and 0.027 %.
 The column is 20 spacings tall: the free surface's thin neighbourhoods shift the pressure
 by a fraction of a spacing's depth, a larger share of a shorter column.
 """

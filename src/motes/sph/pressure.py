@@ -200,9 +200,11 @@ class DFSPH(PressureSolver):
                active: NDArray[np.bool_] | None, min_iterations: int) -> tuple[int, float]:
         """The shared projected-Jacobi loop; returns iterations and the final error.
 
-        ``k = κ̂ Δt^p`` (kept free of the step size) starts from ``warm_start × memory`` and
-        ends in ``memory``. The residual is ``s = source + Δt div v`` for the density solve
-        (``source`` = ρ/ρ0 − 1) and ``Δt div v`` for the divergence solve (``source``
+        ``k = κ̂ Δt²`` starts from ``warm_start × memory × Δt²`` and ends in ``memory`` as
+        ``κ̂`` (carrying k itself would scale the pressure by (Δt_old/Δt)² whenever the
+        step changes: a frame's closing half steps started at 4× the pressure, a jitter
+        of ±60 % in a resting column). The residual is ``s = source + Δt div v`` for the
+        density solve (``source`` = ρ/ρ0 − 1) and ``Δt div v`` for the divergence solve (``source``
         None); each iteration sets ``k ← max(k + ω s α, 0)`` and moves the velocities by
         ``−(1/Δt) Σ V (δk_i + δk_j) ∇W`` for the change δk. Keeping ``k ≥ 0`` rather than
         clamping the residual (SPlisHSPlasH) lets an over-pressure left by the warm start
@@ -232,7 +234,9 @@ class DFSPH(PressureSolver):
             return float(np.where(pressure > 0, np.abs(residual),
                                   np.maximum(residual, 0.0)).mean())
 
-        pressure = warm_start * memory
+        # The memory is κ̂ = k / Δt², the pressure itself: a step of another size (the two
+        # half steps that end a frame) starts from the same pressure, not the same k.
+        pressure = warm_start * memory * dt**2
         if active is not None:
             pressure[~active] = 0.0
         if np.any(pressure):
@@ -247,7 +251,7 @@ class DFSPH(PressureSolver):
             iterations += 1
             residual = residual_of()
             error = error_of(residual)
-        memory[:] = pressure
+        memory[:] = pressure / dt**2
         return iterations, error
 
     def divergence_solve(self, fluid: SPHFluid, velocity: NDArray[np.float64],
@@ -273,7 +277,7 @@ class DFSPH(PressureSolver):
             fluid, velocity, dt, self._density_pressure, self.warm_start, source,
             self.density_tolerance, None, self.min_iterations)
         # Δv = −Δt Σ m_j/ρ0 (κ̂_i + κ̂_j) ∇W matches −Δt Σ m_j (p_i/ρ_i² + p_j/ρ_j²) ∇W.
-        self.pressure = self._density_pressure / dt**2 * fluid.density**2 / fluid.rest_density
+        self.pressure = self._density_pressure * fluid.density**2 / fluid.rest_density
 
     def summary(self) -> dict[str, Any]:
         return {"density_iterations": self.density_iterations,
