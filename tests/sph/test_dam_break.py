@@ -5,7 +5,7 @@ columns on a rigid horizontal plane", Phil. Trans. R. Soc. Lond. A 244 (1952) 31
 Fig. 3, n² = 2 (see :mod:`motes.lab.dam_break`). Stated tolerance: the simulated front
 is within 20 % of every measured point with T ≤ 3 and not behind it by more than 5 %.
 SPH and grid solvers alike run ahead of these measurements (the experiment's gate took
-time to open); at a/20 and a/40 motes leads by 10–18 % (docs/sph.md has the study).
+time to open); from a/20 to a/80 motes leads by 9–20 % (docs/sph.md has the study).
 """
 
 from __future__ import annotations
