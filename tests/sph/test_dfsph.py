@@ -27,10 +27,10 @@ def _response(fluid: SPHFluid) -> tuple[np.ndarray, np.ndarray]:
     solver = fluid.pressure
     assert isinstance(solver, DFSPH)
     alpha, count = np.empty(fluid.n), np.empty(fluid.n, np.int64)
-    args = fluid.kernel_arguments()
-    _kernels.dfsph_factors(*args, alpha, count)
-    _, mass, volume, n, starts, indices, _, _, rest = args
+    position, mass, volume, n, starts, indices, h, sigma, rest = fluid.kernel_arguments()
     gradients = fluid.pair_gradients()
+    _kernels.dfsph_factors(position, mass, volume, n, starts, indices, h, sigma, rest,
+                           alpha, count)
     matrix = np.empty((fluid.n, fluid.n))
     divergence = np.empty(fluid.n)
     for i in range(fluid.n):

@@ -12,7 +12,7 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -55,7 +55,6 @@ class FrontCurve:
     seconds: float
     leaked: int = 0
     """Particles found outside the tank in any frame."""
-    extras: dict[str, Any] = field(default_factory=dict)
 
     def at(self, T: NDArray[np.float64]) -> NDArray[np.float64]:
         """Z interpolated at the given T."""

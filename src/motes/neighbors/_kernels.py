@@ -115,10 +115,9 @@ def _visit(p, sorted_position, cell_of_sorted, offsets, order, table, periodic, 
 
 
 @nb.njit(parallel=True, fastmath=True, cache=True)
-def build_lists(position, cell_of, offsets, order, table, periodic, box, radius, queried):
+def build_lists(position, cell_of, offsets, order, table, periodic, box, radius):
     """CSR neighbour lists ``(starts (n+1,), neighbours)`` by a counting pass and a filling
-    pass, with the nearest image taken per pair (works for any number of cells). Only
-    points ``< queried`` get lists (the others are only found as neighbours)."""
+    pass, with the nearest image taken per pair (works for any number of cells)."""
     n = position.shape[0]
     radius_sq = radius * radius
     sorted_position = np.empty_like(position)
@@ -129,15 +128,13 @@ def build_lists(position, cell_of, offsets, order, table, periodic, box, radius,
     counts = np.zeros(n + 1, dtype=np.int64)
     dummy = np.empty(0, dtype=np.int64)
     for p in nb.prange(n):
-        if order[p] < queried:
-            counts[order[p] + 1] = _visit(p, sorted_position, cell_of_sorted, offsets, order,
-                                          table, periodic, box, radius_sq, dummy, 0, False)
+        counts[order[p] + 1] = _visit(p, sorted_position, cell_of_sorted, offsets, order, table,
+                                      periodic, box, radius_sq, dummy, 0, False)
     starts = np.cumsum(counts)
     neighbours = np.empty(starts[-1], dtype=np.int64)
     for p in nb.prange(n):
-        if order[p] < queried:
-            _visit(p, sorted_position, cell_of_sorted, offsets, order, table, periodic, box,
-                   radius_sq, neighbours, starts[order[p]], True)
+        _visit(p, sorted_position, cell_of_sorted, offsets, order, table, periodic, box,
+               radius_sq, neighbours, starts[order[p]], True)
     return starts, neighbours
 
 
@@ -216,24 +213,20 @@ def neighbour_cells(cells, periodic, reach, box):
 
 
 @nb.njit(parallel=True, fastmath=True, cache=True)
-def build_rows_by_cell(sorted_position, offsets, order, table, shifts, radius, capacity,
-                       queried):
+def build_rows_by_cell(sorted_position, offsets, order, table, shifts, radius, capacity):
     """One pass over home cells into fixed rows; returns (counts (n+1,), rows (n·capacity,)).
 
     Atoms of one home cell share their candidate cells, which stay in cache; periodic
-    images come from the per-cell shifts, so the inner loop has no wrapping. Only points
-    ``< queried`` get rows.
+    images come from the per-cell shifts, so the inner loop has no wrapping.
     """
     n = sorted_position.shape[0]
     dim = sorted_position.shape[1]
     radius_sq = radius * radius
     counts = np.zeros(n + 1, dtype=np.int64)
-    rows = np.empty(min(n, queried) * capacity, dtype=np.int64)
+    rows = np.empty(n * capacity, dtype=np.int64)
     for cell in nb.prange(offsets.shape[0] - 1):
         for p in range(offsets[cell], offsets[cell + 1]):
             i = order[p]
-            if i >= queried:
-                continue
             x0 = sorted_position[p, 0]
             x1 = sorted_position[p, 1]
             x2 = sorted_position[p, 2] if dim == 3 else 0.0
@@ -259,7 +252,7 @@ def build_rows_by_cell(sorted_position, offsets, order, table, shifts, radius, c
 
 @nb.njit(parallel=True, cache=True)
 def compact_rows(counts, rows, capacity):
-    """CSR ``(starts, neighbours)`` from fixed-size rows (only non-empty rows are read)."""
+    """CSR ``(starts, neighbours)`` from fixed-size rows."""
     n = counts.shape[0] - 1
     starts = np.cumsum(counts)
     neighbours = np.empty(starts[-1], dtype=np.int64)

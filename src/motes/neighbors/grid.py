@@ -156,15 +156,9 @@ class NeighborSearch:
         self._reference = position.copy()
         return self._lists
 
-    def build(self, position: NDArray[np.float64], radius: float,
-              queried: int | None = None) -> NeighborList:
-        """Fresh lists of every pair closer than ``radius``.
-
-        With ``queried``, only the first ``queried`` points get lists (of neighbours among
-        all points); the rest have empty rows — static samples that are only ever found.
-        """
+    def build(self, position: NDArray[np.float64], radius: float) -> NeighborList:
+        """Fresh lists of every pair closer than ``radius``."""
         n, dim = position.shape
-        asked = n if queried is None else int(queried)
         periodic, box = self._arrays(dim)
         if self.domain is not None and periodic.any():
             # The kernels take one nearest-image shift per axis: start from wrapped positions.
@@ -209,12 +203,11 @@ class NeighborSearch:
         if fast:
             # Positions in cell order, so every candidate cell is a contiguous block.
             counts, rows = _kernels.build_rows_by_cell(position[order], offsets, order, table,
-                                                       shifts, radius, self._capacity,
-                                                       asked)
+                                                       shifts, radius, self._capacity)
             if counts.max() <= self._capacity:
                 lists = _kernels.compact_rows(counts, rows, self._capacity)
         starts, indices = lists if lists is not None else _kernels.build_lists(
-            position, cell_of, offsets, order, table, periodic, box, radius, asked)
+            position, cell_of, offsets, order, table, periodic, box, radius)
         # Next time, one pass into rows a little longer than the longest list seen.
         longest = int(np.max(np.diff(starts))) if n else 0
         self._capacity = int(1.25 * longest) + 8

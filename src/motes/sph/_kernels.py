@@ -295,6 +295,31 @@ def _static_cell_range(x, lower, cell, dims, k):
     return max(c - 1, 0), min(c + 1, dims[k] - 1)
 
 
+@nb.njit(inline="always")
+def _scan_static(i, position, n_fluid, samples, order, offsets, lower, cell, dims, radius_sq,
+                 out, slot, write):
+    """Static samples within the radius of fluid particle i: counted, and written from
+    ``out[slot]`` as ``n_fluid + sample`` when ``write``; returns the count."""
+    found = 0
+    a0, b0 = _static_cell_range(position[i, 0], lower, cell, dims, 0)
+    a1, b1 = _static_cell_range(position[i, 1], lower, cell, dims, 1)
+    a2, b2 = _static_cell_range(position[i, 2], lower, cell, dims, 2)
+    for c0 in range(a0, b0 + 1):
+        for c1 in range(a1, b1 + 1):
+            for c2 in range(a2, b2 + 1):
+                c = (c0 * dims[1] + c1) * dims[2] + c2
+                for q in range(offsets[c], offsets[c + 1]):
+                    b = order[q]
+                    d0 = position[i, 0] - samples[b, 0]
+                    d1 = position[i, 1] - samples[b, 1]
+                    d2 = position[i, 2] - samples[b, 2]
+                    if d0 * d0 + d1 * d1 + d2 * d2 < radius_sq:
+                        if write:
+                            out[slot + found] = n_fluid + b
+                        found += 1
+    return found
+
+
 @nb.njit(parallel=True, fastmath=True, cache=True)
 def merge_static_neighbours(position, n_fluid, fluid_starts, fluid_indices, samples, order,
                             offsets, lower, cell, dims, radius):
@@ -303,23 +328,11 @@ def merge_static_neighbours(position, n_fluid, fluid_starts, fluid_indices, samp
     ``radius`` wide, so the 3^d block around a particle's cell holds every candidate."""
     radius_sq = radius * radius
     counts = np.zeros(n_fluid + 1, dtype=np.int64)
+    none = np.empty(0, dtype=np.int64)
     for i in nb.prange(n_fluid):
-        found = fluid_starts[i + 1] - fluid_starts[i]
-        a0, b0 = _static_cell_range(position[i, 0], lower, cell, dims, 0)
-        a1, b1 = _static_cell_range(position[i, 1], lower, cell, dims, 1)
-        a2, b2 = _static_cell_range(position[i, 2], lower, cell, dims, 2)
-        for c0 in range(a0, b0 + 1):
-            for c1 in range(a1, b1 + 1):
-                for c2 in range(a2, b2 + 1):
-                    c = (c0 * dims[1] + c1) * dims[2] + c2
-                    for q in range(offsets[c], offsets[c + 1]):
-                        b = order[q]
-                        d0 = position[i, 0] - samples[b, 0]
-                        d1 = position[i, 1] - samples[b, 1]
-                        d2 = position[i, 2] - samples[b, 2]
-                        if d0 * d0 + d1 * d1 + d2 * d2 < radius_sq:
-                            found += 1
-        counts[i + 1] = found
+        counts[i + 1] = fluid_starts[i + 1] - fluid_starts[i] + _scan_static(
+            i, position, n_fluid, samples, order, offsets, lower, cell, dims, radius_sq,
+            none, 0, False)
     starts = np.cumsum(counts)
     indices = np.empty(starts[-1], dtype=np.int64)
     for i in nb.prange(n_fluid):
@@ -327,19 +340,6 @@ def merge_static_neighbours(position, n_fluid, fluid_starts, fluid_indices, samp
         for q in range(fluid_starts[i], fluid_starts[i + 1]):
             indices[slot] = fluid_indices[q]
             slot += 1
-        a0, b0 = _static_cell_range(position[i, 0], lower, cell, dims, 0)
-        a1, b1 = _static_cell_range(position[i, 1], lower, cell, dims, 1)
-        a2, b2 = _static_cell_range(position[i, 2], lower, cell, dims, 2)
-        for c0 in range(a0, b0 + 1):
-            for c1 in range(a1, b1 + 1):
-                for c2 in range(a2, b2 + 1):
-                    c = (c0 * dims[1] + c1) * dims[2] + c2
-                    for q in range(offsets[c], offsets[c + 1]):
-                        b = order[q]
-                        d0 = position[i, 0] - samples[b, 0]
-                        d1 = position[i, 1] - samples[b, 1]
-                        d2 = position[i, 2] - samples[b, 2]
-                        if d0 * d0 + d1 * d1 + d2 * d2 < radius_sq:
-                            indices[slot] = n_fluid + b
-                            slot += 1
+        _scan_static(i, position, n_fluid, samples, order, offsets, lower, cell, dims,
+                     radius_sq, indices, slot, True)
     return starts, indices

@@ -25,15 +25,12 @@ from typing import TYPE_CHECKING, Any, ClassVar
 import numpy as np
 from numpy.typing import NDArray
 
-from motes.sph import _kernels as _compiled
+from motes.sph import _kernels
 
 if TYPE_CHECKING:
     from motes.sph.fluid import SPHFluid
 
 __all__ = ["DFSPH", "PRESSURE_SOLVERS", "WCSPH", "PressureSolver"]
-
-# The kernels take the fluid's argument tuple unpacked, which Numba's typing stubs reject.
-_kernels: Any = _compiled
 
 
 class PressureSolver(ABC):
@@ -186,10 +183,10 @@ class DFSPH(PressureSolver):
             raise ValueError("need 1 ≤ min_iterations ≤ max_iterations")
 
     def _factors(self, fluid: SPHFluid) -> None:
-        args = fluid.kernel_arguments()
-        n = fluid.n
+        position, mass, volume, n, starts, indices, h, sigma, rest = fluid.kernel_arguments()
         self._alpha, self._count = np.empty(n), np.empty(n, np.int64)
-        _kernels.dfsph_factors(*args, self._alpha, self._count)
+        _kernels.dfsph_factors(position, mass, volume, n, starts, indices, h, sigma, rest,
+                               self._alpha, self._count)
         for name in ("_density_pressure", "_divergence_pressure"):
             if getattr(self, name).shape[0] != n:
                 setattr(self, name, np.zeros(n))
