@@ -51,12 +51,12 @@ def test_alpha_is_the_inverse_of_the_diagonal_response(dim):
 
 
 @pytest.mark.parametrize("dim", [2, 3])
-def test_default_relaxation_makes_the_jacobi_loop_contract(dim):
+def test_chebyshev_spectrum_bounds_the_jacobi_matrix(dim):
     matrix, alpha = _response(_block(dim))
     eigenvalues = np.linalg.eigvals(alpha[:, None] * matrix).real
-    # Unrelaxed Jacobi (ω = 1) would amplify the top mode; ω λ must stay below 2.
+    # Unrelaxed Jacobi (ω = 1) would amplify the top mode; Chebyshev needs an upper bound.
     assert eigenvalues.max() > 2.0
-    assert 0 < DFSPH().relaxation * eigenvalues.max() < 2.0
+    assert eigenvalues.max() < DFSPH().spectrum[1]
     assert eigenvalues.min() > 0
 
 

@@ -120,14 +120,15 @@ class DFSPH(PressureSolver):
     """Divergence-free SPH (Bender & Koschier, "Divergence-Free SPH for Incompressible and
     Viscous Fluids", TVCG 2017).
 
-    Two Jacobi-style solves per step share the factor ``α_i = 1/(|Σ_j V_j∇W_ij|² +
+    Two solves per step share the factor ``α_i = 1/(|Σ_j V_j∇W_ij|² +
     Σ_j |V_j∇W_ij|²)`` (ρ0 factored out; eq. 9): the **divergence solve** at the start of
     the step drives ``Dρ/Dt`` to zero, the **constant-density solve** after the
     non-pressure forces drives the predicted density ``ρ*/ρ0 = ρ/ρ0 + Δt Σ V_j v_ij·∇W_ij``
-    to one. Each iteration adds ``ω s_i α_i / Δt^k`` to ``κ̂_i``, keeping ``κ̂_i ≥ 0`` (``s``
-    the residual; no divergence correction for particles with too few neighbours), and
-    moves the velocities by ``Δv_i = −Δt Σ_j V_j (κ̂_i + κ̂_j) ∇W_ij − 2 Δt Σ_b V_b κ̂_i
-    ∇W_ib`` (the boundary carries the mirrored pressure). Both start from the previous
+    to one. Each iteration changes ``κ̂_i`` by a Chebyshev-accelerated Jacobi update built
+    from ``s_i α_i / Δt^k``, keeping ``κ̂_i ≥ 0`` (``s`` the residual; no divergence
+    correction for particles with too few neighbours), and moves the velocities by
+    ``Δv_i = −Δt Σ_j V_j (κ̂_i + κ̂_j) ∇W_ij − 2 Δt Σ_b V_b κ̂_i ∇W_ib`` (the boundary
+    carries the mirrored pressure). Both start from the previous
     step's pressures (warm start).
 
     Parameters
@@ -140,12 +141,16 @@ class DFSPH(PressureSolver):
         Bounds of each solve.
     divergence : bool
         Run the divergence solve at all.
-    relaxation : float
-        ω of the relaxed Jacobi update ``δk = ω s α``. The Jacobi iteration matrix
-        ``diag(α) A`` of a fluid at rest on a lattice has eigenvalues up to 2.17 (2-D)
-        and 2.62 (3-D) (measured, ``tests/sph``): beyond 2, the unrelaxed loop
-        (ω = 1, as in SPlisHSPlasH) amplifies the highest-frequency pressure mode, which
-        the compression-only clamp turns into jitter. ω = 0.6 damps every mode.
+    spectrum : tuple of float
+        ``(low, high)``: the interval the Chebyshev iteration assumes for the eigenvalues
+        of the Jacobi-preconditioned pressure matrix ``diag(α) A``. ``high`` must bound
+        them (a fluid at rest on a lattice reaches 2.08 in 2-D and 2.50 in 3-D, measured
+        in ``tests/sph``; beyond 2 the unrelaxed Jacobi loop of SPlisHSPlasH amplifies the
+        highest-frequency mode); modes below ``low`` still converge, only more slowly.
+        ``low`` = 0.01 suits columns of some tens of particles: in a resting column 20
+        spacings tall the density solve takes 16 iterations on average where relaxed
+        Jacobi (ω = 0.6) took 79 and hit its limit every third step, which left the
+        bottom pressure in a limit cycle of ±47 % around ρgH (now ±3 %).
     warm_start : float
         Fraction of the last step's pressure the density solve starts from (the
         divergence solve starts from half that).
@@ -157,7 +162,7 @@ class DFSPH(PressureSolver):
     min_iterations: int = 2
     max_iterations: int = 100
     divergence: bool = True
-    relaxation: float = 0.6
+    spectrum: tuple[float, float] = (0.01, 2.8)
     warm_start: float = 1.0
     density_iterations: int = field(init=False, default=0)
     divergence_iterations: int = field(init=False, default=0)
@@ -177,8 +182,10 @@ class DFSPH(PressureSolver):
     def __post_init__(self) -> None:
         if not (self.density_tolerance > 0 and self.divergence_tolerance > 0):
             raise ValueError("tolerances must be > 0")
-        if not 0 < self.relaxation < 2:
-            raise ValueError(f"relaxation must be in (0, 2), got {self.relaxation}")
+        low, high = self.spectrum
+        if not 0 < low < high:
+            raise ValueError(f"spectrum must be (low, high) with 0 < low < high, got "
+                             f"{self.spectrum}")
         if not 1 <= self.min_iterations <= self.max_iterations:
             raise ValueError("need 1 ≤ min_iterations ≤ max_iterations")
 
@@ -195,17 +202,20 @@ class DFSPH(PressureSolver):
                memory: NDArray[np.float64], warm_start: float,
                source: NDArray[np.float64] | None, tolerance: float,
                active: NDArray[np.bool_] | None, min_iterations: int) -> tuple[int, float]:
-        """The shared projected-Jacobi loop; returns iterations and the final error.
+        """The shared projected Chebyshev-Jacobi loop; returns iterations and the final error.
 
         ``k = κ̂ Δt²`` starts from ``warm_start × memory × Δt²`` and ends in ``memory`` as
         ``κ̂`` (carrying k itself would scale the pressure by (Δt_old/Δt)² whenever the
         step changes: a frame's closing half steps started at 4× the pressure, a jitter
         of ±60 % in a resting column). The residual is ``s = source + Δt div v`` for the
-        density solve (``source`` = ρ/ρ0 − 1) and ``Δt div v`` for the divergence solve (``source``
-        None); each iteration sets ``k ← max(k + ω s α, 0)`` and moves the velocities by
-        ``−(1/Δt) Σ V (δk_i + δk_j) ∇W`` for the change δk. Keeping ``k ≥ 0`` rather than
-        clamping the residual (SPlisHSPlasH) lets an over-pressure left by the warm start
-        relax again, so the whole pressure can be carried over without compounding; the
+        density solve (``source`` = ρ/ρ0 − 1) and ``Δt div v`` for the divergence solve
+        (``source`` None); each iteration sets ``k ← max(k + d, 0)`` and moves the
+        velocities by ``−(1/Δt) Σ V (δk_i + δk_j) ∇W`` for the change δk, where the
+        direction ``d`` mixes the last change and the preconditioned residual ``α s`` with
+        Chebyshev's weights for the spectrum (``d = α s / θ`` at first: Jacobi relaxed by
+        1/θ); an iteration that raises the error restarts the recurrence. Keeping ``k ≥ 0``
+        rather than clamping the residual (SPlisHSPlasH) lets an over-pressure left by the
+        warm start relax again, so the whole pressure can be carried over without compounding; the
         fluid still never pulls (no tension at the free surface). The error is the mean
         complementarity residual: compression anywhere, expansion where k > 0.
         """
@@ -240,14 +250,32 @@ class DFSPH(PressureSolver):
             push(pressure)
         residual = residual_of()
         iterations, error = 0, error_of(residual)
+        # Chebyshev semi-iteration on the Jacobi-preconditioned system diag(α) A
+        # (Saad, "Iterative Methods for Sparse Linear Systems", 2003, Alg. 12.1) with the
+        # spectrum taken as [low, high]: θ its centre, δ its half width.
+        low, high = self.spectrum
+        centre, half_width = (high + low) / 2, (high - low) / 2
+        sigma = centre / half_width
+        rho = 1.0 / sigma
+        direction = residual * self._alpha / centre
         while iterations < self.max_iterations and (
                 iterations < min_iterations or error > tolerance):
-            updated = np.maximum(pressure + self.relaxation * residual * self._alpha, 0.0)
-            push(updated - pressure)
+            updated = np.maximum(pressure + direction, 0.0)
+            change = updated - pressure
+            push(change)
             pressure = updated
             iterations += 1
             residual = residual_of()
-            error = error_of(residual)
+            error, last_error = error_of(residual), error
+            if error > last_error:
+                # The projection onto k ≥ 0 broke the recurrence (the active set moved):
+                # restart from a plain Jacobi step, which never grows the error.
+                rho, direction = 1.0 / sigma, residual * self._alpha / centre
+                continue
+            rho_next = 1.0 / (2.0 * sigma - rho)
+            direction = (rho_next * rho) * change + (2.0 * rho_next / half_width) * (
+                residual * self._alpha)
+            rho = rho_next
         memory[:] = pressure / dt**2
         return iterations, error
 
