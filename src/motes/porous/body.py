@@ -1,0 +1,250 @@
+"""A porous solid sampled on a lattice, with the water it holds and moves.
+
+Each sample i is a cube (square in 2-D) of side ``d`` and volume ``V = d^dim`` holding
+pore water ``w_i ∈ [0, ρ_w φ V]`` (saturation ``S_i = w_i / (ρ_w φ V)`` stays in [0, 1])
+and, beyond that, buffered water ``b_i ≥ 0`` (a film or puddle the pores have no room
+for). Water moves between face neighbours down the potential (Richards' equation)
+
+``Φ_i = p_c(S_i) + ψ_i − ρ_w g·x_i``,
+
+``p_c`` the capillary pressure of the material (suction, ≤ 0), ``ψ_i = |g| b_i /
+d^(dim−1)`` the pressure of the buffered water's head, and ``−ρ_w g·x`` gravity's
+potential, by two-point Darcy fluxes (see :mod:`motes.porous._kernels`). Faces with no
+neighbour in gravity's direction are **seepage faces**: a saturated sample there loses
+water at the Darcy rate ``ρ_w (K/μ)(2ψ/d + ρ_w |g|) d^(dim−1)`` into its **drip** store,
+and a drop falls when that store reaches one fluid particle's mass.
+
+Finite volumes on the lattice instead of an SPH Laplacian between samples (Lenaerts et
+al. 2008; REFERENCES §1.2): the two-point flux is exact for Darcy flow on a lattice and
+needs no kernel correction at the body's faces, and a static or rigidly moving lattice
+keeps its face table for good.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from motes.porous import _kernels
+from motes.porous.material import PorousMaterial
+
+__all__ = ["PorousBody", "lattice_faces"]
+
+
+def lattice_faces(position: NDArray[np.float64], spacing: float) -> NDArray[np.int64]:
+    """Face neighbours of lattice samples, shape (n, 2·dim): (−x, +x, −y, +y[, −z, +z]).
+
+    −1 where a face has no neighbour (the body's surface).
+    """
+    n, dim = position.shape
+    cells = np.rint((position - position.min(axis=0)) / spacing).astype(np.int64)
+    shape = cells.max(axis=0) + 3  # one empty cell of padding on every side
+    index = np.full(tuple(shape), -1, dtype=np.int64)
+    padded = cells + 1
+    index[tuple(padded.T)] = np.arange(n)
+    if np.count_nonzero(index >= 0) != n:
+        raise ValueError("porous samples must lie on distinct lattice cells of the spacing")
+    faces = np.empty((n, 2 * dim), dtype=np.int64)
+    for axis in range(dim):
+        for side, step in enumerate((-1, 1)):
+            neighbour = padded.copy()
+            neighbour[:, axis] += step
+            faces[:, 2 * axis + side] = index[tuple(neighbour.T)]
+    return faces
+
+
+@dataclass(kw_only=True, eq=False)
+class PorousBody:
+    """A static porous solid: lattice samples, their material and water.
+
+    Parameters
+    ----------
+    position : array_like, shape (n, dim)
+        Sample centres on a lattice of the spacing, m.
+    spacing : float
+        Lattice spacing d, m.
+    material : PorousMaterial
+    gravity : array_like, shape (dim,)
+        Gravitational acceleration, m/s².
+    initial_saturation : float or array_like
+        Saturation at the start, in [0, 1].
+    reservoir : array_like of bool, shape (n,), optional
+        Samples held saturated (a water table); the water they supply is counted in
+        :attr:`supplied` so that the books still balance.
+
+    Attributes
+    ----------
+    water, buffer, drip : ndarray, shape (n,)
+        Pore water, buffered water and the drop forming below a seepage face, kg (kg/m
+        in 2-D).
+    """
+
+    position: NDArray[np.float64]
+    spacing: float
+    material: PorousMaterial
+    gravity: NDArray[np.float64]
+    initial_saturation: ArrayLike = 0.0
+    reservoir: NDArray[np.bool_] | None = None
+    water: NDArray[np.float64] = field(init=False)
+    buffer: NDArray[np.float64] = field(init=False)
+    drip: NDArray[np.float64] = field(init=False)
+    supplied: float = field(init=False, default=0.0)
+    faces: NDArray[np.int64] = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        self.position = np.ascontiguousarray(self.position, dtype=np.float64)
+        if self.position.ndim != 2 or self.position.shape[1] not in (2, 3):
+            raise ValueError("porous sample positions must have shape (n, 2) or (n, 3)")
+        if not self.spacing > 0:
+            raise ValueError(f"porous spacing must be > 0, got {self.spacing}")
+        n, dim = self.position.shape
+        self.gravity = np.asarray(self.gravity, dtype=np.float64).reshape(dim)
+        start = np.broadcast_to(np.asarray(self.initial_saturation, dtype=np.float64), (n,))
+        if np.any((start < 0) | (start > 1)):
+            raise ValueError("initial saturation must lie in [0, 1]")
+        self.faces = lattice_faces(self.position, self.spacing)
+        self.water = start * self.capacity
+        self.buffer = np.zeros(n)
+        self.drip = np.zeros(n)
+        self.reservoir = (np.zeros(n, dtype=bool) if self.reservoir is None
+                          else np.asarray(self.reservoir, dtype=bool).reshape(n))
+        self.water[self.reservoir] = self.capacity
+        self._seepage = self._seepage_faces()
+        self._scratch = np.empty(n), np.empty(n)
+
+    # -- geometry --------------------------------------------------------------------------
+
+    @property
+    def n(self) -> int:
+        return int(self.position.shape[0])
+
+    @property
+    def dim(self) -> int:
+        return int(self.position.shape[1])
+
+    @property
+    def volume(self) -> float:
+        """Volume of one sample, m³ (m² in 2-D)."""
+        return float(self.spacing**self.dim)
+
+    @property
+    def capacity(self) -> float:
+        """Pore water one sample holds when saturated, ``ρ_w φ V``, kg."""
+        return self.material.water_density * self.material.porosity * self.volume
+
+    @property
+    def surface(self) -> NDArray[np.bool_]:
+        """Samples with at least one open face."""
+        return np.asarray((self.faces < 0).any(axis=1))
+
+    def outward_normals(self) -> NDArray[np.float64]:
+        """Unit outward normals of surface samples (sum of open faces), 0 inside, (n, dim)."""
+        normal = np.zeros((self.n, self.dim))
+        for axis in range(self.dim):
+            normal[:, axis] = ((self.faces[:, 2 * axis + 1] < 0).astype(float)
+                               - (self.faces[:, 2 * axis] < 0))
+        length = np.linalg.norm(normal, axis=1, keepdims=True)
+        return np.divide(normal, length, out=np.zeros_like(normal), where=length > 0)
+
+    def _seepage_faces(self) -> NDArray[np.bool_]:
+        """Samples whose face in gravity's direction is open (bottom faces)."""
+        g = self.gravity
+        if not np.any(g):
+            return np.zeros(self.n, dtype=bool)
+        axis = int(np.argmax(np.abs(g)))
+        side = 1 if g[axis] > 0 else 0
+        return np.asarray(self.faces[:, 2 * axis + side] < 0)
+
+    # -- water -----------------------------------------------------------------------------
+
+    @property
+    def saturation(self) -> NDArray[np.float64]:
+        """Pore saturation S ∈ [0, 1], shape (n,)."""
+        return np.asarray(np.clip(self.water / self.capacity, 0.0, 1.0))
+
+    def total_water(self) -> float:
+        """Pore, buffered and dripping water together, kg."""
+        return float(self.water.sum() + self.buffer.sum() + self.drip.sum())
+
+    def potential(self) -> NDArray[np.float64]:
+        """``Φ = p_c(S) + ψ − ρ_w g·x``, Pa, shape (n,)."""
+        head = np.linalg.norm(self.gravity) * self.buffer / self.spacing ** (self.dim - 1)
+        return (self.material.capillary_pressure(self.saturation) + head
+                - self.material.water_density * (self.position @ self.gravity))
+
+    def stable_step(self) -> float:
+        """Largest explicit transport step, s: every face's rate times 2·dim below 1.
+
+        The rates per face of the three terms of Φ: capillary ``K p_e / (μ φ d²)``,
+        buffered head ``ρ_w K |g| / (μ d)`` and gravity's upwinded ``n K ρ_w |g| /
+        (μ φ d)`` (n the relative-permeability exponent).
+        """
+        m, d = self.material, self.spacing
+        g = float(np.linalg.norm(self.gravity))
+        base = m.permeability / m.water_viscosity
+        rate = max(base * m.entry_suction / (m.porosity * d * d),
+                   base * m.water_density * g / d,
+                   m.relative_permeability_exponent * base * m.water_density * g
+                   / (m.porosity * d))
+        return 0.8 / (2 * self.dim * rate) if rate > 0 else float("inf")
+
+    def transport(self, dt: float) -> None:
+        """Move water inside the body for ``dt`` seconds (sub-stepped to stay stable)."""
+        steps = max(1, int(np.ceil(dt / self.stable_step())))
+        for _ in range(steps):
+            self._transport_step(dt / steps)
+
+    def _transport_step(self, dt: float) -> None:
+        m = self.material
+        total = self.water + self.buffer
+        saturation, potential = self.saturation, self.potential()
+        conductance = m.water_density * m.permeability * self.spacing ** (self.dim - 2) \
+            / m.water_viscosity
+        scale, change = self._scratch
+        _kernels.donor_scale(potential, total, saturation, self.faces, conductance,
+                             m.relative_permeability_exponent, dt, scale)
+        _kernels.face_fluxes(potential, saturation, self.faces, conductance,
+                             m.relative_permeability_exponent, dt, scale, change)
+        total += change
+        # Seepage: a saturated bottom sample drains into its drop at the Darcy rate.
+        g = float(np.linalg.norm(self.gravity))
+        head = g * self.buffer / self.spacing ** (self.dim - 1)
+        draining = self._seepage & (self.water >= self.capacity) & (total > 0)
+        rate = (m.water_density * m.permeability / m.water_viscosity
+                * (2 * head / self.spacing + m.water_density * g)
+                * self.spacing ** (self.dim - 1))
+        seep = np.where(draining, np.minimum(rate * dt, total), 0.0)
+        total -= seep
+        self.drip += seep
+        self._split(np.maximum(total, 0.0))
+        if self.reservoir is not None and self.reservoir.any():
+            held = self.reservoir
+            self.supplied += float((self.capacity - self.water[held]).sum()
+                                   - self.buffer[held].sum())
+            self.water[held], self.buffer[held] = self.capacity, 0.0
+
+    def _split(self, total: NDArray[np.float64]) -> None:
+        """Fill the pores first; the rest is buffered."""
+        self.water = np.minimum(total, self.capacity)
+        self.buffer = total - self.water
+
+    def receive(self, index: NDArray[np.int64], mass: NDArray[np.float64]) -> None:
+        """Take absorbed water into samples ``index`` (repeats allowed), kg."""
+        total = self.water + self.buffer
+        np.add.at(total, index, mass)
+        self._split(total)
+
+    # -- checkpoints -----------------------------------------------------------------------
+
+    def get_state(self) -> dict[str, Any]:
+        return {"water": self.water.copy(), "buffer": self.buffer.copy(),
+                "drip": self.drip.copy(), "supplied": self.supplied}
+
+    def set_state(self, state: dict[str, Any]) -> None:
+        self.water = np.array(state["water"], dtype=np.float64)
+        self.buffer = np.array(state["buffer"], dtype=np.float64)
+        self.drip = np.array(state["drip"], dtype=np.float64)
+        self.supplied = float(state["supplied"])
