@@ -14,7 +14,7 @@ by a fraction of a spacing's depth, a larger share of a shorter column.
 
 DFSPH's pressure is a Lagrange multiplier: a solve that stops at a mean density error
 ``ε`` fixes the column's slowest pressure mode only to about ``ρ0 ε H² / Δt²`` (1,000 Pa,
-half of ρgH, for ε = 10⁻⁴ and Δt = 2 ms), so single steps scatter around ρgH (±44 %)
+half of ρgH, for ε = 10⁻⁴ and Δt = 2 ms), so single steps scatter around ρgH (±41 %)
 while their average is hydrostatic. A tight solve (ε = 10⁻⁶) holds every step's bottom
 pressure near ρgH (spread 1.4 %, mean +3.7 %), which the last test checks.
 """

@@ -141,16 +141,22 @@ class DFSPH(PressureSolver):
         Bounds of each solve.
     divergence : bool
         Run the divergence solve at all.
+    relaxation : float
+        ω of the relaxed Jacobi update ``δk = ω α s`` of the first iterations. The Jacobi
+        iteration matrix ``diag(α) A`` of a fluid at rest on a lattice has eigenvalues up
+        to 2.08 (2-D) and 2.50 (3-D) (measured, ``tests/sph``): beyond 2, the unrelaxed
+        loop (ω = 1, as in SPlisHSPlasH) amplifies the highest-frequency pressure mode.
+        ω = 0.6 damps every mode.
+    jacobi_iterations : int
+        Jacobi iterations before a solve that has not converged switches to Chebyshev.
     spectrum : tuple of float
         ``(low, high)``: the interval the Chebyshev iteration assumes for the eigenvalues
-        of the Jacobi-preconditioned pressure matrix ``diag(α) A``. ``high`` must bound
-        them (a fluid at rest on a lattice reaches 2.08 in 2-D and 2.50 in 3-D, measured
-        in ``tests/sph``; beyond 2 the unrelaxed Jacobi loop of SPlisHSPlasH amplifies the
-        highest-frequency mode); modes below ``low`` still converge, only more slowly.
-        ``low`` = 0.01 suits columns of some tens of particles: in a resting column 20
-        spacings tall the density solve takes 16 iterations on average where relaxed
-        Jacobi (ω = 0.6) took 79 and hit its limit every third step, which left the
-        bottom pressure in a limit cycle of ±47 % around ρgH (now ±3 %).
+        of ``diag(α) A``. ``high`` must bound them; modes below ``low`` still converge,
+        only more slowly. Chebyshev pays off only over many iterations (over [0.01, 2.8]
+        five iterations reduce the worst mode by just 16 %, Jacobi's 0.4 per iteration
+        does better on local errors), hence Jacobi first. In a resting column 20 spacings
+        tall the density solve averages 16 iterations where Jacobi alone took 79 and hit
+        its limit every third step.
     warm_start : float
         Fraction of the last step's pressure the density solve starts from (the
         divergence solve starts from half that).
@@ -162,6 +168,8 @@ class DFSPH(PressureSolver):
     min_iterations: int = 2
     max_iterations: int = 100
     divergence: bool = True
+    relaxation: float = 0.6
+    jacobi_iterations: int = 8
     spectrum: tuple[float, float] = (0.01, 2.8)
     warm_start: float = 1.0
     density_iterations: int = field(init=False, default=0)
@@ -182,6 +190,10 @@ class DFSPH(PressureSolver):
     def __post_init__(self) -> None:
         if not (self.density_tolerance > 0 and self.divergence_tolerance > 0):
             raise ValueError("tolerances must be > 0")
+        if not 0 < self.relaxation < 2:
+            raise ValueError(f"relaxation must be in (0, 2), got {self.relaxation}")
+        if self.jacobi_iterations < 0:
+            raise ValueError(f"jacobi_iterations must be ≥ 0, got {self.jacobi_iterations}")
         low, high = self.spectrum
         if not 0 < low < high:
             raise ValueError(f"spectrum must be (low, high) with 0 < low < high, got "
@@ -250,14 +262,16 @@ class DFSPH(PressureSolver):
             push(pressure)
         residual = residual_of()
         iterations, error = 0, error_of(residual)
-        # Chebyshev semi-iteration on the Jacobi-preconditioned system diag(α) A
-        # (Saad, "Iterative Methods for Sparse Linear Systems", 2003, Alg. 12.1) with the
-        # spectrum taken as [low, high]: θ its centre, δ its half width.
+        # Relaxed Jacobi first: it damps the local (high-frequency) errors that most steps
+        # have fastest. A solve still short of the tolerance after `jacobi_iterations` is
+        # left with the slow, column-wide modes, and continues with Chebyshev's
+        # semi-iteration on diag(α) A (Saad, "Iterative Methods for Sparse Linear
+        # Systems", 2003, Alg. 12.1) over the spectrum [low, high]: θ its centre, δ its
+        # half width.
         low, high = self.spectrum
         centre, half_width = (high + low) / 2, (high - low) / 2
         sigma = centre / half_width
-        rho = 1.0 / sigma
-        direction = residual * self._alpha / centre
+        rho, direction = 0.0, self.relaxation * residual * self._alpha
         while iterations < self.max_iterations and (
                 iterations < min_iterations or error > tolerance):
             updated = np.maximum(pressure + direction, 0.0)
@@ -267,15 +281,18 @@ class DFSPH(PressureSolver):
             iterations += 1
             residual = residual_of()
             error, last_error = error_of(residual), error
-            if error > last_error:
-                # The projection onto k ≥ 0 broke the recurrence (the active set moved):
-                # restart from a plain Jacobi step, which never grows the error.
-                rho, direction = 1.0 / sigma, residual * self._alpha / centre
-                continue
-            rho_next = 1.0 / (2.0 * sigma - rho)
-            direction = (rho_next * rho) * change + (2.0 * rho_next / half_width) * (
-                residual * self._alpha)
-            rho = rho_next
+            preconditioned = residual * self._alpha
+            if iterations < self.jacobi_iterations:
+                direction = self.relaxation * preconditioned
+            elif rho == 0.0 or error > last_error:
+                # Start (or restart, when the κ ≥ 0 projection moved the active set and
+                # the error rose) the Chebyshev recurrence from its first step.
+                rho, direction = 1.0 / sigma, preconditioned / centre
+            else:
+                rho_next = 1.0 / (2.0 * sigma - rho)
+                direction = (rho_next * rho) * change + (2.0 * rho_next / half_width) * (
+                    preconditioned)
+                rho = rho_next
         memory[:] = pressure / dt**2
         return iterations, error
 
