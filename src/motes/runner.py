@@ -97,7 +97,8 @@ def _drive(built: BuiltScene, scene_text: str, model: str, seed: int, out: Path,
     checkpoint = out / "checkpoint.h5"
 
     def observe(sim: Simulation) -> None:
-        writer.write(sim.frame, sim.t, particles, sim.steps)
+        writer.write(sim.frame, sim.t, particles, sim.steps,
+                     built.models() if built.models is not None else None)
         diagnostics.add(rows(sim))
         if sim.frame % checkpoint_every == 0 or sim.frame == total_frames:
             write_checkpoint(checkpoint, sim, scene_text)

@@ -296,15 +296,19 @@ class ParticleSystem:
         return {"emitters": [e.get_state() for e in self.emitters],
                 "deaths": 0 if self.life is None else self.life.deaths,
                 "burst": None if burst is None else burst.get_state(),
-                "projections": [p.get_state() if hasattr(p, "get_state") else {}
-                                for p in self.projections]}
+                # Keyed by position: a checkpoint stores dicts as groups (their arrays as
+                # datasets) but lists as JSON.
+                "projections": {str(k): p.get_state() if hasattr(p, "get_state") else {}
+                                for k, p in enumerate(self.projections)}}
 
     def restore_operator_state(self, state: dict[str, Any]) -> None:
         """Restore :meth:`operator_state`."""
         for emitter, saved in zip(self.emitters, state.get("emitters", []), strict=True):
             emitter.set_state(saved)
-        for projection, saved in zip(self.projections, state.get("projections", []),
-                                     strict=True):
+        saved_projections = state.get("projections", {})
+        if isinstance(saved_projections, dict):
+            saved_projections = [saved_projections[str(k)] for k in range(len(saved_projections))]
+        for projection, saved in zip(self.projections, saved_projections, strict=True):
             if hasattr(projection, "set_state"):
                 projection.set_state(saved)
         if self.life is not None:

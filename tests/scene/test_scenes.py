@@ -33,7 +33,7 @@ ENERGY = {"bounce": "dissipated", "jelly": "dissipated", "droplets": "conserved"
           "flock": "self-driven", "cloth": "dissipated", "rope": "conserved",
           "bead-on-wire": "conserved", "dreams": "emitting",
           "dam-break-2d": "dissipated", "dam-break-3d": "dissipated",
-          "double-dam-break": "dissipated"}
+          "double-dam-break": "dissipated", "sponge": "fed"}
 """What each built-in scene does with its total energy (a new scene must say)."""
 
 
@@ -56,6 +56,9 @@ def test_every_builtin_runs_three_frames_and_stays_physical(name):
         particles = system.particles
         assert particles.n > 0
         assert np.all(particles.field("age") <= particles.field("lifetime"))
+    elif ENERGY[name] == "fed":
+        # A tap feeds fluid in (the water books are checked in tests/porous).
+        assert system.particles.n > 0
     elif ENERGY[name] == "self-driven":
         # Agents hold their own speed: within the speed limits whatever the energy does.
         speed = np.linalg.norm(system.particles.velocity, axis=1)

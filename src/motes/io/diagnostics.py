@@ -30,8 +30,7 @@ class DiagnosticsWriter:
                 self.columns = list(reader.fieldnames or [])
                 for index, row in enumerate(reader):
                     if index < keep_frames:
-                        self.rows.append({k: float(v) if "." in v or "e" in v.lower() else int(v)
-                                          for k, v in row.items()})
+                        self.rows.append({k: _number(v) for k, v in row.items()})
 
     def add(self, row: dict[str, float | int]) -> None:
         """Append a row and rewrite the file."""
@@ -44,3 +43,11 @@ class DiagnosticsWriter:
             for item in self.rows:
                 writer.writerow({k: repr(v) if isinstance(v, float) else v
                                  for k, v in item.items()})
+
+
+def _number(text: str) -> float | int:
+    """A CSV cell back as the int or float (nan and inf included) it was written from."""
+    try:
+        return int(text)
+    except ValueError:
+        return float(text)

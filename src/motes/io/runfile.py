@@ -9,7 +9,7 @@ that opens and lists every frame that was finished.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -30,11 +30,14 @@ def frame_name(index: int) -> str:
 
 @dataclass(frozen=True)
 class FrameData:
-    """One frame read back: time and per-particle arrays (``position``, ``id``, fields)."""
+    """One frame read back: time, per-particle arrays (``position``, ``id``, fields) and
+    the arrays of any further models (``models[name][field]``, e.g. a porous body's
+    ``saturation``)."""
 
     index: int
     time: float
     arrays: dict[str, NDArray[Any]]
+    models: dict[str, dict[str, NDArray[Any]]] = field(default_factory=dict)
 
 
 class RunFileWriter:
@@ -60,8 +63,13 @@ class RunFileWriter:
             if stale.stem.isdigit() and int(stale.stem) >= keep_frames:
                 stale.unlink()
 
-    def write(self, index: int, time: float, particles: Particles, step: int) -> None:
-        """Write frame ``index`` and publish it in the index."""
+    def write(self, index: int, time: float, particles: Particles, step: int,
+              models: dict[str, dict[str, NDArray[Any]]] | None = None) -> None:
+        """Write frame ``index`` and publish it in the index.
+
+        ``models`` holds the arrays of further models by name (a porous body's samples),
+        stored as ``models/<name>/<field>`` in the frame.
+        """
         path = self.frames_dir / f"{frame_name(index)}.h5"
         with atomic_path(path) as temporary, h5py.File(temporary, "w") as file:
             group = file.create_group("frame")
@@ -73,6 +81,10 @@ class RunFileWriter:
             group.create_dataset("id", data=particles.id)
             for name in particles.field_names:
                 group.create_dataset(name, data=particles.field(name))
+            for model, arrays in (models or {}).items():
+                subgroup = group.create_group(f"models/{model}")
+                for name, values in arrays.items():
+                    subgroup.create_dataset(name, data=values)
         self.count = index + 1
         self._write_index()
 
@@ -98,5 +110,9 @@ def read_frame(out: Path, index: int) -> FrameData:
     """Read frame ``index`` of a run."""
     with h5py.File(Path(out) / "run.h5", "r") as file:
         group = file["frames"][frame_name(index)]
-        arrays = {name: np.asarray(group[name]) for name in group}
-        return FrameData(index=index, time=float(group.attrs["time"]), arrays=arrays)
+        arrays = {name: np.asarray(item) for name, item in group.items()
+                  if isinstance(item, h5py.Dataset)}
+        models = {name: {key: np.asarray(values) for key, values in model.items()}
+                  for name, model in group.get("models", {}).items()}
+        return FrameData(index=index, time=float(group.attrs["time"]), arrays=arrays,
+                         models=models)

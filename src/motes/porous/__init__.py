@@ -2,5 +2,6 @@
 
 from motes.porous.body import PorousBody, lattice_faces
 from motes.porous.material import MATERIALS, PorousMaterial
+from motes.porous.wetting import Wetting
 
-__all__ = ["MATERIALS", "PorousBody", "PorousMaterial", "lattice_faces"]
+__all__ = ["MATERIALS", "PorousBody", "PorousMaterial", "Wetting", "lattice_faces"]

@@ -113,6 +113,7 @@ class PorousBody:
                           else np.asarray(self.reservoir, dtype=bool).reshape(n))
         self.water[self.reservoir] = self.capacity
         self._seepage = self._seepage_faces()
+        self._lateral = self._lateral_faces()
         self._scratch = np.empty(n), np.empty(n)
 
     # -- geometry --------------------------------------------------------------------------
@@ -157,6 +158,12 @@ class PorousBody:
         axis = int(np.argmax(np.abs(g)))
         side = 1 if g[axis] > 0 else 0
         return np.asarray(self.faces[:, 2 * axis + side] < 0)
+
+    def _lateral_faces(self) -> list[int]:
+        """Face columns across gravity (along a bottom face)."""
+        g = self.gravity
+        axis = int(np.argmax(np.abs(g))) if np.any(g) else -1
+        return [k for k in range(2 * self.dim) if k // 2 != axis]
 
     # -- water -----------------------------------------------------------------------------
 
@@ -219,12 +226,37 @@ class PorousBody:
         seep = np.where(draining, np.minimum(rate * dt, total), 0.0)
         total -= seep
         self.drip += seep
+        self._coalesce_drops()
         self._split(np.maximum(total, 0.0))
         if self.reservoir is not None and self.reservoir.any():
             held = self.reservoir
             self.supplied += float((self.capacity - self.water[held]).sum()
                                    - self.buffer[held].sum())
             self.water[held], self.buffer[held] = self.capacity, 0.0
+
+    def _coalesce_drops(self) -> None:
+        """Water on a seepage face runs into the biggest drop beside it.
+
+        Each seepage sample hands its drop to the face neighbour along the face (also a
+        seepage sample) whose drop is larger, so that drops gather at a few points and
+        fall one by one instead of as a curtain from the whole face.
+        """
+        if not self._seepage.any():
+            return
+        drip, index = self.drip, np.arange(self.n)
+        target = index.copy()
+        for k in self._lateral:
+            neighbour = self.faces[:, k]
+            valid = (neighbour >= 0) & self._seepage
+            valid[valid] &= self._seepage[neighbour[valid]]
+            candidate = np.where(valid, neighbour, index)
+            bigger = drip[candidate] > drip[target]
+            target = np.where(bigger, candidate, target)
+        moving = self._seepage & (target != index)
+        if moving.any():
+            gathered = np.where(moving, 0.0, drip)
+            np.add.at(gathered, target[moving], drip[moving])
+            self.drip = gathered
 
     def _split(self, total: NDArray[np.float64]) -> None:
         """Fill the pores first; the rest is buffered."""

@@ -112,8 +112,9 @@ class PorousMaterial:
 MATERIALS: dict[str, PorousMaterial] = {
     # Open-cell foam: very porous and permeable, light; permeability and suction scaled
     # for animation (a kitchen sponge wicks centimetres in seconds).
-    "sponge": PorousMaterial(porosity=0.9, permeability=2.0e-9, absorption_rate=40.0,
-                             solid_density=30.0, dry_color=(0.95, 0.8, 0.25)),
+    "sponge": PorousMaterial(porosity=0.9, permeability=2.0e-9, absorption_rate=200.0,
+                             solid_density=30.0, dry_color=(0.95, 0.8, 0.25),
+                             wet_darkening=0.65),
     # Woven fibres: thin pores, strong wicking.
     "cloth": PorousMaterial(porosity=0.6, permeability=5.0e-10, absorption_rate=30.0,
                             solid_density=300.0, dry_color=(0.75, 0.2, 0.2)),

@@ -67,7 +67,9 @@ def colors_from_field(values: NDArray[np.float64], colormap: str = "viridis",
     """Map a scalar field (n,) through a matplotlib colormap to RGB (n, 3)."""
     from matplotlib import colormaps
 
-    lo, hi = limits if limits is not None else (float(np.min(values)), float(np.max(values)))
+    if limits is None:
+        limits = (float(np.min(values)), float(np.max(values))) if values.size else (0.0, 1.0)
+    lo, hi = limits
     scaled = np.clip((values - lo) / (hi - lo if hi > lo else 1.0), 0.0, 1.0)
     return np.asarray(colormaps[colormap](scaled)[:, :3], dtype=np.float64)
 

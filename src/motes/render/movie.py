@@ -83,6 +83,8 @@ def field_limits(frame: FrameData, name: str) -> tuple[float, float]:
     if name == "heading":
         return (-float(np.pi), float(np.pi))
     values = field_values(frame, name)
+    if values.size == 0:
+        return (0.0, 1.0)
     return (float(np.min(values)), float(np.max(values)))
 
 
@@ -139,8 +141,20 @@ class _RunView:
              limits: tuple[float, float] | None) -> NDArray[np.uint8]:
         colors = frame_colors(frame, settings.color_by, settings.colormap, limits)
         radius = frame.arrays.get("radius", np.full(colors.shape[0], 0.01))
-        return render_frame(frame.arrays["position"], colors, radius, self.camera, self.style,
-                            alpha=frame.arrays.get("alpha"), props=self.props)
+        position, alpha = frame.arrays["position"], frame.arrays.get("alpha")
+        for model in frame.models.values():
+            # Further models (porous bodies) draw in their own colours (darkened by
+            # saturation), in the same depth buffer.
+            if "position" not in model or "color" not in model:
+                continue
+            count = model["position"].shape[0]
+            position = np.concatenate([position, model["position"]])
+            colors = np.concatenate([colors, model["color"]])
+            radius = np.concatenate([radius, model.get("radius", np.full(count, 0.01))])
+            if alpha is not None:
+                alpha = np.concatenate([alpha, np.ones(count)])
+        return render_frame(position, colors, radius, self.camera, self.style,
+                            alpha=alpha, props=self.props)
 
 
 def render_still(out: Path, settings: MovieSettings, index: int = -1) -> NDArray[np.uint8]:
@@ -173,7 +187,9 @@ def render_run(out: Path, settings: MovieSettings, kind: str, *, path: Path | No
     try:
         for index in range(view.count):
             frame = read_frame(out, index)
-            if limits is None and settings.color_by != "color":
+            if (limits is None and settings.color_by != "color"
+                    and frame.arrays["position"].shape[0]):
+                # From the first frame with particles (an inflow starts empty).
                 limits = field_limits(frame, settings.color_by)
             sink.add(view.draw(frame, settings, limits))
             if progress is not None:

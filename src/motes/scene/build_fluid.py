@@ -11,6 +11,8 @@ from numpy.typing import NDArray
 from motes.collide import Box
 from motes.forces import Gravity
 from motes.mesh import load_mesh
+from motes.porous import PorousBody, Wetting
+from motes.scene.build_porous import porous_bodies, porous_columns, porous_models
 from motes.scene.built import BuiltScene, box_edges
 from motes.scene.fluid_schema import FluidScene
 from motes.scene.schema import SceneBase
@@ -27,6 +29,7 @@ from motes.sph import (
     sphere_samples,
 )
 from motes.sph.boundary import boundary_volumes
+from motes.sph.inflow import Inflow
 from motes.state import FieldSpec, Particles
 from motes.system import ParticleSystem
 
@@ -51,14 +54,16 @@ def _solver(scene: FluidScene, gravity: NDArray[np.float64]) -> PressureSolver:
     if sound_speed is None:
         # Becker & Teschner 2007: c_s ≈ 10 v_max keeps density errors near 1 %; a column
         # of height H falls at up to √(2 g H).
-        height = max(b.upper[-1] - b.lower[-1] for b in scene.blocks)
-        sound_speed = 10.0 * math.sqrt(2.0 * max(float(np.linalg.norm(gravity)), 1e-9) * height)
+        height = max([b.upper[-1] - b.lower[-1] for b in scene.blocks], default=0.0)
+        fall = math.sqrt(2.0 * max(float(np.linalg.norm(gravity)), 1e-9) * height)
+        sound_speed = 10.0 * max([fall, *(inflow.speed for inflow in scene.inflows)])
     return WCSPH(sound_speed=sound_speed)
 
 
-def _boundary(scene: FluidScene, lattice_volume: float
+def _boundary(scene: FluidScene, lattice_volume: float, bodies: list[PorousBody]
               ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """Samples and volumes: the tank's lattice walls are frozen fluid, obstacles Akinci's."""
+    """Samples and volumes: the tank's lattice walls and porous bodies are frozen fluid
+    (of their own lattice), obstacles Akinci's."""
     spacing, dim = scene.fluid.spacing, scene.dim
     samples, volumes = [np.zeros((0, dim))], [np.zeros(0)]
     if scene.container is not None:
@@ -75,10 +80,14 @@ def _boundary(scene: FluidScene, lattice_volume: float
     for surface in surfaces:
         samples.append(surface)
         volumes.append(boundary_volumes(surface, 2.0 * spacing, dim))
+    for body in bodies:
+        samples.append(body.position)
+        volumes.append(np.full(body.n, body.volume))
     return np.concatenate(samples), np.concatenate(volumes)
 
 
-def _front_row(fluid: SPHFluid, axis: int | None
+def _front_row(fluid: SPHFluid, axis: int | None, wetting: Wetting | None = None,
+               scene: FluidScene | None = None, inflows: list[Inflow] | None = None
                ) -> Callable[[Simulation], dict[str, float | int]]:
     def row(sim: Simulation) -> dict[str, float | int]:
         system = sim.system
@@ -93,6 +102,13 @@ def _front_row(fluid: SPHFluid, axis: int | None
         if axis is not None:
             position = system.particles.position
             values["front"] = float(position[:, axis].max()) if len(position) else 0.0
+        if wetting is not None and scene is not None:
+            values.update(wetting.water(system.particles))
+            values.update(porous_columns(list(wetting.bodies), scene.porous))
+            # Water fed in so far: total_water − fed_water is the water at the start.
+            values["fed_water"] = sum(i.emitted for i in inflows or []) * fluid.particle_mass
+            values["absorbed_particles"] = wetting.absorbed
+            values["dripped_particles"] = wetting.dripped
         return values
     return row
 
@@ -103,14 +119,15 @@ def build_fluid_scene(scene: SceneBase) -> BuiltScene:
     dim, settings = scene.dim, scene.fluid
     gravity = _gravity(scene)
     lattice = SPHFluid(spacing=settings.spacing, dim=dim).lattice_volume
-    samples, volumes = _boundary(scene, lattice)
+    bodies = porous_bodies(scene, gravity)
+    samples, volumes = _boundary(scene, lattice, bodies)
     fluid = SPHFluid(spacing=settings.spacing, dim=dim, rest_density=settings.rest_density,
                      pressure=_solver(scene, gravity), viscosity=settings.viscosity,
                      boundary_viscosity=settings.boundary_viscosity, xsph=settings.xsph,
                      boundary=samples, boundary_volume=volumes)
     blocks = [fluid_block(b.lower, b.upper, settings.spacing) for b in scene.blocks]
     count = sum(len(b) for b in blocks)
-    particles = Particles(dim, capacity=count, fields={
+    particles = Particles(dim, capacity=max(count, 1), fields={
         "color": FieldSpec(shape=(3,), default=0.8),
         "radius": FieldSpec(default=0.5 * settings.spacing)})
     for spec, block in zip(scene.blocks, blocks, strict=True):
@@ -125,8 +142,15 @@ def build_fluid_scene(scene: SceneBase) -> BuiltScene:
         if scene.container.open_top:
             upper[-1] = 1e30
         colliders.append(Box(lower=scene.container.lower, upper=upper, restitution=0.0))
+    inflows = [Inflow(fluid=fluid, center=np.asarray(spec.center),
+                      direction=np.asarray(spec.direction), width=spec.width,
+                      speed=spec.speed, start=spec.start, stop=spec.stop,
+                      color=tuple(scene.color))  # type: ignore[arg-type]
+               for spec in scene.inflows]
+    wetting = Wetting(fluid=fluid, bodies=bodies, seed=scene.seed) if bodies else None
     system = ParticleSystem(particles=particles, forces=[Gravity(acceleration=tuple(gravity))],
-                            colliders=colliders)
+                            colliders=colliders,
+                            projections=[*inflows, *([wetting] if wetting else [])])
     run = scene.simulation
     stepper = SPHStepper(fluid, courant=run.courant, min_step=run.min_step,
                          max_step=run.max_step)
@@ -137,8 +161,12 @@ def build_fluid_scene(scene: SceneBase) -> BuiltScene:
         bounds = np.zeros((2, 3))
         bounds[0, :dim], bounds[1, :dim] = scene.container.lower, scene.container.upper
     else:
-        lower = np.min([b.lower for b in scene.blocks], axis=0)
-        upper = np.max([b.upper for b in scene.blocks], axis=0)
+        boxes = [(b.lower, b.upper) for b in scene.blocks] + [
+            (p.lower, p.upper) for p in scene.porous] + [
+            (list(np.subtract(i.center, i.width)), list(np.add(i.center, i.width)))
+            for i in scene.inflows]
+        lower = np.min([box[0] for box in boxes], axis=0)
+        upper = np.max([box[1] for box in boxes], axis=0)
         bounds = np.zeros((2, 3))
         bounds[0, :dim], bounds[1, :dim] = lower, upper
     spheres = np.array([[*s.center, *([0.0] * (3 - dim)), s.radius] for s in scene.spheres],
@@ -148,4 +176,5 @@ def build_fluid_scene(scene: SceneBase) -> BuiltScene:
                       segments=box_edges(bounds) if scene.container is not None
                       else np.zeros((0, 2, 3)),
                       frames=run.frames, checkpoint_every=run.checkpoint_every,
-                      observables=_front_row(fluid, axis))
+                      observables=_front_row(fluid, axis, wetting, scene, inflows),
+                      models=(lambda: porous_models(bodies)) if bodies else None)

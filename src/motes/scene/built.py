@@ -5,6 +5,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass
 from itertools import product
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -34,6 +35,9 @@ class BuiltScene:
     observables : callable, optional
         ``observables(simulation) -> row`` for diagnostics.csv; the default row has frame,
         time, step, particles and the energies.
+    models : callable, optional
+        ``models() -> {name: {field: array}}``: per-frame arrays of models beside the
+        particles (porous bodies), written to ``run.h5`` as ``models/<name>``.
     """
 
     simulation: Simulation
@@ -43,6 +47,7 @@ class BuiltScene:
     frames: int
     checkpoint_every: int
     observables: Callable[[Simulation], dict[str, float | int]] | None = None
+    models: Callable[[], dict[str, dict[str, NDArray[Any]]]] | None = None
 
 
 def box_edges(bounds: NDArray[np.float64]) -> NDArray[np.float64]:

@@ -100,6 +100,51 @@ class MeshBoundarySpec(Strict):
     """Added after scaling, m."""
 
 
+class InflowSpec(Strict):
+    """``[[inflows]]``: a nozzle feeding fluid in (see :class:`motes.sph.inflow.Inflow`)."""
+
+    vector_fields: ClassVar[tuple[str, ...]] = ("center", "direction")
+    center: Vector
+    """Centre of the nozzle's mouth, m."""
+    direction: Vector
+    """Flow direction."""
+    width: Positive
+    """Slot width (2-D) or disc diameter (3-D), m; at least one spacing."""
+    speed: Positive
+    """Inflow speed, m/s."""
+    start: NonNegative = 0.0
+    """When feeding starts, s."""
+    stop: Positive = 1e30
+    """When feeding stops, s."""
+
+
+class PorousSpec(Strict):
+    """``[[porous]]``: a static porous box that soaks up, carries and drips the water."""
+
+    vector_fields: ClassVar[tuple[str, ...]] = ("lower", "upper")
+    lower: Vector
+    """Lower corner, m."""
+    upper: Vector
+    """Upper corner, m."""
+    material: Literal["sponge", "cloth", "sand", "brick"] = "sponge"
+    """Material preset (motes.porous.MATERIALS); the keys below override it."""
+    spacing: Positive | None = None
+    """Sample spacing, m (default: the fluid's)."""
+    saturation: Unit = 0.0
+    """Saturation at the start."""
+    porosity: Annotated[float, Field(gt=0.0, lt=1.0)] | None = None
+    """φ, pore volume fraction."""
+    permeability: Positive | None = None
+    """K, m²."""
+    suction: NonNegative | None = None
+    """Capillary entry suction p_e, Pa (default: Leverett's γ cos θ √(φ/K))."""
+    absorption_rate: NonNegative | None = None
+    """Chance per second that a touching fluid particle is drawn into a dry face."""
+    front: Literal["down", "up"] = "down"
+    """Which way the wet front of ``wet_front`` in diagnostics.csv travels: down from a
+    wetted top (its lowest wet sample) or up from a wetted base (its highest)."""
+
+
 class FluidScene(SceneBase):
     """SPH fluid blocks released in a tank under gravity, with optional obstacles."""
 
@@ -112,7 +157,7 @@ class FluidScene(SceneBase):
     """Time stepping and frames."""
     gravity: Vector | None = None
     """Acceleration of gravity, m/s² (default 9.81 down the last axis)."""
-    blocks: list[FluidBlockSpec] = Field(min_length=1)
+    blocks: list[FluidBlockSpec] = Field(default_factory=list)
     """Fluid blocks."""
     container: ContainerSpec | None = None
     """The tank."""
@@ -120,6 +165,10 @@ class FluidScene(SceneBase):
     """Solid spheres."""
     meshes: list[MeshBoundarySpec] = Field(default_factory=list)
     """Solid triangle meshes (3-D)."""
+    inflows: list[InflowSpec] = Field(default_factory=list)
+    """Nozzles feeding fluid in."""
+    porous: list[PorousSpec] = Field(default_factory=list)
+    """Porous solids wetted by the fluid."""
     front_axis: Literal["x", "y", "z"] | None = None
     """Write the surge front (largest coordinate of any particle along this axis) as the
     ``front`` column of diagnostics.csv."""
@@ -133,7 +182,8 @@ class FluidScene(SceneBase):
             vectors.append(("gravity", self.gravity))
         groups: list[tuple[str, list[Strict]]] = [
             ("blocks", list(self.blocks)), ("spheres", list(self.spheres)),
-            ("meshes", list(self.meshes)),
+            ("meshes", list(self.meshes)), ("inflows", list(self.inflows)),
+            ("porous", list(self.porous)),
             ("container", [self.container] if self.container is not None else [])]
         for key, items in groups:
             for index, item in enumerate(items):
@@ -146,11 +196,22 @@ class FluidScene(SceneBase):
             if len(vector) != expected:
                 raise ValueError(f"{path} must have {expected} components (dim = {self.dim}), "
                                  f"got {len(vector)}")
+        if not self.blocks and not self.inflows:
+            raise ValueError("a fluid scene needs at least one of blocks or inflows")
+        for k, inflow in enumerate(self.inflows):
+            if inflow.width < self.fluid.spacing:
+                raise ValueError(f"inflows[{k}].width must be at least the spacing "
+                                 f"({self.fluid.spacing})")
+            if inflow.stop <= inflow.start:
+                raise ValueError(f"inflows[{k}].stop must come after its start")
+            if not any(inflow.direction):
+                raise ValueError(f"inflows[{k}].direction must not be zero")
         if self.meshes and self.dim != 3:
             raise ValueError("meshes need dim = 3")
         spacing = self.fluid.spacing
         boxes: list[tuple[str, list[float], list[float]]] = [
             (f"blocks[{k}]", b.lower, b.upper) for k, b in enumerate(self.blocks)]
+        boxes += [(f"porous[{k}]", p.lower, p.upper) for k, p in enumerate(self.porous)]
         if self.container is not None:
             boxes.append(("container", self.container.lower, self.container.upper))
         for path, lower, upper in boxes:

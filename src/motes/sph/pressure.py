@@ -63,7 +63,15 @@ class PressureSolver(ABC):
         """Restore :meth:`get_state`."""
 
     def reset(self) -> None:  # noqa: B027 - nothing by default
-        """Forget per-particle memory (particles were added, removed or reordered)."""
+        """Forget per-particle memory (particles were reordered)."""
+
+    def particles_changed(  # noqa: B027 - nothing by default
+            self, kept: NDArray[np.bool_], added: int) -> None:
+        """Keep per-particle memory in step with births and deaths.
+
+        ``kept`` marks the survivors among the particles before the change (in order);
+        ``added`` new particles follow them.
+        """
 
 
 @dataclass(kw_only=True)
@@ -337,6 +345,13 @@ class DFSPH(PressureSolver):
     def reset(self) -> None:
         self._density_pressure = np.zeros(0)
         self._divergence_pressure = np.zeros(0)
+
+    def particles_changed(self, kept: NDArray[np.bool_], added: int) -> None:
+        # The survivors keep their warm start; newcomers start from no pressure.
+        for name in ("_density_pressure", "_divergence_pressure"):
+            memory = getattr(self, name)
+            if memory.shape[0] == kept.shape[0]:
+                setattr(self, name, np.concatenate([memory[kept], np.zeros(added)]))
 
 
 PRESSURE_SOLVERS: dict[str, type[PressureSolver]] = {"wcsph": WCSPH, "dfsph": DFSPH}

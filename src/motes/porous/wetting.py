@@ -1,0 +1,144 @@
+"""Two-way coupling of porous bodies and an SPH fluid: absorption, transport, dripping.
+
+Between fluid steps (a :class:`motes.projections.Projection`), for each body:
+
+1. **Absorption.** A fluid particle within ``reach`` of a surface sample whose saturation
+   is S is drawn in with chance ``1 − exp(−r (1 − S) Δt)`` (r the material's absorption
+   rate): in proportion to the free pore space, never at a saturated face. Its whole
+   mass joins the sample's water (beyond the pores' room it is buffered and pushes on
+   into the body), so the books balance exactly; the particle is removed.
+2. **Transport** inside the body for Δt (:meth:`PorousBody.transport`).
+3. **Dripping.** A seepage-face sample whose drop holds one fluid particle's mass lets
+   a particle go half a spacing below its face, at rest.
+
+To the fluid the body is a boundary: its samples are boundary samples of the
+:class:`~motes.sph.SPHFluid` (lattice volumes, like the tank's walls). Total water —
+free (fluid particles), pore, buffered and dripping — is conserved to round-off.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.spatial import cKDTree
+
+from motes.neighbors.grid import NeighborSearch
+from motes.porous.body import PorousBody
+from motes.sph.fluid import SPHFluid
+from motes.state import Particles
+
+__all__ = ["Wetting"]
+
+
+@dataclass(kw_only=True, eq=False)
+class Wetting:
+    """Couples porous bodies to an SPH fluid between steps.
+
+    Parameters
+    ----------
+    fluid : SPHFluid
+        The fluid (its spacing, particle mass and solver memory).
+    bodies : sequence of PorousBody
+    seed : int
+        Seed of the absorption draws.
+    reach : float or None
+        Absorption distance from a surface sample's centre, m; None takes the fluid's
+        spacing plus half the body's (a particle resting on the face).
+    """
+
+    fluid: SPHFluid
+    bodies: Sequence[PorousBody]
+    seed: int = 0
+    reach: float | None = None
+    absorbed: int = field(init=False, default=0)
+    dripped: int = field(init=False, default=0)
+    _time: float = field(init=False, default=0.0)
+
+    def __post_init__(self) -> None:
+        self.bodies = list(self.bodies)
+        self._rng = np.random.default_rng(self.seed)
+        self._surfaces = [np.flatnonzero(body.surface) for body in self.bodies]
+        self._trees = [cKDTree(body.position[index])
+                       for body, index in zip(self.bodies, self._surfaces, strict=True)]
+        self._outlets = [self._outlet_offsets(body) for body in self.bodies]
+
+    def _outlet_offsets(self, body: PorousBody) -> NDArray[np.float64]:
+        """Where a drop is let go, from its sample's centre: below the face, (dim,)."""
+        g = body.gravity
+        down = g / np.linalg.norm(g) if np.any(g) else np.zeros(body.dim)
+        return np.asarray(down * (0.5 * body.spacing + self.fluid.spacing))
+
+    def _reach(self, body: PorousBody) -> float:
+        return self.reach if self.reach is not None else (
+            self.fluid.spacing + 0.5 * body.spacing)
+
+    def apply(self, particles: Particles, t: float, search: NeighborSearch | None) -> bool:
+        dt, self._time = t - self._time, t
+        if dt <= 0:
+            return False
+        changed = False
+        for k, body in enumerate(self.bodies):
+            changed = self._absorb(k, body, particles, dt) or changed
+            body.transport(dt)
+            changed = self._drip(k, body, particles) or changed
+        return changed
+
+    def _absorb(self, k: int, body: PorousBody, particles: Particles, dt: float) -> bool:
+        if particles.n == 0 or body.material.absorption_rate == 0:
+            return False
+        distance, nearest = self._trees[k].query(particles.position,
+                                                 distance_upper_bound=self._reach(body))
+        touching = np.flatnonzero(np.isfinite(distance))
+        if touching.size == 0:
+            return False
+        sample = self._surfaces[k][nearest[touching]]
+        free = 1.0 - body.saturation[sample]
+        chance = 1.0 - np.exp(-body.material.absorption_rate * free * dt)
+        drawn = self._rng.random(touching.size) < chance
+        if not drawn.any():
+            return False
+        body.receive(sample[drawn], particles.mass[touching[drawn]].copy())
+        dead = np.zeros(particles.n, dtype=bool)
+        dead[touching[drawn]] = True
+        particles.remove(dead)
+        self.fluid.pressure.particles_changed(~dead, 0)
+        self.absorbed += int(drawn.sum())
+        return True
+
+    def _drip(self, k: int, body: PorousBody, particles: Particles) -> bool:
+        drop = self.fluid.particle_mass
+        ready = np.flatnonzero(body.drip >= drop)
+        if ready.size == 0:
+            return False
+        body.drip[ready] -= drop
+        before = particles.n
+        colors = ({"color": np.full((ready.size, 3), (0.25, 0.55, 0.95))}
+                  if "color" in particles.field_names else {})
+        particles.add(body.position[ready] + self._outlets[k], None, drop, **colors)
+        self.fluid.pressure.particles_changed(np.ones(before, dtype=bool), ready.size)
+        self.dripped += int(ready.size)
+        return True
+
+    def water(self, particles: Particles) -> dict[str, float]:
+        """The water books, kg (kg/m in 2-D): free, absorbed, buffered and total."""
+        free = float(particles.mass.sum())
+        absorbed = sum(float(b.water.sum()) for b in self.bodies)
+        buffered = sum(float(b.buffer.sum() + b.drip.sum()) for b in self.bodies)
+        return {"free_water": free, "absorbed_water": absorbed, "buffered_water": buffered,
+                "total_water": free + absorbed + buffered}
+
+    def get_state(self) -> dict[str, Any]:
+        return {"time": self._time, "absorbed": self.absorbed, "dripped": self.dripped,
+                "rng": self._rng.bit_generator.state,
+                "bodies": {str(k): body.get_state() for k, body in enumerate(self.bodies)}}
+
+    def set_state(self, state: dict[str, Any]) -> None:
+        self._time = float(state["time"])
+        self.absorbed, self.dripped = int(state["absorbed"]), int(state["dripped"])
+        self._rng.bit_generator.state = state["rng"]
+        for k, body in enumerate(self.bodies):
+            body.set_state(state["bodies"][str(k)])

@@ -1,0 +1,76 @@
+"""The porous parts of ``model = "fluid"`` scenes: bodies, their output and their books."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from motes.porous import MATERIALS, PorousBody
+from motes.scene.fluid_schema import FluidScene, PorousSpec
+from motes.sph import fluid_block
+
+__all__ = ["porous_bodies", "porous_columns", "porous_models"]
+
+_OVERRIDES = ("porosity", "permeability", "suction", "absorption_rate")
+
+
+def _body(spec: PorousSpec, spacing: float, gravity: NDArray[np.float64]) -> PorousBody:
+    changes = {name: getattr(spec, name) for name in _OVERRIDES
+               if getattr(spec, name) is not None}
+    material = MATERIALS[spec.material].with_(**changes)
+    step = spec.spacing if spec.spacing is not None else spacing
+    return PorousBody(position=fluid_block(spec.lower, spec.upper, step), spacing=step,
+                      material=material, gravity=gravity,
+                      initial_saturation=spec.saturation)
+
+
+def porous_bodies(scene: FluidScene, gravity: NDArray[np.float64]) -> list[PorousBody]:
+    """One static body per ``[[porous]]`` box, sampled on its lattice."""
+    return [_body(spec, scene.fluid.spacing, gravity) for spec in scene.porous]
+
+
+def porous_models(bodies: list[PorousBody]) -> dict[str, dict[str, NDArray[Any]]]:
+    """The bodies' samples for run.h5 (``models/porous``), all bodies together.
+
+    ``color`` is the albedo darkened by saturation (``c_dry (1 − a S)``), ``body`` the
+    index of each sample's body.
+    """
+    if not bodies:
+        return {}
+    saturation = np.concatenate([b.saturation for b in bodies])
+    dry = np.concatenate([np.tile(b.material.dry_color, (b.n, 1)) for b in bodies])
+    darkening = np.concatenate([np.full(b.n, b.material.wet_darkening) for b in bodies])
+    return {"porous": {
+        "position": np.concatenate([b.position for b in bodies]),
+        "saturation": saturation,
+        "water": np.concatenate([b.water for b in bodies]),
+        "buffer": np.concatenate([b.buffer for b in bodies]),
+        "color": dry * (1.0 - darkening * saturation)[:, None],
+        "radius": np.concatenate([np.full(b.n, 0.5 * b.spacing) for b in bodies]),
+        "body": np.concatenate([np.full(b.n, k) for k, b in enumerate(bodies)]),
+    }}
+
+
+def porous_columns(bodies: list[PorousBody], specs: list[PorousSpec]
+                   ) -> dict[str, float]:
+    """``wetted_volume`` (samples with S ≥ 0.5, m³ or m² in 2-D) and ``wet_front``.
+
+    The wet front is the first body's lowest wet sample height for ``front = "down"`` and
+    its highest for ``"up"`` (along −g; NaN while nothing is wet).
+    """
+    wetted = sum(float(np.count_nonzero(b.saturation >= 0.5)) * b.volume for b in bodies)
+    row: dict[str, float] = {"wetted_volume": wetted}
+    if bodies:
+        body, spec = bodies[0], specs[0]
+        g = body.gravity
+        up = -g / np.linalg.norm(g) if np.any(g) else np.eye(body.dim)[-1]
+        height = body.position @ up
+        wet = body.saturation >= 0.5
+        if not wet.any():
+            row["wet_front"] = float("nan")
+        else:
+            row["wet_front"] = float(height[wet].min() if spec.front == "down"
+                                     else height[wet].max())
+    return row
