@@ -1,4 +1,4 @@
-"""The sponge scene: water books, saturation fields, the sinking wet front, resuming."""
+"""Porous scenes: water books, saturation fields, wet fronts, resuming, export, looks."""
 
 from __future__ import annotations
 
@@ -6,11 +6,17 @@ import csv
 
 import h5py
 import numpy as np
+import pytest
+from plyfile import PlyData
 
+from motes.io.export import export_run
+from motes.porous import MATERIALS, PorousBody
 from motes.runner import resume_run, run_scene
+from motes.scene.build_porous import porous_models
 from motes.scene.load import load_scene
 
-SHORT = ("simulation.frames=24",)  # 0.8 s: the pour soaks in, the front sinks
+POROUS_SCENES = {"sponge": ("simulation.frames=24",),
+                 "wicking": ("simulation.frames=15",)}  # 1.5 s of rise
 
 
 def _rows(out):
@@ -18,26 +24,30 @@ def _rows(out):
         return list(csv.DictReader(handle))
 
 
-def test_sponge_books_balance_and_saturation_stays_in_range(tmp_path):
-    run_scene(load_scene("sponge", SHORT), tmp_path)
+@pytest.mark.parametrize("name", sorted(POROUS_SCENES))
+def test_water_books_balance_and_saturation_stays_in_range(tmp_path, name):
+    run_scene(load_scene(name, POROUS_SCENES[name]), tmp_path)
     rows = _rows(tmp_path)
     total = np.array([float(r["total_water"]) for r in rows])
     fed = np.array([float(r["fed_water"]) for r in rows])
     parts = np.array([[float(r[k]) for k in ("free_water", "absorbed_water", "buffered_water")]
                       for r in rows])
-    # Free + pore + buffered water is what the tap fed in, to round-off.
+    # Free + pore + buffered water is what there was plus what the tap fed in, to
+    # round-off.
     np.testing.assert_allclose(parts.sum(axis=1), total, rtol=1e-12)
-    assert np.all(np.abs(total - fed) <= 1e-12 * max(fed.max(), 1.0))
-    assert int(rows[-1]["absorbed_particles"]) > 100
+    start = total[0] - fed[0]
+    assert np.all(np.abs(total - fed - start) <= 1e-12 * total.max())
+    assert int(rows[-1]["absorbed_particles"]) > 30
     with h5py.File(tmp_path / "run.h5") as file:
-        for name in file["frames"]:
-            saturation = file["frames"][name]["models/porous/saturation"][()]
+        for frame in file["frames"]:
+            saturation = file["frames"][frame]["models/porous/saturation"][()]
             assert np.all((saturation >= 0.0) & (saturation <= 1.0))
         last = file["frames"][sorted(file["frames"])[-1]]
         assert last["models/porous/saturation"][()].max() > 0.5
-    # Poured on top, the wet front sinks.
+    # Poured on top, the sponge's wet front sinks; the strip's climbs from the pool.
     front = [float(r["wet_front"]) for r in rows if r["wet_front"] != "nan"]
-    assert len(front) > 5 and front[-1] < front[0]
+    assert len(front) > 5
+    assert front[-1] < front[0] if name == "sponge" else front[-1] > front[0]
 
 
 def test_resumed_sponge_continues_bit_for_bit(tmp_path):
@@ -50,3 +60,23 @@ def test_resumed_sponge_continues_bit_for_bit(tmp_path):
         last = sorted(a["frames"])[-1]
         for key in ("position", "models/porous/saturation", "models/porous/buffer"):
             np.testing.assert_array_equal(a["frames"][last][key][()], b["frames"][last][key][()])
+
+
+def test_porous_samples_export_their_saturation(tmp_path):
+    run_scene(load_scene("sponge", ("simulation.frames=6",)), tmp_path)
+    export_run(tmp_path, ("ply",))
+    vertex = PlyData.read(tmp_path / "export/ply/porous_000006.ply")["vertex"]
+    with h5py.File(tmp_path / "run.h5") as file:
+        saturation = file["frames/000006/models/porous/saturation"][()]
+    np.testing.assert_array_equal(vertex["saturation"], saturation)
+
+
+def test_wet_samples_render_darker_and_glossier():
+    body = PorousBody(position=np.array([[0.0, 0.0], [0.01, 0.0]]), spacing=0.01,
+                      material=MATERIALS["sponge"], gravity=(0.0, -9.81),
+                      initial_saturation=np.array([0.0, 1.0]))
+    arrays = porous_models([body])["porous"]
+    dry, wet = arrays["color"]
+    np.testing.assert_allclose(dry, MATERIALS["sponge"].dry_color)
+    np.testing.assert_allclose(wet, dry * (1 - MATERIALS["sponge"].wet_darkening))
+    assert arrays["gloss"][1] > arrays["gloss"][0]

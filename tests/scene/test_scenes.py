@@ -33,7 +33,8 @@ ENERGY = {"bounce": "dissipated", "jelly": "dissipated", "droplets": "conserved"
           "flock": "self-driven", "cloth": "dissipated", "rope": "conserved",
           "bead-on-wire": "conserved", "dreams": "emitting",
           "dam-break-2d": "dissipated", "dam-break-3d": "dissipated",
-          "double-dam-break": "dissipated", "sponge": "fed"}
+          "double-dam-break": "dissipated", "sponge": "fed",
+          "wicking": "dissipated"}
 """What each built-in scene does with its total energy (a new scene must say)."""
 
 

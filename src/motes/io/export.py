@@ -7,6 +7,8 @@ import shutil
 from collections.abc import Callable, Iterator
 from pathlib import Path
 
+import numpy as np
+
 from motes.io.export_ply import write_ply
 from motes.io.export_usd import usd_available, write_usd
 from motes.io.export_vtk import write_pvd, write_vtu
@@ -17,9 +19,23 @@ __all__ = ["EXPORT_FORMATS", "export_run"]
 EXPORT_FORMATS = ("ply", "vtu", "usd")
 
 
-def _frames(out: Path, count: int) -> Iterator[FrameData]:
+def _frames(out: Path, count: int, model: str | None = None) -> Iterator[FrameData]:
+    """The run's frames; with ``model``, that further model's samples as frames."""
     for index in range(count):
-        yield read_frame(out, index)
+        frame = read_frame(out, index)
+        yield frame if model is None else _model_frame(frame, model)
+
+
+def _model_frame(frame: FrameData, model: str) -> FrameData:
+    """A further model's arrays (a porous body's samples) as a frame of its own.
+
+    Its samples are static and have no ids of their own: velocity 0, id = sample index.
+    """
+    arrays = dict(frame.models[model])
+    n = arrays["position"].shape[0]
+    arrays.setdefault("velocity", np.zeros_like(arrays["position"]))
+    arrays.setdefault("id", np.arange(n, dtype=np.int64))
+    return FrameData(index=frame.index, time=frame.time, arrays=arrays)
 
 
 def export_run(out: Path, formats: tuple[str, ...],
@@ -28,6 +44,9 @@ def export_run(out: Path, formats: tuple[str, ...],
 
     ``ply``: ``export/ply/frame_NNNNNN.ply``; ``vtu``: ``export/vtu/frame_NNNNNN.vtu`` with
     ``export/vtu/motes.pvd``; ``usd``: ``export/motes.usdc`` (needs ``motes[usd]``).
+    Further models (a porous body) go beside the particles as ``<model>_NNNNNN.ply``,
+    ``<model>_NNNNNN.vtu`` with ``<model>.pvd``, and ``export/<model>.usdc``, every
+    per-sample field (``saturation``) a PLY property, VTK point array or USD primvar.
     """
     unknown = [f for f in formats if f not in EXPORT_FORMATS]
     if unknown:
@@ -39,32 +58,36 @@ def export_run(out: Path, formats: tuple[str, ...],
     count, fps, dim = int(info["frame_count"]), float(info["fps"]), int(info["dim"])
     root = Path(out) / "export"
     root.mkdir(exist_ok=True)
+    models = sorted(read_frame(out, 0).models) if count else []
     written = []
     for kind in formats:
         if progress is not None:
             progress(kind)
         if kind == "usd":
-            target = root / "motes.usdc"
-            partial = root / ".motes.partial.usdc"
-            try:
-                write_usd(partial, _frames(out, count), fps, dim)
-                os.replace(partial, target)
-            finally:
-                partial.unlink(missing_ok=True)
-            written.append(target)
+            for stem, model in [("motes", None), *((m, m) for m in models)]:
+                target = root / f"{stem}.usdc"
+                partial = root / f".{stem}.partial.usdc"
+                try:
+                    write_usd(partial, _frames(out, count, model), fps, dim)
+                    os.replace(partial, target)
+                finally:
+                    partial.unlink(missing_ok=True)
+                written.append(target)
             continue
         target = root / kind
         partial = root / f".{kind}.partial"
         shutil.rmtree(partial, ignore_errors=True)
         partial.mkdir()
         try:
-            entries = []
-            for frame in _frames(out, count):
-                name = f"frame_{frame.index:06d}.{kind}"
-                (write_ply if kind == "ply" else write_vtu)(partial / name, frame)
-                entries.append((frame.time, name))
-            if kind == "vtu":
-                write_pvd(partial / "motes.pvd", entries)
+            for stem, model in [("frame", None), *((m, m) for m in models)]:
+                entries = []
+                for frame in _frames(out, count, model):
+                    name = f"{stem}_{frame.index:06d}.{kind}"
+                    (write_ply if kind == "ply" else write_vtu)(partial / name, frame)
+                    entries.append((frame.time, name))
+                if kind == "vtu":
+                    write_pvd(partial / ("motes.pvd" if model is None else f"{model}.pvd"),
+                              entries)
             shutil.rmtree(target, ignore_errors=True)
             os.replace(partial, target)
         finally:

@@ -117,7 +117,8 @@ MATERIALS: dict[str, PorousMaterial] = {
                              wet_darkening=0.65),
     # Woven fibres: thin pores, strong wicking.
     "cloth": PorousMaterial(porosity=0.6, permeability=5.0e-10, absorption_rate=30.0,
-                            solid_density=300.0, dry_color=(0.75, 0.2, 0.2)),
+                            solid_density=300.0, dry_color=(0.8, 0.25, 0.22),
+                            wet_darkening=0.7),
     # Sand: φ 0.35–0.45, K ≈ 1e-11 m² (medium sand), heavy grains.
     "sand": PorousMaterial(porosity=0.4, permeability=1.0e-11, absorption_rate=15.0,
                            solid_density=1600.0, dry_color=(0.85, 0.72, 0.5),

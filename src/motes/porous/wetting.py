@@ -9,7 +9,8 @@ Between fluid steps (a :class:`motes.projections.Projection`), for each body:
    into the body), so the books balance exactly; the particle is removed.
 2. **Transport** inside the body for Δt (:meth:`PorousBody.transport`).
 3. **Dripping.** A seepage-face sample whose drop holds one fluid particle's mass lets
-   a particle go half a spacing below its face, at rest.
+   a particle go half a spacing below its face, at rest — unless fluid already fills
+   that spot (a face under water does not drip; the drop's water returns to the pores).
 
 To the fluid the body is a boundary: its samples are boundary samples of the
 :class:`~motes.sph.SPHFluid` (lattice volumes, like the tank's walls). Total water —
@@ -114,6 +115,18 @@ class Wetting:
         ready = np.flatnonzero(body.drip >= drop)
         if ready.size == 0:
             return False
+        if particles.n:
+            # A face under water does not drip: its drop goes back into the pores.
+            outlets = body.position[ready] + self._outlets[k]
+            distance, _ = cKDTree(particles.position).query(
+                outlets, distance_upper_bound=self.fluid.spacing)
+            submerged = np.isfinite(distance)
+            if submerged.any():
+                body.receive(ready[submerged], body.drip[ready[submerged]].copy())
+                body.drip[ready[submerged]] = 0.0
+                ready = ready[~submerged]
+            if ready.size == 0:
+                return False
         body.drip[ready] -= drop
         before = particles.n
         colors = ({"color": np.full((ready.size, 3), (0.25, 0.55, 0.95))}

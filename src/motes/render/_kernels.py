@@ -77,8 +77,10 @@ def bin_tiles(screen, order, width, height, extent):
 
 
 @nb.njit(parallel=True, cache=True, fastmath=True)
-def splat_shaded(screen, colors, radius, offsets, items, width, height, light, image):
-    """Lit spheres with a depth buffer (Lambert + ambient + Blinn specular), antialiased rims."""
+def splat_shaded(screen, colors, radius, specular, offsets, items, width, height, light,
+                 image):
+    """Lit spheres with a depth buffer (Lambert + ambient + Blinn specular of per-particle
+    strength ``specular``), antialiased rims."""
     tiles_x = (width + TILE - 1) // TILE
     tiles = offsets.shape[0] - 1
     for t in nb.prange(tiles):
@@ -109,7 +111,7 @@ def splat_shaded(screen, colors, radius, offsets, items, width, height, light, i
                     rim = min(1.0, (1.0 - np.sqrt(d2)) * r * 1.5)  # fade the last pixel
                     shade = 0.22 + 0.78 * lambert
                     for c in range(3):
-                        value = colors[i, c] * shade + 0.35 * spec
+                        value = colors[i, c] * shade + specular[i] * spec
                         image[y, x, c] = rim * value + (1.0 - rim) * image[y, x, c]
 
 

@@ -82,6 +82,7 @@ def render_frame(
     style: FrameStyle,
     alpha: NDArray[np.float64] | None = None,
     props: Props | None = None,
+    specular: NDArray[np.float64] | None = None,
 ) -> NDArray[np.uint8]:
     """Draw one frame.
 
@@ -99,12 +100,16 @@ def render_frame(
         Per-particle opacity (alpha mode) or intensity (additive mode) factor.
     props : Props, optional
         Scene furniture: collider spheres (drawn as shaded spheres) and box edges.
+    specular : ndarray, shape (n,), optional
+        Highlight strength per particle in shaded mode (0.35 by default; a wet porous
+        sample is glossier than a dry one).
 
     Returns
     -------
     ndarray of uint8, shape (height, width, 3)
     """
     n = position.shape[0]
+    gloss = np.full(n, 0.35) if specular is None else np.asarray(specular, dtype=np.float64)
     points = np.zeros((n, 3))
     points[:, : position.shape[1]] = position
     if props is not None and props.spheres.shape[0] and style.mode == "shaded":
@@ -113,6 +118,7 @@ def render_frame(
         colors = np.concatenate([colors, np.full((props.spheres.shape[0], 3), 0.55)])
         radius = np.concatenate([radius / style.radius_scale, props.spheres[:, 3]
                                  / style.radius_scale])
+        gloss = np.concatenate([gloss, np.full(props.spheres.shape[0], 0.35)])
         n = points.shape[0]
     width, height = camera.width, camera.height
     screen = np.empty((n, 4))
@@ -126,7 +132,8 @@ def render_frame(
     identity = np.arange(n)
     if style.mode == "shaded":
         offsets, items = _kernels.bin_tiles(screen, identity, width, height, 1.0)
-        _kernels.splat_shaded(screen, rgb, radii, offsets, items, width, height, LIGHT, image)
+        _kernels.splat_shaded(screen, rgb, radii, np.ascontiguousarray(gloss), offsets, items,
+                              width, height, LIGHT, image)
     elif style.mode == "additive":
         offsets, items = _kernels.bin_tiles(screen, identity, width, height, 1.5)
         _kernels.splat_additive(screen, rgb * style.exposure, weight * style.intensity,

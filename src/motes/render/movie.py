@@ -142,6 +142,7 @@ class _RunView:
         colors = frame_colors(frame, settings.color_by, settings.colormap, limits)
         radius = frame.arrays.get("radius", np.full(colors.shape[0], 0.01))
         position, alpha = frame.arrays["position"], frame.arrays.get("alpha")
+        gloss = np.full(position.shape[0], 0.35)
         for model in frame.models.values():
             # Further models (porous bodies) draw in their own colours (darkened by
             # saturation), in the same depth buffer.
@@ -151,10 +152,11 @@ class _RunView:
             position = np.concatenate([position, model["position"]])
             colors = np.concatenate([colors, model["color"]])
             radius = np.concatenate([radius, model.get("radius", np.full(count, 0.01))])
+            gloss = np.concatenate([gloss, model.get("gloss", np.full(count, 0.35))])
             if alpha is not None:
                 alpha = np.concatenate([alpha, np.ones(count)])
         return render_frame(position, colors, radius, self.camera, self.style,
-                            alpha=alpha, props=self.props)
+                            alpha=alpha, props=self.props, specular=gloss)
 
 
 def render_still(out: Path, settings: MovieSettings, index: int = -1) -> NDArray[np.uint8]:

@@ -113,6 +113,16 @@ def _front_row(fluid: SPHFluid, axis: int | None, wetting: Wetting | None = None
     return row
 
 
+def _outside(points: NDArray[np.float64], bodies: list[PorousBody]) -> NDArray[np.float64]:
+    """The fluid particles of a block not inside (or within half a spacing of) a body."""
+    keep = np.ones(len(points), dtype=bool)
+    for body in bodies:
+        lower = body.position.min(axis=0) - body.spacing
+        upper = body.position.max(axis=0) + body.spacing
+        keep &= ~np.all((points > lower) & (points < upper), axis=1)
+    return np.asarray(points[keep])
+
+
 def build_fluid_scene(scene: SceneBase) -> BuiltScene:
     """Fluid blocks at rest (or moving) in the tank; gravity; the chosen pressure solver."""
     assert isinstance(scene, FluidScene)
@@ -125,7 +135,8 @@ def build_fluid_scene(scene: SceneBase) -> BuiltScene:
                      pressure=_solver(scene, gravity), viscosity=settings.viscosity,
                      boundary_viscosity=settings.boundary_viscosity, xsph=settings.xsph,
                      boundary=samples, boundary_volume=volumes)
-    blocks = [fluid_block(b.lower, b.upper, settings.spacing) for b in scene.blocks]
+    blocks = [_outside(fluid_block(b.lower, b.upper, settings.spacing), bodies)
+              for b in scene.blocks]
     count = sum(len(b) for b in blocks)
     particles = Particles(dim, capacity=max(count, 1), fields={
         "color": FieldSpec(shape=(3,), default=0.8),

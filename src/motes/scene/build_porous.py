@@ -34,8 +34,9 @@ def porous_bodies(scene: FluidScene, gravity: NDArray[np.float64]) -> list[Porou
 def porous_models(bodies: list[PorousBody]) -> dict[str, dict[str, NDArray[Any]]]:
     """The bodies' samples for run.h5 (``models/porous``), all bodies together.
 
-    ``color`` is the albedo darkened by saturation (``c_dry (1 − a S)``), ``body`` the
-    index of each sample's body.
+    ``color`` is the albedo darkened by saturation (``c_dry (1 − a S)``: a water film
+    lowers diffuse reflectance), ``gloss`` the highlight strength rising from matte when
+    dry to wet sheen (``0.05 + 0.6 S``), ``body`` the index of each sample's body.
     """
     if not bodies:
         return {}
@@ -48,6 +49,7 @@ def porous_models(bodies: list[PorousBody]) -> dict[str, dict[str, NDArray[Any]]
         "water": np.concatenate([b.water for b in bodies]),
         "buffer": np.concatenate([b.buffer for b in bodies]),
         "color": dry * (1.0 - darkening * saturation)[:, None],
+        "gloss": 0.05 + 0.6 * saturation,
         "radius": np.concatenate([np.full(b.n, 0.5 * b.spacing) for b in bodies]),
         "body": np.concatenate([np.full(b.n, k) for k, b in enumerate(bodies)]),
     }}
