@@ -5,7 +5,7 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
-from motes.neighbors._kernels import minimum_image
+from motes.neighbors._kernels import image_lengths, nearest
 
 
 @nb.njit(parallel=True, fastmath=True, cache=True)
@@ -16,9 +16,12 @@ def lennard_jones(position, starts, indices, periodic, box, epsilon, sigma, cuto
     ``V(r) = 4ε[(σ/r)¹² − (σ/r)⁶] − shift`` for r < r_c, ``f = −V'(r) r̂``; the virial is
     ``Σ_pairs r·f`` (half assigned to each partner). Scalar components (z = 0 in 2-D) keep
     the inner loop free of allocations. ``position`` and ``out`` are (n, 3); 2-D callers pad.
+    The loop has no branches (nearest images by rounding, the cutoff as a 0/1 factor),
+    so it vectorises.
     """
     cut_sq = cutoff * cutoff
     sigma_sq = sigma * sigma
+    l0, l1, l2, i0, i1, i2 = image_lengths(periodic, box)
     for i in nb.prange(position.shape[0]):
         x0 = position[i, 0]
         x1 = position[i, 1]
@@ -30,20 +33,19 @@ def lennard_jones(position, starts, indices, periodic, box, epsilon, sigma, cuto
         w_i = 0.0
         for q in range(starts[i], starts[i + 1]):
             j = indices[q]
-            d0 = x0 - position[j, 0]
-            d1 = x1 - position[j, 1]
-            d2 = x2 - position[j, 2]
-            d0, d1, d2 = minimum_image(d0, d1, d2, periodic, box)
+            d0 = nearest(x0 - position[j, 0], l0, i0)
+            d1 = nearest(x1 - position[j, 1], l1, i1)
+            d2 = nearest(x2 - position[j, 2], l2, i2)
             r_sq = d0 * d0 + d1 * d1 + d2 * d2
-            if r_sq >= cut_sq:
-                continue
-            sr2 = sigma_sq / r_sq
+            inside = 1.0 if r_sq < cut_sq else 0.0
+            inverse = inside / r_sq
+            sr2 = sigma_sq * inverse
             sr6 = sr2 * sr2 * sr2
-            f_over_r = 24.0 * epsilon * sr6 * (2.0 * sr6 - 1.0) / r_sq
+            f_over_r = 24.0 * epsilon * sr6 * (2.0 * sr6 - 1.0) * inverse
             f0 += f_over_r * d0
             f1 += f_over_r * d1
             f2 += f_over_r * d2
-            e_i += 0.5 * (4.0 * epsilon * sr6 * (sr6 - 1.0) - shift)
+            e_i += 0.5 * (4.0 * epsilon * sr6 * (sr6 - 1.0) - shift * inside)
             w_i += 0.5 * f_over_r * r_sq
         out[i, 0] += f0
         out[i, 1] += f1
@@ -56,6 +58,7 @@ def lennard_jones(position, starts, indices, periodic, box, epsilon, sigma, cuto
 def soft_repulsion(position, starts, indices, periodic, box, stiffness, radius, out, energy,
                    virial):
     """Add ``f = k (1 − r/R) r̂`` for r < R (energy ``k R (1 − r/R)² / 2``); (n, 3) arrays."""
+    l0, l1, l2, i0, i1, i2 = image_lengths(periodic, box)
     for i in nb.prange(position.shape[0]):
         f0 = 0.0
         f1 = 0.0
@@ -64,10 +67,9 @@ def soft_repulsion(position, starts, indices, periodic, box, stiffness, radius, 
         w_i = 0.0
         for q in range(starts[i], starts[i + 1]):
             j = indices[q]
-            d0 = position[i, 0] - position[j, 0]
-            d1 = position[i, 1] - position[j, 1]
-            d2 = position[i, 2] - position[j, 2]
-            d0, d1, d2 = minimum_image(d0, d1, d2, periodic, box)
+            d0 = nearest(position[i, 0] - position[j, 0], l0, i0)
+            d1 = nearest(position[i, 1] - position[j, 1], l1, i1)
+            d2 = nearest(position[i, 2] - position[j, 2], l2, i2)
             r_sq = d0 * d0 + d1 * d1 + d2 * d2
             if r_sq >= radius * radius or r_sq == 0.0:
                 continue
