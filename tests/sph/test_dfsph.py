@@ -27,10 +27,9 @@ def _response(fluid: SPHFluid) -> tuple[np.ndarray, np.ndarray]:
     solver = fluid.pressure
     assert isinstance(solver, DFSPH)
     alpha, count = np.empty(fluid.n), np.empty(fluid.n, np.int64)
-    position, mass, volume, n, starts, indices, h, sigma, rest = fluid.kernel_arguments()
+    _, mass, volume, n, starts, indices, _, _, rest = fluid.kernel_arguments()
     gradients = fluid.pair_gradients()
-    _kernels.dfsph_factors(position, mass, volume, n, starts, indices, h, sigma, rest,
-                           alpha, count)
+    _kernels.dfsph_factors(mass, volume, n, starts, indices, gradients, rest, alpha, count)
     matrix = np.empty((fluid.n, fluid.n))
     divergence = np.empty(fluid.n)
     for i in range(fluid.n):

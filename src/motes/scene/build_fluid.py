@@ -123,6 +123,19 @@ def _outside(points: NDArray[np.float64], bodies: list[PorousBody]) -> NDArray[n
     return np.asarray(points[keep])
 
 
+def _tank_edges(scene: FluidScene) -> NDArray[np.float64]:
+    """The container's edges for the renderer, less the rim's when its top is open."""
+    if scene.container is None:
+        return np.zeros((0, 2, 3))
+    box = np.zeros((2, 3))
+    box[0, :scene.dim], box[1, :scene.dim] = scene.container.lower, scene.container.upper
+    edges = box_edges(box)
+    if scene.container.open_top:
+        top = box[1, scene.dim - 1]
+        edges = edges[~np.all(np.isclose(edges[:, :, scene.dim - 1], top), axis=1)]
+    return edges
+
+
 def build_fluid_scene(scene: SceneBase) -> BuiltScene:
     """Fluid blocks at rest (or moving) in the tank; gravity; the chosen pressure solver."""
     assert isinstance(scene, FluidScene)
@@ -165,12 +178,18 @@ def build_fluid_scene(scene: SceneBase) -> BuiltScene:
     run = scene.simulation
     stepper = SPHStepper(fluid, courant=run.courant, min_step=run.min_step,
                          max_step=run.max_step)
-    # Start a tenth of the largest step and let the stepper's growth limit ramp it up.
-    first = max(run.min_step, 0.1 * min(run.max_step, fluid.pressure.max_step(fluid)))
+    # Start a tenth of the largest step (unless told) and let the stepper's growth limit
+    # ramp it up.
+    largest = min(run.max_step, fluid.pressure.max_step(fluid))
+    first = (min(run.first_step, largest) if run.first_step is not None
+             else max(run.min_step, 0.1 * largest))
     simulation = Simulation(system=system, method=stepper, dt=first, fps=run.fps)
     if scene.container is not None:
         bounds = np.zeros((2, 3))
         bounds[0, :dim], bounds[1, :dim] = scene.container.lower, scene.container.upper
+        for inflow in scene.inflows:  # a tap above an open glass is in the picture too
+            bounds[0, :dim] = np.minimum(bounds[0, :dim], np.subtract(inflow.center, inflow.width))
+            bounds[1, :dim] = np.maximum(bounds[1, :dim], np.add(inflow.center, inflow.width))
     else:
         boxes = [(b.lower, b.upper) for b in scene.blocks] + [
             (p.lower, p.upper) for p in scene.porous] + [
@@ -184,8 +203,7 @@ def build_fluid_scene(scene: SceneBase) -> BuiltScene:
                        dtype=np.float64).reshape(-1, 4)
     axis = None if scene.front_axis is None else "xyz".index(scene.front_axis)
     return BuiltScene(simulation=simulation, bounds=bounds, spheres=spheres,
-                      segments=box_edges(bounds) if scene.container is not None
-                      else np.zeros((0, 2, 3)),
+                      segments=_tank_edges(scene),
                       frames=run.frames, checkpoint_every=run.checkpoint_every,
                       observables=_front_row(fluid, axis, wetting, scene, inflows),
                       models=(lambda: porous_models(bodies)) if bodies else None)

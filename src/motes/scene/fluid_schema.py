@@ -46,6 +46,9 @@ class FluidStepping(Strict):
     """Smallest step, s."""
     max_step: Positive = 5e-3
     """Largest step, s."""
+    first_step: Positive | None = None
+    """The first step, s (default: a tenth of the largest, grown by at most 1.25× a step —
+    a tall column needs steps in which to build its pressure)."""
     fps: Annotated[float, Field(gt=0.0, le=1000.0)] = 30.0
     """Frames per second."""
     frames: Annotated[int, Field(ge=1, le=1_000_000)] = 60
@@ -226,6 +229,10 @@ class FluidScene(SceneBase):
                     raise ValueError(f"blocks[{k}] reaches outside the container")
         if self.simulation.min_step > self.simulation.max_step:
             raise ValueError("simulation.min_step exceeds simulation.max_step")
+        first = self.simulation.first_step
+        if first is not None and not (self.simulation.min_step <= first
+                                      <= self.simulation.max_step):
+            raise ValueError("simulation.first_step must lie in [min_step, max_step]")
         if self.front_axis is not None and "xyz".index(self.front_axis) >= self.dim:
             raise ValueError(f"front_axis {self.front_axis!r} does not exist in {self.dim}-D")
         return self

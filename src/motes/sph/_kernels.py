@@ -25,19 +25,6 @@ def _cubic(r, h, sigma):
     return sigma * 2.0 * (1.0 - q) ** 3, -sigma / h * 6.0 * (1.0 - q) ** 2
 
 
-@nb.njit(inline="always")
-def _gradient(position, i, j, h, sigma):
-    """``∇W(x_i − x_j)`` and ``x_i − x_j``; zero gradient outside the support or at r = 0."""
-    d0 = position[i, 0] - position[j, 0]
-    d1 = position[i, 1] - position[j, 1]
-    d2 = position[i, 2] - position[j, 2]
-    r = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
-    if r >= h or r == 0.0:
-        return 0.0, 0.0, 0.0, d0, d1, d2
-    _, dw = _cubic(r, h, sigma)
-    return dw * d0 / r, dw * d1 / r, dw * d2 / r, d0, d1, d2
-
-
 @nb.njit(parallel=True, fastmath=True, cache=True)
 def densities(position, mass, boundary_volume, n_fluid, starts, indices, h, sigma,
               rest_density, out):
@@ -59,14 +46,48 @@ def densities(position, mass, boundary_volume, n_fluid, starts, indices, h, sigm
 
 
 @nb.njit(parallel=True, fastmath=True, cache=True)
-def dfsph_factors(position, mass, boundary_volume, n_fluid, starts, indices, h, sigma,
-                  rest_density, alpha, count):
+def densities_and_gradients(position, mass, boundary_volume, n_fluid, starts, indices, h,
+                            sigma, rest_density, density, gradients):
+    """:func:`densities` and every listed pair's ``∇W(x_i − x_j)`` in one pass.
+
+    Every step needs both (the pressure solvers and the viscosity reuse the gradients);
+    one pass reads the positions and lists once and takes each pair's distance once.
+    """
+    for i in nb.prange(n_fluid):
+        w0, _ = _cubic(0.0, h, sigma)
+        total = mass[i] * w0
+        for q in range(starts[i], starts[i + 1]):
+            j = indices[q]
+            d0 = position[i, 0] - position[j, 0]
+            d1 = position[i, 1] - position[j, 1]
+            d2 = position[i, 2] - position[j, 2]
+            r = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
+            w, dw = _cubic(r, h, sigma)
+            if j < n_fluid:
+                total += mass[j] * w
+            else:
+                total += rest_density * boundary_volume[j - n_fluid] * w
+            if r >= h or r == 0.0:
+                gradients[q, 0] = 0.0
+                gradients[q, 1] = 0.0
+                gradients[q, 2] = 0.0
+            else:
+                gradients[q, 0] = dw * d0 / r
+                gradients[q, 1] = dw * d1 / r
+                gradients[q, 2] = dw * d2 / r
+        density[i] = total
+
+
+@nb.njit(parallel=True, fastmath=True, cache=True)
+def dfsph_factors(mass, boundary_volume, n_fluid, starts, indices, gradients, rest_density,
+                  alpha, count):
     """DFSPH's factor ``α_i = 1 / (g̃_i·g_i + Σ_fluid |V_j ∇W_ij|²)`` (0 if ≤ 1e-9 m⁻²).
 
     Bender & Koschier 2017, eq. 9 with ρ0 factored out, ``g_i = Σ_j V_j ∇W_ij`` over fluid
     and boundary, and ``g̃_i`` the same with boundary terms doubled: the boundary samples
     carry the mirrored pressure κ_b = κ_i (see :func:`apply_pressure`), so a unit κ_i
-    moves particle i by ``−Δt g̃_i``. ``count`` gets the neighbours inside the support.
+    moves particle i by ``−Δt g̃_i``. ``count`` gets the neighbours (the lists hold exactly
+    those inside the support); ``gradients`` from :func:`densities_and_gradients`.
     """
     for i in nb.prange(n_fluid):
         s0 = 0.0
@@ -76,12 +97,11 @@ def dfsph_factors(position, mass, boundary_volume, n_fluid, starts, indices, h, 
         b1 = 0.0
         b2 = 0.0
         squares = 0.0
-        inside = 0
         for q in range(starts[i], starts[i + 1]):
             j = indices[q]
-            g0, g1, g2, d0, d1, d2 = _gradient(position, i, j, h, sigma)
-            if d0 * d0 + d1 * d1 + d2 * d2 < h * h:
-                inside += 1
+            g0 = gradients[q, 0]
+            g1 = gradients[q, 1]
+            g2 = gradients[q, 2]
             volume = mass[j] / rest_density if j < n_fluid else boundary_volume[j - n_fluid]
             s0 += volume * g0
             s1 += volume * g1
@@ -94,22 +114,7 @@ def dfsph_factors(position, mass, boundary_volume, n_fluid, starts, indices, h, 
                 b2 += volume * g2
         denominator = s0 * (s0 + b0) + s1 * (s1 + b1) + s2 * (s2 + b2) + squares
         alpha[i] = 1.0 / denominator if denominator > 1e-9 else 0.0
-        count[i] = inside
-
-
-@nb.njit(parallel=True, fastmath=True, cache=True)
-def pair_gradients(position, n_fluid, starts, indices, h, sigma, out):
-    """``∇W(x_i − x_j)`` for every listed pair of the fluid rows, shape (pairs, 3).
-
-    The Jacobi loops of DFSPH reuse them in every iteration (SPlisHSPlasH precomputes
-    them likewise).
-    """
-    for i in nb.prange(n_fluid):
-        for q in range(starts[i], starts[i + 1]):
-            g0, g1, g2, _, _, _ = _gradient(position, i, indices[q], h, sigma)
-            out[q, 0] = g0
-            out[q, 1] = g1
-            out[q, 2] = g2
+        count[i] = starts[i + 1] - starts[i]
 
 
 @nb.njit(parallel=True, fastmath=True, cache=True)
@@ -117,7 +122,7 @@ def velocity_divergence(velocity, mass, boundary_volume, n_fluid, starts, indice
                         gradients, rest_density, out):
     """``(Dρ/Dt)_i / ρ0 = Σ_j V_j (v_i − v_j)·∇W_ij + Σ_b V_b v_i·∇W_ib``, 1/s.
 
-    ``gradients`` from :func:`pair_gradients`.
+    ``gradients`` from :func:`densities_and_gradients`.
     """
     for i in nb.prange(n_fluid):
         total = 0.0
@@ -149,7 +154,7 @@ def apply_pressure(mass, boundary_volume, n_fluid, starts, indices, gradients,
     wall, so that the pressure next to a floor is the hydrostatic ρgH (SPlisHSPlasH's
     DFSPH counts ``k_i`` once, which treats the wall as a zero-pressure region and
     doubles the pressure of the fluid's bottom row).
-    ``gradients`` from :func:`pair_gradients`.
+    ``gradients`` from :func:`densities_and_gradients`.
     """
     for i in nb.prange(n_fluid):
         a0 = 0.0
@@ -176,7 +181,7 @@ def pressure_accelerations(mass, density, pressure, boundary_volume, n_fluid, st
     """Symmetric pressure acceleration (Becker & Teschner 2007), boundary pressure mirrored.
 
     ``a_i = −Σ_j m_j (p_i/ρ_i² + p_j/ρ_j²) ∇W_ij − Σ_b ρ0 V_b (p_i/ρ_i² + p_i/ρ0²) ∇W_ib``
-    (Akinci et al. 2012); ``gradients`` from :func:`pair_gradients`.
+    (Akinci et al. 2012); ``gradients`` from :func:`densities_and_gradients`.
     """
     for i in nb.prange(n_fluid):
         a0 = 0.0
@@ -207,7 +212,8 @@ def viscosity_accelerations(position, velocity, mass, density, boundary_volume, 
 
     ``a_i = 2(d+2) ν Σ_j (m_j/ρ_j) (v_ij·x_ij)/(|x_ij|² + 0.01 h²) ∇W_ij``, plus the same
     term with ``ν_b`` against boundary samples at rest (Akinci et al. 2012's friction;
-    ``ν_b = 0`` is free slip). Adds into ``out``; ``gradients`` from :func:`pair_gradients`.
+    ``ν_b = 0`` is free slip). Adds into ``out``; ``gradients`` from
+    :func:`densities_and_gradients`.
     """
     for i in nb.prange(n_fluid):
         a0 = 0.0

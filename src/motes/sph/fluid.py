@@ -179,18 +179,15 @@ class SPHFluid:
             self._grid_offsets, self._grid_lower, self.support, self._grid_dims, self.support)
         self.lists = NeighborList(starts=starts, indices=indices, radius=self.support)
         self.density = np.empty(n)
-        _kernels.densities(self.position, mass, self._volume, n, self.lists.starts,
-                           self.lists.indices, self.support, self.sigma, self.rest_density,
-                           self.density)
+        self._gradients = np.empty((indices.shape[0], 3))
+        _kernels.densities_and_gradients(self.position, mass, self._volume, n, starts, indices,
+                                         self.support, self.sigma, self.rest_density,
+                                         self.density, self._gradients)
 
     def pair_gradients(self) -> NDArray[np.float64]:
-        """``∇W_ij`` of every listed pair at the last update, shape (pairs, 3), computed once."""
-        assert self.lists is not None, "call update() first"
-        if self._gradients is None:
-            self._gradients = np.empty((self.lists.indices.shape[0], 3))
-            _kernels.pair_gradients(self.position, self.n, self.lists.starts,
-                                    self.lists.indices, self.support, self.sigma,
-                                    self._gradients)
+        """``∇W_ij`` of every listed pair at the last update, shape (pairs, 3) (computed with
+        the densities in :meth:`update`)."""
+        assert self._gradients is not None, "call update() first"
         return self._gradients
 
     def kernel_arguments(self) -> tuple[Any, ...]:

@@ -210,9 +210,9 @@ class DFSPH(PressureSolver):
             raise ValueError("need 1 ≤ min_iterations ≤ max_iterations")
 
     def _factors(self, fluid: SPHFluid) -> None:
-        position, mass, volume, n, starts, indices, h, sigma, rest = fluid.kernel_arguments()
+        _, mass, volume, n, starts, indices, _, _, rest = fluid.kernel_arguments()
         self._alpha, self._count = np.empty(n), np.empty(n, np.int64)
-        _kernels.dfsph_factors(position, mass, volume, n, starts, indices, h, sigma, rest,
+        _kernels.dfsph_factors(mass, volume, n, starts, indices, fluid.pair_gradients(), rest,
                                self._alpha, self._count)
         for name in ("_density_pressure", "_divergence_pressure"):
             if getattr(self, name).shape[0] != n:
