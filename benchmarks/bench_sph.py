@@ -137,6 +137,7 @@ MOTES_PYSPH = ["fluid.solver=wcsph", "fluid.spacing=0.03", f"fluid.sound_speed={
                "fluid.viscosity=0.0", "container.upper=[4.0, 4.0]", "blocks[0].upper=[1.0, 2.0]",
                "simulation.fps=100", "simulation.max_step=0.005"]
 MOTES_WCSPH_3D = ["fluid.solver=wcsph", "fluid.sound_speed=18.708286933869708",
+                  "simulation.first_step=0.001",  # SPlisHSPlasH's timeStepSize
                   "simulation.max_step=0.001"]
 
 

@@ -126,6 +126,7 @@ class NeighborSearch:
     _reference: NDArray[np.float64] | None = field(default=None, repr=False)
     _capacity: int = field(default=0, repr=False)
     _tables: tuple[Any, Any] = field(default=(None, None), repr=False)
+    _geometry: tuple[Any, Any] = field(default=(None, None), repr=False)
 
     def __post_init__(self) -> None:
         if self.skin < 0:
@@ -156,14 +157,11 @@ class NeighborSearch:
         self._reference = position.copy()
         return self._lists
 
-    def build(self, position: NDArray[np.float64], radius: float) -> NeighborList:
-        """Fresh lists of every pair closer than ``radius``."""
+    def _grid(self, position: NDArray[np.float64], radius: float,
+              periodic: NDArray[np.bool_], box: NDArray[np.float64]
+              ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.int64], int]:
+        """The cell grid for a build: lower corner, cell size, cells per axis, reach."""
         n, dim = position.shape
-        periodic, box = self._arrays(dim)
-        if self.domain is not None and periodic.any():
-            # The kernels take one nearest-image shift per axis: start from wrapped positions.
-            position = position.copy()
-            self.domain.wrap(position)
         if self.domain is not None:
             lower = np.asarray(self.domain.lower, float).copy()
             extent = box.copy()
@@ -190,6 +188,23 @@ class NeighborSearch:
         while np.prod(cells) > max(8 * n, 27):
             cells = np.maximum(1, cells // 2)
         cell_size = extent / cells
+        return lower, cell_size, cells, int(reach)
+
+    def build(self, position: NDArray[np.float64], radius: float) -> NeighborList:
+        """Fresh lists of every pair closer than ``radius``."""
+        n, dim = position.shape
+        periodic, box = self._arrays(dim)
+        if self.domain is not None and periodic.any():
+            # The kernels take one nearest-image shift per axis: start from wrapped positions.
+            position = position.copy()
+            self.domain.wrap(position)
+        geometry_key = (radius, n, dim)
+        if self.grid_bounds is not None and self._geometry[0] == geometry_key:
+            # A fixed grid (SPH's tank) has the same cells build after build.
+            lower, cell_size, cells, reach = self._geometry[1]
+        else:
+            lower, cell_size, cells, reach = self._grid(position, radius, periodic, box)
+            self._geometry = (geometry_key, (lower, cell_size, cells, reach))
         cell_of, offsets, order = _kernels.cell_sort(position, lower, cell_size, cells,
                                                      periodic, box)
         # The stencil table depends only on the grid, so it is kept between builds.
@@ -199,17 +214,19 @@ class NeighborSearch:
         table, shifts = self._tables[1]
         width = 2 * reach + 1
         fast = self._capacity > 0 and not np.any(periodic & (cells < width))
-        lists = None
+        lists, longest = None, -1
         if fast:
             # Positions in cell order, so every candidate cell is a contiguous block.
             counts, rows = _kernels.build_rows_by_cell(position[order], offsets, order, table,
                                                        shifts, radius, self._capacity)
-            if counts.max() <= self._capacity:
+            longest = int(counts.max())
+            if longest <= self._capacity:
                 lists = _kernels.compact_rows(counts, rows, self._capacity)
         starts, indices = lists if lists is not None else _kernels.build_lists(
             position, cell_of, offsets, order, table, periodic, box, radius)
         # Next time, one pass into rows a little longer than the longest list seen.
-        longest = int(np.max(np.diff(starts))) if n else 0
+        if longest < 0:
+            longest = int(np.max(np.diff(starts))) if n else 0
         self._capacity = int(1.25 * longest) + 8
         self.builds += 1
         return NeighborList(starts=starts, indices=indices, radius=radius)

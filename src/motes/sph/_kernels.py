@@ -349,3 +349,25 @@ def merge_static_neighbours(position, n_fluid, fluid_starts, fluid_indices, samp
         _scan_static(i, position, n_fluid, samples, order, offsets, lower, cell, dims,
                      radius_sq, indices, slot, True)
     return starts, indices
+
+
+@nb.njit(fastmath=True, cache=True)
+def tait_pressure(density, rest_density, stiffness, exponent, out):
+    """``p = B ((max(ρ/ρ0, 1))^γ − 1)``, Pa (Becker & Teschner 2007, clamped at ρ0).
+
+    Serial: a parallel region costs more to start than this loop takes.
+    """
+    for i in range(density.shape[0]):
+        ratio = max(density[i] / rest_density, 1.0)
+        out[i] = stiffness * (ratio**exponent - 1.0)
+
+
+@nb.njit(cache=True)
+def max_speed(velocity):
+    """Largest ``|v_i|`` of velocities (n, 3), m/s (0 for none)."""
+    largest = 0.0
+    for i in range(velocity.shape[0]):
+        square = velocity[i, 0] ** 2 + velocity[i, 1] ** 2 + velocity[i, 2] ** 2
+        if square > largest:
+            largest = square
+    return math.sqrt(largest)

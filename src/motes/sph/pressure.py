@@ -111,8 +111,10 @@ class WCSPH(PressureSolver):
 
     def density_solve(self, fluid: SPHFluid, velocity: NDArray[np.float64],
                       dt: float) -> None:
-        ratio = np.maximum(fluid.density / fluid.rest_density, 1.0)
-        self.pressure = self.stiffness(fluid.rest_density) * (ratio**self.exponent - 1.0)
+        if self.pressure.shape != fluid.density.shape:
+            self.pressure = np.empty_like(fluid.density)
+        _kernels.tait_pressure(fluid.density, fluid.rest_density,
+                               self.stiffness(fluid.rest_density), self.exponent, self.pressure)
         _, mass, volume, n, starts, indices, _, _, rest = fluid.kernel_arguments()
         acceleration = np.empty((n, 3))
         _kernels.pressure_accelerations(mass, fluid.density, self.pressure, volume, n, starts,

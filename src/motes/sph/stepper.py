@@ -27,6 +27,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from motes.ode.base import OdeSystem, StepInfo, Stepper
+from motes.sph import _kernels
 from motes.sph.fluid import SPHFluid
 from motes.system import ParticleSystem
 
@@ -90,7 +91,7 @@ class SPHStepper(Stepper):
         moving = fluid.smoothed(velocity)
         out[:size] = (position + dt * moving[:, :dim]).reshape(-1)
         out[size:] = velocity[:, :dim].reshape(-1)
-        speed = float(np.sqrt((velocity**2).sum(axis=1).max())) if n else 0.0
+        speed = _kernels.max_speed(velocity)
         return out, StepInfo(accepted=True, nfev=1, dt_next=self.next_step(speed, dt))
 
     def next_step(self, max_speed: float, last: float = math.inf) -> float:
