@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["TriangleMesh", "load_mesh"]
+__all__ = ["TriangleMesh", "inside", "lattice_inside", "load_mesh"]
 
 
 @dataclass(frozen=True)
@@ -53,6 +53,30 @@ class TriangleMesh:
         a, b, c = (self.vertices[self.triangles[faces, k]] for k in range(3))
         points = (1 - r1)[:, None] * a + (r1 * (1 - r2))[:, None] * b + (r1 * r2)[:, None] * c
         return np.asarray(points), self.normals()[faces]
+
+
+def inside(mesh: TriangleMesh, points: NDArray[np.float64]) -> NDArray[np.bool_]:
+    """Which points (n, 3) lie inside a closed mesh: an odd number of ray crossings."""
+    from motes import _mesh_kernels
+
+    a, b, c = (np.ascontiguousarray(mesh.vertices[mesh.triangles[:, k]], dtype=np.float64)
+               for k in range(3))
+    points = np.ascontiguousarray(points, dtype=np.float64)
+    return np.asarray(_mesh_kernels.crossings(points, a, b, c, _mesh_kernels._RAY) % 2 == 1)
+
+
+def lattice_inside(mesh: TriangleMesh, spacing: float) -> NDArray[np.float64]:
+    """Centres of the lattice cells (side ``spacing``) inside a closed mesh, shape (n, 3).
+
+    The lattice starts half a spacing in from the mesh's bounding box, as fluid blocks do,
+    so a box-shaped mesh gives exactly the block's samples.
+    """
+    if not spacing > 0:
+        raise ValueError(f"lattice spacing must be > 0, got {spacing}")
+    low, high = mesh.vertices.min(axis=0), mesh.vertices.max(axis=0)
+    axes = [np.arange(lo + 0.5 * spacing, hi, spacing) for lo, hi in zip(low, high, strict=True)]
+    grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
+    return np.asarray(grid[inside(mesh, grid)])
 
 
 def _fan(polygon: list[int]) -> list[list[int]]:

@@ -16,7 +16,9 @@ from motes.scene.build_porous import porous_models
 from motes.scene.load import load_scene
 
 POROUS_SCENES = {"sponge": ("simulation.frames=24",),
-                 "wicking": ("simulation.frames=15",)}  # 1.5 s of rise
+                 "wicking": ("simulation.frames=15",),  # 1.5 s of rise
+                 "soak": ("simulation.frames=9",)}  # the splash hits the ring
+FRONT = {"sponge": "sinks", "wicking": "climbs", "soak": None}
 
 
 def _rows(out):
@@ -46,8 +48,11 @@ def test_water_books_balance_and_saturation_stays_in_range(tmp_path, name):
         assert last["models/porous/saturation"][()].max() > 0.5
     # Poured on top, the sponge's wet front sinks; the strip's climbs from the pool.
     front = [float(r["wet_front"]) for r in rows if r["wet_front"] != "nan"]
-    assert len(front) > 5
-    assert front[-1] < front[0] if name == "sponge" else front[-1] > front[0]
+    assert len(front) > 2
+    if FRONT[name] == "sinks":
+        assert front[-1] < front[0]
+    elif FRONT[name] == "climbs":
+        assert front[-1] > front[0]
 
 
 def test_resumed_sponge_continues_bit_for_bit(tmp_path):

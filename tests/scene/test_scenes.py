@@ -34,7 +34,8 @@ ENERGY = {"bounce": "dissipated", "jelly": "dissipated", "droplets": "conserved"
           "bead-on-wire": "conserved", "dreams": "emitting",
           "dam-break-2d": "dissipated", "dam-break-3d": "dissipated",
           "double-dam-break": "dissipated", "sponge": "fed",
-          "wicking": "dissipated", "faucet": "fed"}
+          "wicking": "dissipated", "faucet": "fed",
+          "soak": "dissipated"}
 """What each built-in scene does with its total energy (a new scene must say)."""
 
 

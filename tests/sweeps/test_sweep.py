@@ -99,8 +99,11 @@ def test_interrupt_and_rerun_skips_finished_runs(tmp_path):
     out = tmp_path / "sweep"
     command = _motes("sweep", "vicsek", "--param", "noise=0:3:6", "--workers", "1",
                      "--set", "count=2000", "--set", "steps=300", "-o", str(out))
+    # A shell's background job starts with SIGINT ignored, and a child inherits that
+    # (Python then installs no KeyboardInterrupt handler): give the sweep the default.
     process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                               text=True)
+                               text=True,
+                               preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     deadline = time.monotonic() + 120
     while len(_finished(out)) < 2 and time.monotonic() < deadline:
         time.sleep(0.2)

@@ -9,8 +9,9 @@ Between fluid steps (a :class:`motes.projections.Projection`), for each body:
    into the body), so the books balance exactly; the particle is removed.
 2. **Transport** inside the body for Δt (:meth:`PorousBody.transport`).
 3. **Dripping.** A seepage-face sample whose drop holds one fluid particle's mass lets
-   a particle go half a spacing below its face, at rest — unless fluid already fills
-   that spot (a face under water does not drip; the drop's water returns to the pores).
+   a particle go half a spacing below its face, at rest — unless fluid, a wall or another
+   body already fills that spot (a face under water or on the floor does not drip; the
+   drop's water returns to the pores).
 
 To the fluid the body is a boundary: its samples are boundary samples of the
 :class:`~motes.sph.SPHFluid` (lattice volumes, like the tank's walls). Total water —
@@ -66,6 +67,8 @@ class Wetting:
         self._trees = [cKDTree(body.position[index])
                        for body, index in zip(self.bodies, self._surfaces, strict=True)]
         self._outlets = [self._outlet_offsets(body) for body in self.bodies]
+        walls = self.fluid.boundary_samples
+        self._walls = cKDTree(walls if len(walls) else np.full((1, self.fluid.dim), 1e30))
 
     def _outlet_offsets(self, body: PorousBody) -> NDArray[np.float64]:
         """Where a drop is let go, from its sample's centre: below the face, (dim,)."""
@@ -115,18 +118,22 @@ class Wetting:
         ready = np.flatnonzero(body.drip >= drop)
         if ready.size == 0:
             return False
+        # A face under water, or resting on a wall or another body, does not drip: its
+        # drop goes back into the pores.
+        outlets = body.position[ready] + self._outlets[k]
+        distance, _ = self._walls.query(outlets,
+                                        distance_upper_bound=self.fluid.spacing)
+        blocked = np.isfinite(distance)
         if particles.n:
-            # A face under water does not drip: its drop goes back into the pores.
-            outlets = body.position[ready] + self._outlets[k]
             distance, _ = cKDTree(particles.position).query(
                 outlets, distance_upper_bound=self.fluid.spacing)
-            submerged = np.isfinite(distance)
-            if submerged.any():
-                body.receive(ready[submerged], body.drip[ready[submerged]].copy())
-                body.drip[ready[submerged]] = 0.0
-                ready = ready[~submerged]
-            if ready.size == 0:
-                return False
+            blocked |= np.isfinite(distance)
+        if blocked.any():
+            body.receive(ready[blocked], body.drip[ready[blocked]].copy())
+            body.drip[ready[blocked]] = 0.0
+            ready = ready[~blocked]
+        if ready.size == 0:
+            return False
         body.drip[ready] -= drop
         before = particles.n
         colors = ({"color": np.full((ready.size, 3), (0.25, 0.55, 0.95))}

@@ -7,6 +7,7 @@ from collections.abc import Callable
 
 import numpy as np
 from numpy.typing import NDArray
+from scipy.spatial import cKDTree
 
 from motes.collide import Box
 from motes.forces import Gravity
@@ -114,12 +115,11 @@ def _front_row(fluid: SPHFluid, axis: int | None, wetting: Wetting | None = None
 
 
 def _outside(points: NDArray[np.float64], bodies: list[PorousBody]) -> NDArray[np.float64]:
-    """The fluid particles of a block not inside (or within half a spacing of) a body."""
+    """The fluid particles of a block farther than one sample spacing from every body."""
     keep = np.ones(len(points), dtype=bool)
     for body in bodies:
-        lower = body.position.min(axis=0) - body.spacing
-        upper = body.position.max(axis=0) + body.spacing
-        keep &= ~np.all((points > lower) & (points < upper), axis=1)
+        distance, _ = cKDTree(body.position).query(points, distance_upper_bound=body.spacing)
+        keep &= ~np.isfinite(distance)
     return np.asarray(points[keep])
 
 
@@ -192,7 +192,8 @@ def build_fluid_scene(scene: SceneBase) -> BuiltScene:
             bounds[1, :dim] = np.maximum(bounds[1, :dim], np.add(inflow.center, inflow.width))
     else:
         boxes = [(b.lower, b.upper) for b in scene.blocks] + [
-            (p.lower, p.upper) for p in scene.porous] + [
+            (p.lower, p.upper) for p in scene.porous
+            if p.lower is not None and p.upper is not None] + [
             (list(np.subtract(i.center, i.width)), list(np.add(i.center, i.width)))
             for i in scene.inflows]
         lower = np.min([box[0] for box in boxes], axis=0)

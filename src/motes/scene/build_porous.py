@@ -7,6 +7,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from motes.mesh import TriangleMesh, lattice_inside, load_mesh
 from motes.porous import MATERIALS, PorousBody
 from motes.scene.fluid_schema import FluidScene, PorousSpec
 from motes.sph import fluid_block
@@ -21,8 +22,17 @@ def _body(spec: PorousSpec, spacing: float, gravity: NDArray[np.float64]) -> Por
                if getattr(spec, name) is not None}
     material = MATERIALS[spec.material].with_(**changes)
     step = spec.spacing if spec.spacing is not None else spacing
-    return PorousBody(position=fluid_block(spec.lower, spec.upper, step), spacing=step,
-                      material=material, gravity=gravity,
+    if spec.mesh is not None:
+        mesh = load_mesh(spec.mesh)
+        mesh = TriangleMesh(vertices=mesh.vertices * spec.scale + np.asarray(spec.offset),
+                            triangles=mesh.triangles)
+        samples = lattice_inside(mesh, step)
+        if len(samples) == 0:
+            raise ValueError(f"porous mesh {spec.mesh} holds no lattice cell of spacing {step}")
+    else:
+        assert spec.lower is not None and spec.upper is not None
+        samples = fluid_block(spec.lower, spec.upper, step)
+    return PorousBody(position=samples, spacing=step, material=material, gravity=gravity,
                       initial_saturation=spec.saturation)
 
 

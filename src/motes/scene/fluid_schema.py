@@ -122,13 +122,20 @@ class InflowSpec(Strict):
 
 
 class PorousSpec(Strict):
-    """``[[porous]]``: a static porous box that soaks up, carries and drips the water."""
+    """``[[porous]]``: a static porous solid — a box, or a closed triangle mesh (3-D) —
+    that soaks up, carries and drips the water."""
 
     vector_fields: ClassVar[tuple[str, ...]] = ("lower", "upper")
-    lower: Vector
-    """Lower corner, m."""
-    upper: Vector
-    """Upper corner, m."""
+    lower: Vector | None = None
+    """Lower corner of a box, m."""
+    upper: Vector | None = None
+    """Upper corner of a box, m."""
+    mesh: str | None = None
+    """A closed OBJ or PLY mesh instead of a box (relative paths: from the scene file)."""
+    scale: Positive = 1.0
+    """Mesh scale factor."""
+    offset: list[float] = Field(default_factory=lambda: [0.0, 0.0, 0.0])
+    """Mesh translation, m."""
     material: Literal["sponge", "cloth", "sand", "brick"] = "sponge"
     """Material preset (motes.porous.MATERIALS); the keys below override it."""
     spacing: Positive | None = None
@@ -214,7 +221,15 @@ class FluidScene(SceneBase):
         spacing = self.fluid.spacing
         boxes: list[tuple[str, list[float], list[float]]] = [
             (f"blocks[{k}]", b.lower, b.upper) for k, b in enumerate(self.blocks)]
-        boxes += [(f"porous[{k}]", p.lower, p.upper) for k, p in enumerate(self.porous)]
+        for k, body in enumerate(self.porous):
+            if (body.mesh is None) == (body.lower is None or body.upper is None):
+                raise ValueError(f"porous[{k}]: give either lower and upper (a box) or mesh")
+            if body.mesh is not None and self.dim != 3:
+                raise ValueError(f"porous[{k}]: a mesh body needs dim = 3")
+            if body.mesh is not None and len(body.offset) != 3:
+                raise ValueError(f"porous[{k}].offset must have 3 components")
+            if body.lower is not None and body.upper is not None:
+                boxes.append((f"porous[{k}]", body.lower, body.upper))
         if self.container is not None:
             boxes.append(("container", self.container.lower, self.container.upper))
         for path, lower, upper in boxes:

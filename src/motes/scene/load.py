@@ -159,14 +159,38 @@ def _strip_tags(loc: tuple[str | int, ...]) -> tuple[str | int, ...]:
     return tuple(kept)
 
 
-def parse_scene(text: str, origin: str, overrides: tuple[str, ...] = ()) -> LoadedScene:
-    """Validate scene TOML text (with overrides applied) into its scene model."""
+_FILE_KEYS = (("meshes", "path"), ("porous", "mesh"))
+"""List tables whose entries name files (meshes), resolved against the scene's folder."""
+
+
+def _resolve_files(data: dict[str, Any], base: Path) -> None:
+    """Make relative mesh paths absolute from ``base`` (the scene file's folder)."""
+    for table, key in _FILE_KEYS:
+        entries = data.get(table)
+        if not isinstance(entries, list):
+            continue
+        for entry in entries:
+            value = entry.get(key) if isinstance(entry, dict) else None
+            if isinstance(value, str) and value and not Path(value).is_absolute():
+                entry[key] = str(base / value)
+
+
+def parse_scene(text: str, origin: str, overrides: tuple[str, ...] = (),
+                base: Path | None = None) -> LoadedScene:
+    """Validate scene TOML text (with overrides applied) into its scene model.
+
+    ``base`` is the folder relative mesh paths start from (the scene file's; the
+    built-in scenes' for a built-in); the resolved scene holds absolute paths, so a run
+    resumes from anywhere.
+    """
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as error:
         raise SceneError(f"{origin}: malformed TOML: {error}") from None
     for assignment in overrides:
         apply_override(data, assignment)
+    if base is not None:
+        _resolve_files(data, base)
     model_name = data.get("model", "particles")
     if model_name not in SCENE_MODELS:
         line = locate(text, ("model",))
@@ -198,4 +222,8 @@ def load_scene(source: str | Path, overrides: tuple[str, ...] = (),
     """Load a scene file or built-in scene by name, apply ``--set`` overrides and a seed."""
     text, origin = _read_source(source)
     extra = (*overrides, f"seed={seed}") if seed is not None else overrides
-    return parse_scene(text, origin, tuple(extra))
+    if origin.endswith(" (built-in)"):
+        base = Path(str(resources.files("motes.scene") / "builtin"))
+    else:
+        base = Path(origin).resolve().parent
+    return parse_scene(text, origin, tuple(extra), base)
