@@ -147,6 +147,7 @@ def build_fluid_scene(scene: SceneBase) -> BuiltScene:
     fluid = SPHFluid(spacing=settings.spacing, dim=dim, rest_density=settings.rest_density,
                      pressure=_solver(scene, gravity), viscosity=settings.viscosity,
                      boundary_viscosity=settings.boundary_viscosity, xsph=settings.xsph,
+                     surface_tension=settings.surface_tension,
                      boundary=samples, boundary_volume=volumes)
     blocks = [_outside(fluid_block(b.lower, b.upper, settings.spacing), bodies)
               for b in scene.blocks]

@@ -27,6 +27,8 @@ class FluidSettings(Strict):
     """ν against walls and obstacles, m²/s (0: free slip)."""
     xsph: Unit = 0.0
     """XSPH velocity smoothing ε."""
+    surface_tension: NonNegative = 0.0
+    """Akinci et al. 2013's surface tension coefficient γ (cohesion + curvature; 0: none)."""
     sound_speed: Positive | None = None
     """WCSPH's c_s, m/s; default 10 √(2 g H) for the tallest fluid block."""
     density_tolerance: Positive = 1e-4

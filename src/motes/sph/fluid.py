@@ -11,6 +11,7 @@ any motes force) are the external forces.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -19,7 +20,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from motes.forces.pair import three_columns
 from motes.neighbors.grid import NeighborList, NeighborSearch
-from motes.sph import _kernels
+from motes.sph import _kernels, _surface_kernels
 from motes.sph.boundary import boundary_volumes
 from motes.sph.kernels import KERNELS
 from motes.sph.pressure import WCSPH, PressureSolver
@@ -49,6 +50,13 @@ class SPHFluid:
         ν against boundary samples, m²/s (0: free-slip walls).
     xsph : float
         XSPH strength ε (Monaghan 1989), 0 to ~0.5; smooths the velocities used to move.
+    surface_tension : float
+        γ of Akinci et al.'s surface tension ("Versatile Surface Tension and Adhesion for
+        SPH Fluids", TOG 2013): cohesion between particle pairs with their spline
+        ``C(r)`` (normalised ``32/(π h⁹)`` in 3-D as in the paper, ``32/(π h⁸)`` in 2-D by
+        analogy — γ is a tuning coefficient, not the physical σ) plus a curvature term
+        from the surface normals that minimises the surface area. 0 (default): none.
+        Adhesion to boundaries is not modelled.
     boundary : array_like, shape (m, d)
         Static boundary samples (see :mod:`motes.sph.boundary`).
     boundary_volume : array_like, shape (m,), optional
@@ -73,6 +81,7 @@ class SPHFluid:
     viscosity: float = 1e-3
     boundary_viscosity: float = 0.0
     xsph: float = 0.0
+    surface_tension: float = 0.0
     boundary: ArrayLike = field(default_factory=lambda: np.zeros((0, 3)))
     boundary_volume: ArrayLike | None = None
     density: NDArray[np.float64] = field(init=False, repr=False,
@@ -98,6 +107,8 @@ class SPHFluid:
             raise ValueError(f"dim must be 2 or 3, got {self.dim}")
         if self.viscosity < 0 or self.boundary_viscosity < 0 or not 0 <= self.xsph <= 1:
             raise ValueError("viscosities must be ≥ 0 and xsph in [0, 1]")
+        if self.surface_tension < 0:
+            raise ValueError(f"surface_tension must be ≥ 0, got {self.surface_tension}")
         samples = np.asarray(self.boundary, dtype=np.float64)
         samples = samples.reshape(-1, samples.shape[-1] if samples.size else self.dim)
         if samples.shape[1] != self.dim:
@@ -198,10 +209,21 @@ class SPHFluid:
 
     def nonpressure_accelerations(self, velocity: NDArray[np.float64],
                                   out: NDArray[np.float64]) -> None:
-        """Add the viscous accelerations for velocities (n, 3) into ``out`` (n, 3), m/s²."""
+        """Add the viscous and surface-tension accelerations for velocities (n, 3) into
+        ``out`` (n, 3), m/s²."""
+        assert self.lists is not None, "call update() first"
+        if self.surface_tension > 0:
+            normals = np.empty((self.n, 3))
+            _surface_kernels.surface_normals(self.mass, self.density, self.n,
+                                             self.lists.starts, self.lists.indices,
+                                             self.pair_gradients(), self.support, normals)
+            normaliser = 32.0 / (math.pi * self.support ** (9 if self.dim == 3 else 8))
+            _surface_kernels.surface_tension_accelerations(
+                self.position, self.mass, self.density, normals, self.n, self.lists.starts,
+                self.lists.indices, self.support, self.surface_tension, normaliser,
+                self.rest_density, out)
         if self.viscosity == 0 and self.boundary_viscosity == 0:
             return
-        assert self.lists is not None, "call update() first"
         _kernels.viscosity_accelerations(
             self.position, velocity, self.mass, self.density, self._volume, self.n,
             self.lists.starts, self.lists.indices, self.pair_gradients(), self.support,
