@@ -126,8 +126,9 @@ def run_scene(loaded: LoadedScene, out: Path, *, frames: int | None = None,
     own length.
     """
     scene = loaded.scene
-    prepare_output(out)
+    # Build first: a scene that cannot be built (a missing mesh) leaves no folder behind.
     built = build_scene(scene)
+    prepare_output(out)
     total = built.frames
     if frames is not None:
         total = frames

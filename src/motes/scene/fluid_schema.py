@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import math
 from typing import Annotated, ClassVar, Literal
 
+import numpy as np
 from pydantic import Field, model_validator
 
 from motes.scene.schema import Color, NonNegative, Positive, SceneBase, Strict, Unit, Vector
@@ -186,6 +188,13 @@ class FluidScene(SceneBase):
     ``front`` column of diagnostics.csv."""
     color: Color = Field(default_factory=lambda: [0.25, 0.55, 0.95])
     """Particle colour (when not coloured by a field)."""
+
+    def particle_count(self) -> int:
+        """Fluid particles at the start (the blocks' lattices; inflows add more)."""
+        spacing = self.fluid.spacing
+        return sum(math.prod(len(np.arange(lo + 0.5 * spacing, hi - 1e-9 * spacing, spacing))
+                             for lo, hi in zip(b.lower, b.upper, strict=True))
+                   for b in self.blocks)
 
     @model_validator(mode="after")
     def _consistent(self) -> FluidScene:
