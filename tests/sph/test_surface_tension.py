@@ -2,8 +2,8 @@
 
 A 2-D drop minimises its perimeter at fixed area: from a square of side L (farthest
 particle L/√2 from the centre) it tends to the circle of radius L/√π, 0.80 of that
-distance, and oscillates about it. The pair forces (pressure, surface tension and the
-symmetrised viscosity) are antisymmetric, so the momentum stays zero to round-off.
+distance, and oscillates about it. The pair forces are antisymmetric, so without the
+(non-conservative at a free surface) viscosity the momentum stays zero to round-off.
 """
 
 from __future__ import annotations
@@ -21,7 +21,7 @@ SIDE, SPACING = 0.04, 0.002
 
 def _drop(solver: str, gamma: float) -> tuple[Simulation, Particles]:
     pressure = DFSPH() if solver == "dfsph" else WCSPH(sound_speed=5.0)
-    fluid = SPHFluid(spacing=SPACING, dim=2, pressure=pressure, viscosity=1e-5,
+    fluid = SPHFluid(spacing=SPACING, dim=2, pressure=pressure, viscosity=0.0,
                      surface_tension=gamma)
     block = fluid_block([0.0, 0.0], [SIDE, SIDE], SPACING)
     particles = Particles(2, capacity=len(block))

@@ -210,12 +210,9 @@ def viscosity_accelerations(position, velocity, mass, density, boundary_volume, 
                             dim, out):
     """Laminar viscosity of kinematic viscosity ν by Monaghan's (2005) Laplacian estimate.
 
-    ``a_i = 2(d+2) ν Σ_j (2 m_j/(ρ_i + ρ_j)) (v_ij·x_ij)/(|x_ij|² + 0.01 h²) ∇W_ij``,
-    plus the same term with ``ν_b`` against boundary samples at rest (Akinci et al. 2012's
-    friction; ``ν_b = 0`` is free slip). The volume ``2 m_j/(ρ_i + ρ_j)`` in place of the
-    usual ``m_j/ρ_j`` makes each pair's forces equal and opposite, so the fluid's momentum
-    is kept where densities differ (at a free surface, where ``m_j/ρ_j`` let a moving
-    drop's momentum drift). Adds into ``out``; ``gradients`` from
+    ``a_i = 2(d+2) ν Σ_j (m_j/ρ_j) (v_ij·x_ij)/(|x_ij|² + 0.01 h²) ∇W_ij``, plus the same
+    term with ``ν_b`` against boundary samples at rest (Akinci et al. 2012's friction;
+    ``ν_b = 0`` is free slip). Adds into ``out``; ``gradients`` from
     :func:`densities_and_gradients`.
     """
     for i in nb.prange(n_fluid):
@@ -233,7 +230,7 @@ def viscosity_accelerations(position, velocity, mass, density, boundary_volume, 
                 v0 = velocity[i, 0] - velocity[j, 0]
                 v1 = velocity[i, 1] - velocity[j, 1]
                 v2 = velocity[i, 2] - velocity[j, 2]
-                weight = viscosity * 2.0 * mass[j] / (density[i] + density[j])
+                weight = viscosity * mass[j] / density[j]
             else:
                 v0 = velocity[i, 0]
                 v1 = velocity[i, 1]
