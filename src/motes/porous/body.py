@@ -176,10 +176,14 @@ class PorousBody:
         """Pore, buffered and dripping water together, kg."""
         return float(self.water.sum() + self.buffer.sum() + self.drip.sum())
 
+    def buffer_head(self) -> NDArray[np.float64]:
+        """``ψ = |g| b / d^(dim−1)``: the pressure of the buffered water's head, Pa, (n,)."""
+        return np.asarray(np.linalg.norm(self.gravity) * self.buffer
+                          / self.spacing ** (self.dim - 1))
+
     def potential(self) -> NDArray[np.float64]:
         """``Φ = p_c(S) + ψ − ρ_w g·x``, Pa, shape (n,)."""
-        head = np.linalg.norm(self.gravity) * self.buffer / self.spacing ** (self.dim - 1)
-        return (self.material.capillary_pressure(self.saturation) + head
+        return (self.material.capillary_pressure(self.saturation) + self.buffer_head()
                 - self.material.water_density * (self.position @ self.gravity))
 
     def stable_step(self) -> float:
@@ -218,7 +222,7 @@ class PorousBody:
         total += change
         # Seepage: a saturated bottom sample drains into its drop at the Darcy rate.
         g = float(np.linalg.norm(self.gravity))
-        head = g * self.buffer / self.spacing ** (self.dim - 1)
+        head = self.buffer_head()
         draining = self._seepage & (self.water >= self.capacity) & (total > 0)
         rate = (m.water_density * m.permeability / m.water_viscosity
                 * (2 * head / self.spacing + m.water_density * g)
@@ -228,8 +232,8 @@ class PorousBody:
         self.drip += seep
         self._coalesce_drops()
         self._split(np.maximum(total, 0.0))
-        if self.reservoir is not None and self.reservoir.any():
-            held = self.reservoir
+        held = self.reservoir
+        if held is not None and held.any():
             self.supplied += float((self.capacity - self.water[held]).sum()
                                    - self.buffer[held].sum())
             self.water[held], self.buffer[held] = self.capacity, 0.0

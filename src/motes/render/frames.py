@@ -10,7 +10,10 @@ from numpy.typing import NDArray
 from motes.render import _kernels
 from motes.render.camera import Camera
 
-__all__ = ["FrameStyle", "Props", "colors_from_field", "render_frame"]
+__all__ = ["SPECULAR", "FrameStyle", "Props", "colors_from_field", "render_frame"]
+
+SPECULAR = 0.35
+"""Highlight strength of a shaded sphere unless told otherwise."""
 
 
 @dataclass(frozen=True)
@@ -101,7 +104,7 @@ def render_frame(
     props : Props, optional
         Scene furniture: collider spheres (drawn as shaded spheres) and box edges.
     specular : ndarray, shape (n,), optional
-        Highlight strength per particle in shaded mode (0.35 by default; a wet porous
+        Highlight strength per particle in shaded mode (:data:`SPECULAR` by default; a wet porous
         sample is glossier than a dry one).
 
     Returns
@@ -109,7 +112,8 @@ def render_frame(
     ndarray of uint8, shape (height, width, 3)
     """
     n = position.shape[0]
-    gloss = np.full(n, 0.35) if specular is None else np.asarray(specular, dtype=np.float64)
+    gloss = (np.full(n, SPECULAR) if specular is None
+             else np.asarray(specular, dtype=np.float64))
     points = np.zeros((n, 3))
     points[:, : position.shape[1]] = position
     if props is not None and props.spheres.shape[0] and style.mode == "shaded":
@@ -118,7 +122,7 @@ def render_frame(
         colors = np.concatenate([colors, np.full((props.spheres.shape[0], 3), 0.55)])
         radius = np.concatenate([radius / style.radius_scale, props.spheres[:, 3]
                                  / style.radius_scale])
-        gloss = np.concatenate([gloss, np.full(props.spheres.shape[0], 0.35)])
+        gloss = np.concatenate([gloss, np.full(props.spheres.shape[0], SPECULAR)])
         n = points.shape[0]
     width, height = camera.width, camera.height
     screen = np.empty((n, 4))

@@ -12,7 +12,7 @@ from numpy.typing import NDArray
 
 from motes.io.runfile import FrameData, read_frame, run_info
 from motes.render.camera import Camera, frame_bounds
-from motes.render.frames import FrameStyle, Props, colors_from_field, render_frame
+from motes.render.frames import SPECULAR, FrameStyle, Props, colors_from_field, render_frame
 from motes.render.video import open_sink
 
 __all__ = ["MovieSettings", "frame_colors", "render_run", "render_still"]
@@ -142,7 +142,7 @@ class _RunView:
         colors = frame_colors(frame, settings.color_by, settings.colormap, limits)
         radius = frame.arrays.get("radius", np.full(colors.shape[0], 0.01))
         position, alpha = frame.arrays["position"], frame.arrays.get("alpha")
-        gloss = np.full(position.shape[0], 0.35)
+        gloss = np.full(position.shape[0], SPECULAR)
         for model in frame.models.values():
             # Further models (porous bodies) draw in their own colours (darkened by
             # saturation), in the same depth buffer.
@@ -152,7 +152,7 @@ class _RunView:
             position = np.concatenate([position, model["position"]])
             colors = np.concatenate([colors, model["color"]])
             radius = np.concatenate([radius, model.get("radius", np.full(count, 0.01))])
-            gloss = np.concatenate([gloss, model.get("gloss", np.full(count, 0.35))])
+            gloss = np.concatenate([gloss, model.get("gloss", np.full(count, SPECULAR))])
             if alpha is not None:
                 alpha = np.concatenate([alpha, np.ones(count)])
         return render_frame(position, colors, radius, self.camera, self.style,

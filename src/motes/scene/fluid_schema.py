@@ -190,7 +190,11 @@ class FluidScene(SceneBase):
     """Particle colour (when not coloured by a field)."""
 
     def particle_count(self) -> int:
-        """Fluid particles at the start (the blocks' lattices; inflows add more)."""
+        """Fluid particles at the start (the blocks' lattices; inflows add more).
+
+        Counts the lattice of :func:`motes.sph.fluid_block` without importing the SPH
+        kernels (validating a scene stays light).
+        """
         spacing = self.fluid.spacing
         return sum(math.prod(len(np.arange(lo + 0.5 * spacing, hi - 1e-9 * spacing, spacing))
                              for lo, hi in zip(b.lower, b.upper, strict=True))

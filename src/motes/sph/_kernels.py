@@ -26,29 +26,10 @@ def _cubic(r, h, sigma):
 
 
 @nb.njit(parallel=True, fastmath=True, cache=True)
-def densities(position, mass, boundary_volume, n_fluid, starts, indices, h, sigma,
-              rest_density, out):
-    """``ρ_i = m_i W(0) + Σ_j m_j W_ij + Σ_b ρ0 V_b W_ib`` (Akinci et al. 2012)."""
-    for i in nb.prange(n_fluid):
-        w0, _ = _cubic(0.0, h, sigma)
-        total = mass[i] * w0
-        for q in range(starts[i], starts[i + 1]):
-            j = indices[q]
-            d0 = position[i, 0] - position[j, 0]
-            d1 = position[i, 1] - position[j, 1]
-            d2 = position[i, 2] - position[j, 2]
-            w, _ = _cubic(math.sqrt(d0 * d0 + d1 * d1 + d2 * d2), h, sigma)
-            if j < n_fluid:
-                total += mass[j] * w
-            else:
-                total += rest_density * boundary_volume[j - n_fluid] * w
-        out[i] = total
-
-
-@nb.njit(parallel=True, fastmath=True, cache=True)
 def densities_and_gradients(position, mass, boundary_volume, n_fluid, starts, indices, h,
                             sigma, rest_density, density, gradients):
-    """:func:`densities` and every listed pair's ``∇W(x_i − x_j)`` in one pass.
+    """``ρ_i = m_i W(0) + Σ_j m_j W_ij + Σ_b ρ0 V_b W_ib`` (Akinci et al. 2012) and every
+    listed pair's ``∇W(x_i − x_j)`` (zero at r = 0), in one pass.
 
     Every step needs both (the pressure solvers and the viscosity reuse the gradients);
     one pass reads the positions and lists once and takes each pair's distance once.

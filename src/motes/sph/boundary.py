@@ -119,6 +119,8 @@ def boundary_volumes(samples: NDArray[np.float64], support: float, dim: int
     number_density = np.empty(count)
     # Unit masses and no boundary: the kernel sum is Σ_k W_bk.
     sigma = KERNELS["cubic"].normalisation[dim] / support**dim
-    _kernels.densities(position, np.ones(count), np.zeros(0), count, lists.starts,
-                       lists.indices, support, sigma, 1.0, number_density)
+    gradients = np.empty((lists.indices.shape[0], 3))  # not needed here
+    _kernels.densities_and_gradients(position, np.ones(count), np.zeros(0), count,
+                                     lists.starts, lists.indices, support, sigma, 1.0,
+                                     number_density, gradients)
     return 1.0 / number_density

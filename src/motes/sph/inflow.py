@@ -87,9 +87,6 @@ class Inflow:
             coordinates = coordinates[np.linalg.norm(coordinates, axis=1) <= half]
         return np.asarray(coordinates @ across)
 
-    def particles_per_layer(self) -> int:
-        return int(self._layer.shape[0])
-
     def apply(self, particles: Particles, t: float, search: NeighborSearch | None) -> bool:
         last, self._time = self._time, t
         begin, end = max(last, self.start), min(t, self.stop)
