@@ -1,4 +1,5 @@
-"""A small finished run and a viewer serving it, shared by the viewer tests."""
+"""Small finished runs (one with a porous model) and a viewer serving the first, shared by
+the viewer tests."""
 
 from __future__ import annotations
 
@@ -19,10 +20,27 @@ def small_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
     return out
 
 
-@pytest.fixture
-def viewer(small_run: Path) -> Iterator[ViewerServer]:
-    server = ViewerServer(small_run, "127.0.0.1", 0)
+@pytest.fixture(scope="session")
+def porous_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """Water falling on a sponge: a run with a second model (``porous``) in its frames."""
+    out = tmp_path_factory.mktemp("view") / "sponge"
+    run_scene(load_scene("sponge", ("simulation.frames=3",)), out)
+    return out
+
+
+def _serving(out: Path) -> Iterator[ViewerServer]:
+    server = ViewerServer(out, "127.0.0.1", 0)
     server.start_background()
     yield server
     server.shutdown()
     server.server_close()
+
+
+@pytest.fixture
+def viewer(small_run: Path) -> Iterator[ViewerServer]:
+    yield from _serving(small_run)
+
+
+@pytest.fixture
+def porous_viewer(porous_run: Path) -> Iterator[ViewerServer]:
+    yield from _serving(porous_run)

@@ -96,3 +96,58 @@ def test_missing_or_corrupt_output_gives_one_line_errors(tmp_path):
     (tmp_path / "bad" / "run.h5").write_bytes(b"not hdf5")
     result = runner.invoke(app, ["view", str(tmp_path / "bad")])
     assert result.exit_code == 2 and "cannot be read" in result.output
+
+
+def test_info_lists_every_model_with_its_fields(porous_viewer, porous_run):
+    info = json.loads(_get(porous_viewer, "/api/info")[1])
+    frame = read_frame(porous_run, 0)
+    assert info["models"] == ["particles", "porous"]
+    porous = info["model_info"]["porous"]
+    assert porous["particles"] == frame.models["porous"]["position"].shape[0] > 0
+    assert {"color", "saturation", "water"} <= set(porous["fields"])
+    assert "speed" not in porous["fields"]  # the samples do not move
+    assert porous["radius"] == pytest.approx(float(np.median(frame.models["porous"]["radius"])))
+    assert info["model_info"]["particles"]["fields"] == info["fields"]
+
+
+@pytest.mark.parametrize("field", ["saturation", "color"])
+def test_a_further_model_streams_its_own_samples(porous_viewer, porous_run, field):
+    status, body = _get(porous_viewer, f"/api/frame/2?field={field}&model=porous")
+    assert status == 200
+    n, channels, time = struct.unpack_from("<IId", body)
+    frame = read_frame(porous_run, 2)
+    model = frame.models["porous"]
+    assert time == frame.time
+    assert n == model["position"].shape[0] and channels == (3 if field == "color" else 1)
+    positions = np.frombuffer(body, np.float32, n * 3, 16).reshape(n, 3)
+    dim = model["position"].shape[1]  # the sponge scene is 2-D: z = 0
+    np.testing.assert_array_equal(positions[:, :dim], model["position"].astype(np.float32))
+    assert not positions[:, dim:].any()
+    values = np.frombuffer(body, np.float32, n * channels, 16 + 12 * n)
+    np.testing.assert_array_equal(values, model[field].astype(np.float32).ravel())
+
+
+@pytest.mark.parametrize(("target", "expected"), [
+    ("/api/frame/1?model=nope", 404), ("/api/frame/1?field=speed&model=porous", 404),
+    ("/api/frame/1?model=../porous", 400), ("/api/frame/1?model=" + "p" * 100, 400),
+    ("/api/frame/1?field=id&model=porous", 404),
+])
+def test_unknown_models_and_their_missing_fields_are_refused(porous_viewer, target, expected):
+    status, _ = _get(porous_viewer, target)
+    assert status == expected
+
+
+def test_a_frame_without_particles_is_an_empty_payload(porous_viewer, porous_run):
+    assert read_frame(porous_run, 0).arrays["position"].shape[0] == 0  # before the inflow
+    for field, channels in (("color", 3), ("speed", 1)):
+        status, body = _get(porous_viewer, f"/api/frame/0?field={field}")
+        assert status == 200 and len(body) == 16
+        assert struct.unpack_from("<II", body) == (0, channels)
+
+
+def test_diagnostics_are_strict_json_with_gaps_as_null(porous_viewer, porous_run):
+    status, body = _get(porous_viewer, "/api/diagnostics")
+    assert status == 200
+    columns = json.loads(body, parse_constant=lambda name: pytest.fail(f"{name} in JSON"))
+    assert None in columns["wet_front"]  # NaN while nothing is wet
+    assert all(len(values) == len(columns["time"]) for values in columns.values())

@@ -9,6 +9,7 @@ that opens and lists every frame that was finished.
 
 from __future__ import annotations
 
+from collections.abc import Collection
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -20,7 +21,7 @@ from numpy.typing import NDArray
 from motes.io.atomic import atomic_path
 from motes.state import Particles
 
-__all__ = ["FrameData", "RunFileWriter", "frame_name", "read_frame", "run_info"]
+__all__ = ["FrameData", "RunFileWriter", "frame_name", "read_arrays", "read_frame", "run_info"]
 
 
 def frame_name(index: int) -> str:
@@ -116,3 +117,26 @@ def read_frame(out: Path, index: int) -> FrameData:
                   for name, model in group.get("models", {}).items()}
         return FrameData(index=index, time=float(group.attrs["time"]), arrays=arrays,
                          models=models)
+
+
+def read_arrays(out: Path, index: int, names: Collection[str], model: str | None = None
+                ) -> tuple[float, dict[str, NDArray[Any]]]:
+    """Time and only the arrays ``names`` (those present) of frame ``index``.
+
+    ``model`` names a further model (``models/<model>``) instead of the particles. A view
+    of one frame needs two of the frame's many arrays; this reads just those. Raises
+    KeyError when the frame has no such model.
+    """
+    with h5py.File(Path(out) / "run.h5", "r") as file:
+        frame = file["frames"][frame_name(index)]
+        group = frame
+        if model is not None:
+            if model not in frame.get("models", {}):
+                raise KeyError(model)
+            group = frame["models"][model]
+        arrays = {}
+        for name in names:
+            item = group.get(name)
+            if isinstance(item, h5py.Dataset):
+                arrays[name] = item[()]
+        return float(frame.attrs["time"]), arrays

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import csv
 import json
+import math
 import re
 import struct
 import threading
@@ -22,10 +23,11 @@ from typing import Any
 from urllib.parse import parse_qs, urlsplit
 
 import numpy as np
+from numpy.typing import NDArray
 
-from motes.io.runfile import read_frame, run_info
+from motes.io.runfile import read_arrays, read_frame, run_info
 
-__all__ = ["MAX_REQUEST", "ViewerServer", "frame_payload", "serve"]
+__all__ = ["MAX_REQUEST", "PARTICLES", "ViewerServer", "describe_run", "frame_payload", "serve"]
 
 MAX_REQUEST = 2048
 """Longest request target accepted, characters (anything longer is refused with 414)."""
@@ -40,28 +42,46 @@ FIELD_NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]{0,63}$")
 DERIVED = ("speed", "heading")
 
 
+PARTICLES = "particles"
+"""The main model: the particles the simulation moves (frame arrays at the group's top)."""
+
+
+def _scalar_fields(arrays: dict[str, NDArray[Any]], n: int) -> list[str]:
+    """Per-sample scalar fields of a model, ``color`` first, then the derived ones."""
+    fields = sorted(k for k, v in arrays.items()
+                    if v.ndim == 1 and v.shape[0] == n and k not in ("id",))
+    derived = [name for name in DERIVED if "velocity" in arrays]
+    return [*(["color"] if "color" in arrays else []), *derived, *fields]
+
+
+def _model_description(arrays: dict[str, NDArray[Any]]) -> dict[str, Any]:
+    n = int(arrays["position"].shape[0])
+    radius = (float(np.median(arrays["radius"]))
+              if "radius" in arrays and arrays["radius"].size else None)
+    return {"particles": n, "radius": radius, "fields": _scalar_fields(arrays, n)}
+
+
 def describe_run(out: Path) -> dict[str, Any]:
-    """What the page needs to start: frame count, dimension, fps, bounds, scalar fields."""
+    """What the page needs to start: frame count, dimension, fps, bounds, the models with
+    their sizes and scalar fields (``fields``/``particles``/``radius`` repeat the main
+    model's), and the scene furniture as line segments."""
     info = run_info(out)
     count = int(info.get("frame_count", 0))
-    fields: list[str] = []
-    particles = 0
-    radius = None
+    models: dict[str, dict[str, Any]] = {}
     if count:
-        arrays = read_frame(out, 0).arrays
-        particles = int(arrays["position"].shape[0])
-        if "radius" in arrays and arrays["radius"].size:
-            radius = float(np.median(arrays["radius"]))
-        fields = [*DERIVED, *sorted(k for k, v in arrays.items()
-                                    if v.ndim == 1 and k not in ("id",))]
-        if "color" in arrays:
-            fields.insert(0, "color")
+        frame = read_frame(out, 0)
+        models[PARTICLES] = _model_description(frame.arrays)
+        for name, arrays in frame.models.items():
+            if "position" in arrays and FIELD_NAME.match(name):
+                models[name] = _model_description(arrays)
+    main = models.get(PARTICLES, {"particles": 0, "radius": None, "fields": []})
     bounds = np.asarray(info.get("bounds", np.zeros((2, 3))), dtype=float).tolist()
     segments = np.asarray(info.get("segments", np.zeros((0, 2, 3))), dtype=float).reshape(-1, 2, 3)
     spheres = np.asarray(info.get("spheres", np.zeros((0, 4))), dtype=float).reshape(-1, 4)
     return {"frames": count, "dim": int(info.get("dim", 3)), "fps": float(info.get("fps", 30)),
-            "bounds": bounds, "fields": fields, "particles": particles, "radius": radius,
-            "models": ["particles"], "lines": _prop_lines(segments, spheres).tolist()}
+            "bounds": bounds, "fields": main["fields"], "particles": main["particles"],
+            "radius": main["radius"], "models": list(models) or [PARTICLES],
+            "model_info": models, "lines": _prop_lines(segments, spheres).tolist()}
 
 
 def _prop_lines(segments: np.ndarray, spheres: np.ndarray, sides: int = 48) -> np.ndarray:
@@ -77,45 +97,60 @@ def _prop_lines(segments: np.ndarray, spheres: np.ndarray, sides: int = 48) -> n
     return np.concatenate(lines) if lines else np.zeros((0, 2, 3))
 
 
-def frame_payload(out: Path, index: int, field: str) -> bytes:
-    """Frame ``index`` as bytes: ``uint32 n, uint32 channels, float64 time``, then ``n × 3``
-    float32 positions (z = 0 in 2-D), then ``n × channels`` float32 values of ``field``
-    (3 for ``color``, else 1)."""
-    frame = read_frame(out, index)
-    arrays = frame.arrays
-    position = np.zeros((arrays["position"].shape[0], 3), dtype=np.float32)
-    position[:, : arrays["position"].shape[1]] = arrays["position"]
-    if field == "color" and "color" in arrays:
-        values = np.asarray(arrays["color"], dtype=np.float32)
-    elif field == "speed":
-        values = np.linalg.norm(arrays["velocity"], axis=1).astype(np.float32)
-    elif field == "heading":
-        values = np.arctan2(arrays["velocity"][:, 1], arrays["velocity"][:, 0]).astype(
-            np.float32)
-    elif field in arrays and arrays[field].ndim == 1 and field != "id":
-        values = np.asarray(arrays[field], dtype=np.float32)
-    else:
+def frame_payload(out: Path, index: int, field: str, model: str = PARTICLES) -> bytes:
+    """Frame ``index`` of ``model`` as bytes: ``uint32 n, uint32 channels, float64 time``,
+    then ``n × 3`` float32 positions (z = 0 in 2-D), then ``n × channels`` float32 values
+    of ``field`` (3 for ``color``, else 1).
+
+    Only the arrays the field needs are read, and they are written (as float32) straight
+    into the reply. Raises KeyError when the frame has no such
+    model or the model no such field.
+    """
+    source = ("velocity",) if field in DERIVED else (field,)
+    time, arrays = read_arrays(out, index, ("position", *source),
+                               None if model == PARTICLES else model)
+    if "position" not in arrays or source[0] not in arrays or field == "id":
         raise KeyError(field)
-    values = values.reshape(position.shape[0], -1)
-    header = struct.pack("<IId", position.shape[0], values.shape[1], frame.time)
-    return header + position.tobytes() + np.ascontiguousarray(values).tobytes()
+    position, values = arrays["position"], arrays[source[0]]
+    if field == "speed":
+        values = np.sqrt(np.einsum("ij,ij->i", values, values))
+    elif field == "heading":
+        values = np.arctan2(values[:, 1], values[:, 0])
+    elif values.ndim != 1 and field != "color":
+        raise KeyError(field)
+    n = position.shape[0]
+    channels = values.shape[1] if values.ndim == 2 else 1
+    values = values.reshape(n, channels)  # (0, channels) too: a frame before any inflow
+    body = bytearray(16 + 4 * n * (3 + channels))
+    struct.pack_into("<IId", body, 0, n, channels, time)
+    np.frombuffer(body, np.float32, 3 * n, 16).reshape(n, 3)[:, : position.shape[1]] = position
+    np.frombuffer(body, np.float32, channels * n, 16 + 12 * n).reshape(n, channels)[:] = values
+    return bytes(body)
 
 
-def read_diagnostics(out: Path) -> dict[str, list[float]]:
-    """``diagnostics.csv`` as columns of numbers (empty when there is none)."""
+def read_diagnostics(out: Path) -> dict[str, list[float | None]]:
+    """``diagnostics.csv`` as columns of numbers (empty when there is none).
+
+    A cell that is empty, not a number or not finite (a porous wet front is NaN while
+    nothing is wet) becomes None — JSON's null — so that every column stays aligned with
+    ``time`` and the reply is strict JSON (which has no NaN).
+    """
     path = out / "diagnostics.csv"
     if not path.is_file():
         return {}
     with path.open(newline="") as file:
         rows = list(csv.DictReader(file))
-    columns: dict[str, list[float]] = {}
+    columns: dict[str, list[float | None]] = {}
     for row in rows:
-        for key, value in row.items():
+        for key, text in row.items():
             try:
-                columns.setdefault(key, []).append(float(value))
+                value: float | None = float(text)
             except (TypeError, ValueError):
-                continue
-    return columns
+                value = None
+            columns.setdefault(key, []).append(
+                value if value is not None and math.isfinite(value) else None)
+    return {key: values for key, values in columns.items()
+            if any(value is not None for value in values)}
 
 
 class _Handler(BaseHTTPRequestHandler):
@@ -161,8 +196,8 @@ class _Handler(BaseHTTPRequestHandler):
                 self._send(HTTPStatus.OK, json.dumps(self.server.describe()).encode(),
                            "application/json")
             elif route == "/api/diagnostics":
-                self._send(HTTPStatus.OK, json.dumps(read_diagnostics(out)).encode(),
-                           "application/json")
+                body = json.dumps(read_diagnostics(out), allow_nan=False).encode()
+                self._send(HTTPStatus.OK, body, "application/json")
             elif (match := FRAME_ROUTE.match(route)) is not None:
                 self._frame(int(match.group(1)), query)
             else:
@@ -172,17 +207,18 @@ class _Handler(BaseHTTPRequestHandler):
 
     def _frame(self, index: int, query: dict[str, list[str]]) -> None:
         field = query.get("field", ["color"])[0]
-        if not FIELD_NAME.match(field):
-            self._error(HTTPStatus.BAD_REQUEST, "malformed field name")
+        model = query.get("model", [PARTICLES])[0]
+        if not FIELD_NAME.match(field) or not FIELD_NAME.match(model):
+            self._error(HTTPStatus.BAD_REQUEST, "malformed field or model name")
             return
         count = int(run_info(self.server.out).get("frame_count", 0))
         if index >= count:
             self._error(HTTPStatus.NOT_FOUND, f"frame {index} does not exist ({count} frames)")
             return
         try:
-            body = frame_payload(self.server.out, index, field)
+            body = frame_payload(self.server.out, index, field, model)
         except KeyError:
-            self._error(HTTPStatus.NOT_FOUND, f"no field {field!r}")
+            self._error(HTTPStatus.NOT_FOUND, f"no field {field!r} of model {model!r}")
             return
         self._send(HTTPStatus.OK, body, "application/octet-stream")
 
