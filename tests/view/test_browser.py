@@ -54,6 +54,16 @@ def _canvas(driver) -> np.ndarray:
     return np.asarray(iio.imread(io.BytesIO(base64.b64decode(url.split(",", 1)[1]))))[..., :3]
 
 
+def _choose_field(driver, name: str) -> None:
+    driver.execute_script(f"""
+        const f = document.getElementById('field'); f.value = '{name}';
+        f.dispatchEvent(new Event('change'));""")
+
+
+def _console_errors(driver) -> list:
+    return [e for e in driver.get_log("browser") if e["level"] == "SEVERE"]
+
+
 def _drawn(image: np.ndarray) -> np.ndarray:
     return np.any(np.abs(image.astype(int) - BACKGROUND) > 8, axis=-1)
 
@@ -61,8 +71,7 @@ def _drawn(image: np.ndarray) -> np.ndarray:
 def test_page_draws_moves_with_the_timeline_and_colours_by_field(browser, viewer, tmp_path):
     browser.get(viewer.url)
     _wait(browser, "return window.motesViewer && window.motesViewer.ready")
-    errors = [e for e in browser.get_log("browser") if e["level"] == "SEVERE"]
-    assert errors == []
+    assert _console_errors(browser) == []
     first = _canvas(browser)
     assert _drawn(first).sum() > 200  # particles on the canvas
 
@@ -74,9 +83,7 @@ def test_page_draws_moves_with_the_timeline_and_colours_by_field(browser, viewer
     later = _canvas(browser)
     assert (_drawn(first) ^ _drawn(later)).sum() > 50  # the particles moved
 
-    browser.execute_script("""
-        const f = document.getElementById('field'); f.value = 'speed';
-        f.dispatchEvent(new Event('change'));""")
+    _choose_field(browser, "speed")
     _wait(browser, "return window.motesViewer.data.channels === 1")
     time.sleep(0.2)
     recoloured = _canvas(browser)
@@ -85,5 +92,27 @@ def test_page_draws_moves_with_the_timeline_and_colours_by_field(browser, viewer
     difference = np.abs(later.astype(int) - recoloured.astype(int))[mask].mean()
     assert difference > 10  # same particles, other colours
     browser.save_screenshot(str(tmp_path / "viewer.png"))
-    errors = [e for e in browser.get_log("browser") if e["level"] == "SEVERE"]
-    assert errors == []
+    assert _console_errors(browser) == []
+
+
+def test_each_model_toggles_on_and_off_and_colours_by_its_own_fields(browser, porous_viewer):
+    browser.get(porous_viewer.url)
+    _wait(browser, "return window.motesViewer && window.motesViewer.ready")
+    # Frame 0 of the sponge scene: no water yet, only the porous body's samples.
+    assert browser.execute_script("return window.motesViewer.shown.porous.n") > 100
+    both = _drawn(_canvas(browser))
+    toggle = "document.querySelector('[data-model=porous]').click()"
+    browser.execute_script(toggle)
+    time.sleep(0.2)
+    without = _drawn(_canvas(browser))
+    assert both.sum() - without.sum() > 1000  # the sponge is gone (the tank stays)
+    browser.execute_script(toggle)
+    time.sleep(0.2)
+    assert (_drawn(_canvas(browser)) ^ both).sum() == 0  # and back
+    dry = _canvas(browser)
+    _choose_field(browser, "water")  # the particles have no such field and keep theirs
+    _wait(browser, "return window.motesViewer.shown.porous.field === 'water'")
+    time.sleep(0.2)
+    recoloured = _canvas(browser)
+    assert np.abs(dry.astype(int) - recoloured.astype(int))[both].mean() > 10
+    assert _console_errors(browser) == []

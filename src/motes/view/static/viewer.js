@@ -1,7 +1,9 @@
 "use strict";
 // motes view: WebGL2 point sprites with sphere shading, a timeline and the diagnostics.
-// Frames come from /api/frame/<i>?field=<name> as: uint32 n, uint32 channels, float64 time,
-// n×3 float32 positions, n×channels float32 values.
+// Frames come from /api/frame/<i>?field=<name>&model=<model> as: uint32 n, uint32 channels,
+// float64 time, n×3 float32 positions, n×channels float32 values. Each model of the run
+// (the particles, a porous body's samples) has its own buffers and is drawn in one depth
+// buffer with the others.
 
 const COLORMAPS = {
   // A few stops each, interpolated linearly (sRGB 0..1).
@@ -29,6 +31,8 @@ void main() {
   gl_PointSize = clamp(pointSize * scale / max(-eye.z, 1e-4), 1.0, 64.0);
   vColor = color;
 }`;
+// Lambert plus a d^24 highlight by repeated squaring: pow() costs as much as the rest of
+// the shader in a software rasteriser (llvmpipe), where most of a frame's time is spent.
 const FRAGMENT = `#version 300 es
 precision mediump float;
 in vec3 vColor; out vec4 outColor;
@@ -37,8 +41,9 @@ void main() {
   float r2 = dot(p, p);
   if (r2 > 1.0) discard;
   vec3 n = vec3(p.x, -p.y, sqrt(1.0 - r2));
-  float diffuse = max(dot(n, normalize(vec3(0.4, 0.6, 0.7))), 0.0);
-  outColor = vec4(vColor * (0.3 + 0.7 * diffuse) + 0.15 * pow(diffuse, 24.0), 1.0);
+  float diffuse = max(dot(n, vec3(0.3946, 0.5919, 0.6905)), 0.0);
+  float d2 = diffuse * diffuse, d4 = d2 * d2, d8 = d4 * d4;
+  outColor = vec4(vColor * (0.3 + 0.7 * diffuse) + 0.15 * d8 * d8 * d8, 1.0);
 }`;
 
 const LINE_VERTEX = `#version 300 es
@@ -48,15 +53,21 @@ const LINE_FRAGMENT = `#version 300 es
 precision mediump float; out vec4 outColor;
 void main() { outColor = vec4(0.55, 0.6, 0.68, 1.0); }`;
 
+const AHEAD = 4;  // frames requested ahead of the playhead while playing
+const CACHE_LIMIT = 24;  // frames (of all models) kept for scrubbing back and forth
+
 const state = { info: null, frame: 0, playing: false, speed: 1, size: 1, field: "color",
-  map: "viridis", range: null, visible: { particles: true }, data: null, cache: new Map(),
+  map: "viridis", range: null, visible: {}, data: null, shown: {}, cache: new Map(),
   yaw: 0.6, pitch: 0.5, distance: 3, target: [0, 0, 0], draws: 0, ready: false,
-  diagnostics: {}, column: null, loading: null };
+  diagnostics: {}, column: null, time: NaN };
+// state.data: the particles' frame on screen; state.shown: every model's frame on screen.
 window.motesViewer = state;
 
 const $ = (id) => document.getElementById(id);
 const canvas = $("canvas");
-const gl = canvas.getContext("webgl2", { antialias: true, preserveDrawingBuffer: true });
+// No multisampling: it quadruples the fragment work of a software rasteriser, and the
+// sphere sprites' edges are drawn by the shader's discard anyway.
+const gl = canvas.getContext("webgl2", { antialias: false, preserveDrawingBuffer: true });
 
 function compile(type, source) {
   const shader = gl.createShader(type);
@@ -65,16 +76,17 @@ function compile(type, source) {
   if (!gl.getShaderParameter(shader, gl.COMPILE_STATUS)) throw new Error(gl.getShaderInfoLog(shader));
   return shader;
 }
-const program = gl.createProgram();
-gl.attachShader(program, compile(gl.VERTEX_SHADER, VERTEX));
-gl.attachShader(program, compile(gl.FRAGMENT_SHADER, FRAGMENT));
-gl.linkProgram(program);
+function link(vertex, fragment) {
+  const linked = gl.createProgram();
+  gl.attachShader(linked, compile(gl.VERTEX_SHADER, vertex));
+  gl.attachShader(linked, compile(gl.FRAGMENT_SHADER, fragment));
+  gl.linkProgram(linked);
+  return linked;
+}
+const program = link(VERTEX, FRAGMENT);
 const where = (name) => gl.getUniformLocation(program, name);
 // Scene furniture (box edges, collider spheres as great circles), drawn as lines.
-const lineProgram = gl.createProgram();
-gl.attachShader(lineProgram, compile(gl.VERTEX_SHADER, LINE_VERTEX));
-gl.attachShader(lineProgram, compile(gl.FRAGMENT_SHADER, LINE_FRAGMENT));
-gl.linkProgram(lineProgram);
+const lineProgram = link(LINE_VERTEX, LINE_FRAGMENT);
 const lineBuffer = gl.createBuffer();
 const lineArray = gl.createVertexArray();
 let lineCount = 0;
@@ -87,14 +99,21 @@ function uploadLines(lines) {
   gl.vertexAttribPointer(location, 3, gl.FLOAT, false, 0, 0);
   lineCount = lines.length * 2;
 }
-const buffers = { position: gl.createBuffer(), color: gl.createBuffer() };
-const vao = gl.createVertexArray();
-gl.bindVertexArray(vao);
-for (const [name, buffer] of Object.entries(buffers)) {
-  const location = gl.getAttribLocation(program, name);
-  gl.bindBuffer(gl.ARRAY_BUFFER, buffer);
-  gl.enableVertexAttribArray(location);
-  gl.vertexAttribPointer(location, 3, gl.FLOAT, false, 0, 0);
+
+const gpu = {};  // model → { position, color, vao }
+function buffersOf(model) {
+  if (!gpu[model]) {
+    const made = { position: gl.createBuffer(), color: gl.createBuffer(), vao: gl.createVertexArray() };
+    gl.bindVertexArray(made.vao);
+    for (const name of ["position", "color"]) {
+      const location = gl.getAttribLocation(program, name);
+      gl.bindBuffer(gl.ARRAY_BUFFER, made[name]);
+      gl.enableVertexAttribArray(location);
+      gl.vertexAttribPointer(location, 3, gl.FLOAT, false, 0, 0);
+    }
+    gpu[model] = made;
+  }
+  return gpu[model];
 }
 
 function colormap(name, t) {
@@ -106,50 +125,94 @@ function colormap(name, t) {
 
 function extent(values) {
   let low = Infinity, high = -Infinity;
-  for (const v of values) { if (v < low) low = v; if (v > high) high = v; }
+  for (const v of values) {
+    if (v === null || !Number.isFinite(v)) continue; // gaps in a diagnostics column
+    if (v < low) low = v; if (v > high) high = v;
+  }
   return low <= high ? [low, high] : [0, 1];
 }
 
-function colors(data) {
-  const n = data.n, out = new Float32Array(n * 3);
-  if (data.channels === 3) { out.set(data.values); return out; }
+// The field a model is coloured by: the chosen one where the model has it, else its own
+// colours (a porous body has no speed), else its first field.
+function fieldOf(model) {
+  const fields = (state.info.model_info[model] || {}).fields || [];
+  if (fields.includes(state.field)) return state.field;
+  return fields.includes("color") ? "color" : fields[0] || "color";
+}
+
+// The chosen field's range is shared by every model showing it (and can be typed in);
+// a model showing a field of its own is scaled to that field's extent.
+function rangeOf(data) {
+  if (data.field !== state.field) return data.field === "heading" ? [-Math.PI, Math.PI] : extent(data.values);
   if (!state.range) {
     state.range = state.field === "heading" ? [-Math.PI, Math.PI] : extent(data.values);
     $("low").value = state.range[0].toPrecision(4);
     $("high").value = state.range[1].toPrecision(4);
   }
-  const [low, high] = state.range, span = high > low ? high - low : 1;
-  const lut = [];
-  for (let k = 0; k < 256; k++) lut.push(colormap(state.map, k / 255));
+  return state.range;
+}
+
+function colors(data) {
+  const n = data.n, out = new Float32Array(n * 3);
+  if (data.channels === 3) { out.set(data.values); return out; }
+  const [low, high] = rangeOf(data), span = high > low ? high - low : 1;
+  const lut = new Float32Array(3 * 256);
+  for (let k = 0; k < 256; k++) lut.set(colormap(state.map, k / 255), 3 * k);
   for (let i = 0; i < n; i++) {
-    const c = lut[Math.max(0, Math.min(255, Math.round(((data.values[i] - low) / span) * 255)))];
-    out[3 * i] = c[0]; out[3 * i + 1] = c[1]; out[3 * i + 2] = c[2];
+    const k = 3 * Math.max(0, Math.min(255, Math.round(((data.values[i] - low) / span) * 255)));
+    out[3 * i] = lut[k]; out[3 * i + 1] = lut[k + 1]; out[3 * i + 2] = lut[k + 2];
   }
   return out;
 }
 
-async function fetchFrame(index) {
-  const key = `${index}:${state.field}`;
-  if (state.cache.has(key)) return state.cache.get(key);
-  const response = await fetch(`api/frame/${index}?field=${encodeURIComponent(state.field)}`);
-  if (!response.ok) throw new Error(`frame ${index}: HTTP ${response.status}`);
-  const buffer = await response.arrayBuffer();
+function decode(buffer, index, model, field) {
   const head = new DataView(buffer);
   const n = head.getUint32(0, true), channels = head.getUint32(4, true);
-  const data = { index, n, channels, time: head.getFloat64(8, true),
+  return { index, model, field, n, channels, time: head.getFloat64(8, true),
     positions: new Float32Array(buffer, 16, n * 3),
     values: new Float32Array(buffer, 16 + 12 * n, n * channels) };
-  state.cache.set(key, data);
-  if (state.cache.size > 12) state.cache.delete(state.cache.keys().next().value);
-  return data;
 }
 
+// One frame of one model, fetched once: { data (null until it arrives), promise }.
+// The cache is least-recently-used; dropping an entry still in flight only costs a refetch.
+function request(index, model) {
+  const field = fieldOf(model), key = `${index}:${model}:${field}`;
+  let entry = state.cache.get(key);
+  if (entry) { state.cache.delete(key); state.cache.set(key, entry); return entry; }
+  entry = { data: null, promise: null };
+  const target = `api/frame/${index}?field=${encodeURIComponent(field)}&model=${encodeURIComponent(model)}`;
+  entry.promise = fetch(target).then((response) => {
+    if (!response.ok) throw new Error(`frame ${index} of ${model}: HTTP ${response.status}`);
+    return response.arrayBuffer();
+  }).then((buffer) => { entry.data = decode(buffer, index, model, field); return entry.data; });
+  entry.promise.catch(() => state.cache.delete(key));
+  state.cache.set(key, entry);
+  while (state.cache.size > CACHE_LIMIT) state.cache.delete(state.cache.keys().next().value);
+  return entry;
+}
+
+const visibleModels = () => state.info.models.filter((model) => state.visible[model] !== false);
+const requests = (index) => visibleModels().map((model) => request(index, model));
+
 function upload(data) {
+  const buffers = buffersOf(data.model);
   gl.bindBuffer(gl.ARRAY_BUFFER, buffers.position);
   gl.bufferData(gl.ARRAY_BUFFER, data.positions, gl.DYNAMIC_DRAW);
   gl.bindBuffer(gl.ARRAY_BUFFER, buffers.color);
   gl.bufferData(gl.ARRAY_BUFFER, colors(data), gl.DYNAMIC_DRAW);
-  state.data = data;
+  state.shown[data.model] = data;
+  if (data.model === "particles") state.data = data;
+}
+const recolour = () => { Object.values(state.shown).forEach(upload); draw(); };
+
+// Put frame `index` on screen from entries that have all arrived.
+function display(index, entries) {
+  entries.forEach((entry) => upload(entry.data));
+  const time = entries.length ? entries[0].data.time : NaN;
+  $("frameText").textContent = `${index} / ${state.info.frames - 1}  t = ${time.toPrecision(4)} s`;
+  state.time = time;
+  draw();
+  plot();
 }
 
 async function show(index) {
@@ -158,13 +221,10 @@ async function show(index) {
   index = Math.max(0, Math.min(info.frames - 1, index));
   state.frame = index;
   $("frame").value = index;
-  const data = await fetchFrame(index);
+  const entries = requests(index);
+  await Promise.all(entries.map((entry) => entry.promise));
   if (state.frame !== index) return; // a later request won
-  upload(data);
-  $("frameText").textContent = `${index} / ${info.frames - 1}  t = ${data.time.toPrecision(4)} s`;
-  draw();
-  plot();
-  if (state.playing && index + 1 < info.frames) fetchFrame(index + 1).catch(() => {});
+  display(index, entries);
 }
 
 function matrices() {
@@ -203,37 +263,54 @@ function draw() {
     gl.bindVertexArray(lineArray);
     gl.drawArrays(gl.LINES, 0, lineCount);
   }
-  if (!state.data || !state.visible.particles) return;
+  if (!state.info) return;
   gl.useProgram(program);
   gl.uniformMatrix4fv(where("view"), false, m.view);
   gl.uniformMatrix4fv(where("projection"), false, m.projection);
   gl.uniform1f(where("scale"), m.scale * ratio);
-  const radius = state.info.radius || 0.01;
-  gl.uniform1f(where("pointSize"), 2 * radius * state.size);
-  gl.bindVertexArray(vao);
-  gl.drawArrays(gl.POINTS, 0, state.data.n);
+  for (const model of visibleModels()) {
+    const data = state.shown[model];
+    if (!data) continue;
+    const radius = (state.info.model_info[model] || {}).radius || state.info.radius;
+    gl.uniform1f(where("pointSize"), 2 * radius * state.size);
+    gl.bindVertexArray(buffersOf(model).vao);
+    gl.drawArrays(gl.POINTS, 0, data.n);
+  }
   state.draws += 1;
 }
 
+// The diagnostics curve is drawn once per column, size or new rows; the cursor that follows
+// the timeline is a positioned element over it, so a frame step repaints nothing here.
+let plotted = "";
 function plot() {
   const c = $("plot"), ctx = c.getContext("2d");
-  c.width = c.clientWidth; c.height = c.clientHeight;
-  ctx.fillStyle = "#14161b"; ctx.fillRect(0, 0, c.width, c.height);
-  const ys = state.diagnostics[state.column];
-  if (!ys || ys.length < 1) return;
+  const ys = state.diagnostics[state.column] || [];
   const xs = state.diagnostics.time || ys.map((_, i) => i);
-  const [x0, x1] = extent(xs), [y0, y1] = extent(ys);
-  const px = (x) => 40 + ((x - x0) / (x1 - x0 || 1)) * (c.width - 50);
-  const py = (y) => c.height - 18 - ((y - y0) / (y1 - y0 || 1)) * (c.height - 30);
-  ctx.strokeStyle = "#6fb0ff"; ctx.beginPath();
-  ys.forEach((y, i) => (i ? ctx.lineTo(px(xs[i]), py(y)) : ctx.moveTo(px(xs[i]), py(y))));
-  ctx.stroke();
-  ctx.fillStyle = "#8a93a3";
-  ctx.fillText(`${state.column}  [${y0.toPrecision(4)}, ${y1.toPrecision(4)}]`, 44, 12);
-  if (state.data) {
-    ctx.strokeStyle = "#ffb347"; ctx.beginPath();
-    const x = px(state.data.time); ctx.moveTo(x, 0); ctx.lineTo(x, c.height); ctx.stroke();
+  const [x0, x1] = extent(xs);
+  const px = (x) => 40 + ((x - x0) / (x1 - x0 || 1)) * (c.clientWidth - 50);
+  const key = `${state.column}:${ys.length}:${c.clientWidth}x${c.clientHeight}`;
+  if (key !== plotted) {
+    plotted = key;
+    c.width = c.clientWidth; c.height = c.clientHeight;
+    ctx.fillStyle = "#14161b"; ctx.fillRect(0, 0, c.width, c.height);
+    if (ys.length) {
+      const [y0, y1] = extent(ys);
+      const py = (y) => c.height - 18 - ((y - y0) / (y1 - y0 || 1)) * (c.height - 30);
+      ctx.strokeStyle = "#6fb0ff"; ctx.beginPath();
+      let gap = true;  // a null cell breaks the line
+      ys.forEach((y, i) => {
+        if (y === null) { gap = true; return; }
+        if (gap) ctx.moveTo(px(xs[i]), py(y)); else ctx.lineTo(px(xs[i]), py(y));
+        gap = false;
+      });
+      ctx.stroke();
+      ctx.fillStyle = "#8a93a3";
+      ctx.fillText(`${state.column}  [${y0.toPrecision(4)}, ${y1.toPrecision(4)}]`, 44, 12);
+    }
   }
+  const cursor = $("cursor");
+  cursor.hidden = !(ys.length && Number.isFinite(state.time));
+  if (!cursor.hidden) cursor.style.transform = `translateX(${px(state.time).toFixed(1)}px)`;
 }
 
 function frameBounds(info) {
@@ -254,12 +331,15 @@ async function refreshInfo(first) {
   if (first) {
     frameBounds(info);
     uploadLines(info.lines || []);
-    $("field").innerHTML = info.fields.map((f) => `<option>${f}</option>`).join("");
-    state.field = info.fields[0] || "speed";
+    const fields = [...new Set(info.models.flatMap((m) => (info.model_info[m] || {}).fields || []))];
+    $("field").innerHTML = fields.map((f) => `<option>${f}</option>`).join("");
+    state.field = fields[0] || "speed";
     $("models").innerHTML = info.models.map((m) =>
       `<label><input type="checkbox" data-model="${m}" checked>${m}</label>`).join("");
-    document.querySelectorAll("[data-model]").forEach((box) => box.addEventListener("change",
-      () => { state.visible[box.dataset.model] = box.checked; draw(); }));
+    document.querySelectorAll("[data-model]").forEach((box) => box.addEventListener("change", () => {
+      state.visible[box.dataset.model] = box.checked;
+      if (box.checked) show(state.frame); else draw();
+    }));
   }
   if (first || grew) {
     state.diagnostics = await (await fetch("api/diagnostics")).json();
@@ -271,18 +351,33 @@ async function refreshInfo(first) {
   }
 }
 
+function failed(error) {
+  setPlaying(false);
+  $("status").textContent = String(error);
+}
+
+// Playback: keep AHEAD frames in flight, and step to the next frame once it has arrived
+// and its time has come, so fetching overlaps drawing.
 let last = 0;
 function tick(now) {
-  if (state.playing && state.info && !state.loading) {
+  if (state.playing && state.info) {
     // Play simulated time at the run's frame rate, but never slower than 10 or faster
     // than 60 frames a second (MD and Vicsek runs store a frame every few steps).
     const fps = Math.min(60, Math.max(10, state.info.fps));
     const interval = 1000 / (fps * state.speed);
-    if (now - last >= interval) {
-      last = now;
-      if (state.frame + 1 < state.info.frames) {
-        state.loading = show(state.frame + 1).finally(() => { state.loading = null; });
-      } else { setPlaying(false); }
+    const next = state.frame + 1;
+    if (next >= state.info.frames) setPlaying(false);
+    else {
+      for (let k = next; k < Math.min(state.info.frames, next + AHEAD); k++) {
+        requests(k).forEach((entry) => entry.promise.catch(failed));
+      }
+      const entries = requests(next);
+      if (now - last >= interval && entries.every((entry) => entry.data)) {
+        last = now;
+        state.frame = next;
+        $("frame").value = next;
+        display(next, entries);
+      }
     }
   }
   requestAnimationFrame(tick);
@@ -298,11 +393,10 @@ function wire() {
   $("speed").onchange = (e) => { state.speed = Number(e.target.value); };
   $("size").oninput = (e) => { state.size = Number(e.target.value); draw(); };
   $("field").onchange = (e) => { state.field = e.target.value; state.range = null; show(state.frame); };
-  $("map").onchange = (e) => { state.map = e.target.value; state.data && upload(state.data); draw(); };
-  const setRange = () => { state.range = [Number($("low").value), Number($("high").value)];
-    state.data && upload(state.data); draw(); };
+  $("map").onchange = (e) => { state.map = e.target.value; recolour(); };
+  const setRange = () => { state.range = [Number($("low").value), Number($("high").value)]; recolour(); };
   $("low").onchange = setRange; $("high").onchange = setRange;
-  $("auto").onclick = () => { state.range = null; state.data && upload(state.data); draw(); };
+  $("auto").onclick = () => { state.range = null; recolour(); };
   $("column").onchange = (e) => { state.column = e.target.value; plot(); };
   window.addEventListener("keydown", (e) => { if (e.code === "Space") { setPlaying(!state.playing); e.preventDefault(); } });
   window.addEventListener("resize", () => { draw(); plot(); });
@@ -331,11 +425,11 @@ async function main() {
   await refreshInfo(true);
   if (state.info.frames === 0) { $("status").textContent = "no frames yet"; }
   else {
-    const first = await fetchFrame(0);
     const [low, high] = state.info.bounds;
     state.info.radius = state.info.radius || 0.004 * (Math.hypot(...high.map((v, k) => v - low[k])) || 1);
     await show(0);
-    $("status").textContent = `${first.n.toLocaleString()} particles, ${state.info.frames} frames`;
+    const counts = state.info.models.map((m) => `${((state.info.model_info[m] || {}).particles || 0).toLocaleString()} ${m === "particles" ? "particles" : `${m} samples`}`);
+    $("status").textContent = `${counts.join(", ")}, ${state.info.frames} frames`;
   }
   state.ready = true;
   setInterval(() => refreshInfo(false).catch(() => {}), 2000); // follow a run being written
