@@ -6,10 +6,13 @@ from __future__ import annotations
 from collections.abc import Iterator
 from pathlib import Path
 
+import numpy as np
 import pytest
 
+from motes.io.runfile import RunFileWriter
 from motes.runner import run_scene
 from motes.scene.load import load_scene
+from motes.state import Particles
 from motes.view.server import ViewerServer
 
 
@@ -44,3 +47,34 @@ def viewer(small_run: Path) -> Iterator[ViewerServer]:
 @pytest.fixture
 def porous_viewer(porous_run: Path) -> Iterator[ViewerServer]:
     yield from _serving(porous_run)
+
+
+class GrowingRun:
+    """A run being written while it is viewed: :meth:`add_frame` publishes one more frame
+    (a cloud of particles drifting along +x), as a simulation does."""
+
+    def __init__(self, out: Path, particles: int = 400) -> None:
+        rng = np.random.default_rng(3)
+        self.out = out
+        self.particles = Particles(3)
+        self.particles.add(rng.random((particles, 3)), np.tile([0.5, 0.0, 0.0], (particles, 1)))
+        bounds = np.array([[0.0, 0.0, 0.0], [2.0, 1.0, 1.0]])
+        self.writer = RunFileWriter(out, {"dim": 3, "fps": 30.0, "bounds": bounds})
+        self.frames = 0
+
+    def add_frame(self) -> None:
+        self.particles.position[:, 0] += 0.1
+        self.writer.write(self.frames, self.frames / 30.0, self.particles, step=self.frames)
+        self.frames += 1
+
+
+@pytest.fixture
+def growing_run(tmp_path: Path) -> GrowingRun:
+    run = GrowingRun(tmp_path / "live")
+    run.add_frame()
+    return run
+
+
+@pytest.fixture
+def growing_viewer(growing_run: GrowingRun) -> Iterator[ViewerServer]:
+    yield from _serving(growing_run.out)

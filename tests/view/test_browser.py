@@ -116,3 +116,36 @@ def test_each_model_toggles_on_and_off_and_colours_by_its_own_fields(browser, po
     recoloured = _canvas(browser)
     assert np.abs(dry.astype(int) - recoloured.astype(int))[both].mean() > 10
     assert _console_errors(browser) == []
+
+
+def test_a_run_still_being_written_is_followed_live(browser, growing_viewer, growing_run):
+    browser.get(growing_viewer.url)
+    _wait(browser, "return window.motesViewer && window.motesViewer.ready")
+    assert browser.execute_script("return document.getElementById('frame').max") == "0"
+    first = _canvas(browser)
+    for _ in range(5):
+        growing_run.add_frame()
+    # The page re-reads the frame count every 2 s; the timeline grows and reaches the end.
+    _wait(browser, "return document.getElementById('frame').max === '5'", timeout=10)
+    browser.find_element("id", "play").click()
+    _wait(browser, "return window.motesViewer.data.index === 5")
+    time.sleep(0.2)
+    assert (_drawn(first) ^ _drawn(_canvas(browser))).sum() > 50  # the cloud moved along x
+    assert _console_errors(browser) == []
+
+
+def test_keys_step_through_the_timeline(browser, viewer):
+    from selenium.webdriver.common.action_chains import ActionChains
+    from selenium.webdriver.common.keys import Keys
+
+    browser.get(viewer.url)
+    _wait(browser, "return window.motesViewer && window.motesViewer.ready")
+    keys = ActionChains(browser)
+    keys.send_keys(Keys.ARROW_RIGHT).send_keys(Keys.ARROW_RIGHT).perform()
+    _wait(browser, "return window.motesViewer.data.index === 2")
+    keys.send_keys(Keys.END).perform()
+    _wait(browser, "return window.motesViewer.data.index === 12")
+    keys.send_keys(Keys.ARROW_LEFT).perform()
+    _wait(browser, "return window.motesViewer.data.index === 11")
+    keys.send_keys(Keys.HOME).perform()
+    _wait(browser, "return window.motesViewer.data.index === 0")

@@ -151,3 +151,17 @@ def test_diagnostics_are_strict_json_with_gaps_as_null(porous_viewer, porous_run
     columns = json.loads(body, parse_constant=lambda name: pytest.fail(f"{name} in JSON"))
     assert None in columns["wet_front"]  # NaN while nothing is wet
     assert all(len(values) == len(columns["time"]) for values in columns.values())
+
+
+def test_a_run_still_being_written_is_followed(growing_viewer, growing_run):
+    assert json.loads(_get(growing_viewer, "/api/info")[1])["frames"] == 1
+    assert _get(growing_viewer, "/api/frame/2")[0] == 404  # not written yet
+    growing_run.add_frame()
+    growing_run.add_frame()
+    info = json.loads(_get(growing_viewer, "/api/info")[1])
+    assert info["frames"] == 3 and info["particles"] == 400
+    status, body = _get(growing_viewer, "/api/frame/2?field=speed")
+    assert status == 200
+    n = struct.unpack_from("<I", body)[0]
+    x = np.frombuffer(body, np.float32, n * 3, 16).reshape(n, 3)[:, 0]
+    np.testing.assert_allclose(x, growing_run.particles.position[:, 0].astype(np.float32))

@@ -398,7 +398,17 @@ function wire() {
   $("low").onchange = setRange; $("high").onchange = setRange;
   $("auto").onclick = () => { state.range = null; recolour(); };
   $("column").onchange = (e) => { state.column = e.target.value; plot(); };
-  window.addEventListener("keydown", (e) => { if (e.code === "Space") { setPlaying(!state.playing); e.preventDefault(); } });
+  // Keys: space plays and pauses, ← → step a frame, Home / End jump to the ends — except
+  // on a focused control, which already answers them itself (a button's click on space,
+  // the timeline slider's own steps).
+  const keys = { Space: () => setPlaying(!state.playing), ArrowLeft: () => show(state.frame - 1),
+    ArrowRight: () => show(state.frame + 1), Home: () => show(0),
+    End: () => show(state.info ? state.info.frames - 1 : 0) };
+  window.addEventListener("keydown", (e) => {
+    if (!keys[e.code] || ["INPUT", "SELECT", "BUTTON"].includes(e.target.tagName)) return;
+    keys[e.code]();
+    e.preventDefault();
+  });
   window.addEventListener("resize", () => { draw(); plot(); });
   let drag = null;
   canvas.addEventListener("contextmenu", (e) => e.preventDefault());
