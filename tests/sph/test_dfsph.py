@@ -37,8 +37,8 @@ def _response(fluid: SPHFluid) -> tuple[np.ndarray, np.ndarray]:
         unit[i] = 1.0
         _kernels.apply_pressure(mass, volume, n, starts, indices, gradients, rest, unit,
                                 1.0 / DT, velocity)
-        _kernels.velocity_divergence(velocity, mass, volume, n, starts, indices, gradients,
-                                     rest, divergence)
+        _kernels.velocity_divergence(velocity, fluid.boundary_velocities, mass, volume, n,
+                                     starts, indices, gradients, rest, divergence)
         matrix[:, i] = -DT * divergence
     return matrix, alpha
 
@@ -67,8 +67,8 @@ def test_density_solve_removes_the_compression_of_a_falling_step():
     solver.density_solve(fluid, velocity, DT)
     divergence = np.empty(fluid.n)
     _, mass, volume, n, starts, indices, _, _, rest = fluid.kernel_arguments()
-    _kernels.velocity_divergence(velocity, mass, volume, n, starts, indices,
-                                 fluid.pair_gradients(), rest, divergence)
+    _kernels.velocity_divergence(velocity, fluid.boundary_velocities, mass, volume, n,
+                                 starts, indices, fluid.pair_gradients(), rest, divergence)
     predicted = np.maximum(fluid.density / fluid.rest_density - 1 + DT * divergence, 0)
     assert predicted.mean() <= solver.density_tolerance
     assert solver.summary()["density_iterations"] >= solver.min_iterations

@@ -99,11 +99,13 @@ def dfsph_factors(mass, boundary_volume, n_fluid, starts, indices, gradients, re
 
 
 @nb.njit(parallel=True, fastmath=True, cache=True)
-def velocity_divergence(velocity, mass, boundary_volume, n_fluid, starts, indices,
-                        gradients, rest_density, out):
-    """``(Dρ/Dt)_i / ρ0 = Σ_j V_j (v_i − v_j)·∇W_ij + Σ_b V_b v_i·∇W_ib``, 1/s.
+def velocity_divergence(velocity, boundary_velocity, mass, boundary_volume, n_fluid, starts,
+                        indices, gradients, rest_density, out):
+    """``(Dρ/Dt)_i / ρ0 = Σ_j V_j (v_i − v_j)·∇W_ij + Σ_b V_b (v_i − v_b)·∇W_ib``, 1/s.
 
-    ``gradients`` from :func:`densities_and_gradients`.
+    ``boundary_velocity`` (m, 3): the samples' velocities (zero for a static wall; a
+    kinematic body's, Akinci et al. 2012's moving boundaries). ``gradients`` from
+    :func:`densities_and_gradients`.
     """
     for i in nb.prange(n_fluid):
         total = 0.0
@@ -115,10 +117,11 @@ def velocity_divergence(velocity, mass, boundary_volume, n_fluid, starts, indice
                 v1 = velocity[i, 1] - velocity[j, 1]
                 v2 = velocity[i, 2] - velocity[j, 2]
             else:
-                volume = boundary_volume[j - n_fluid]
-                v0 = velocity[i, 0]
-                v1 = velocity[i, 1]
-                v2 = velocity[i, 2]
+                b = j - n_fluid
+                volume = boundary_volume[b]
+                v0 = velocity[i, 0] - boundary_velocity[b, 0]
+                v1 = velocity[i, 1] - boundary_velocity[b, 1]
+                v2 = velocity[i, 2] - boundary_velocity[b, 2]
             total += volume * (v0 * gradients[q, 0] + v1 * gradients[q, 1]
                                + v2 * gradients[q, 2])
         out[i] = total
@@ -186,15 +189,15 @@ def pressure_accelerations(mass, density, pressure, boundary_volume, n_fluid, st
 
 
 @nb.njit(parallel=True, fastmath=True, cache=True)
-def viscosity_accelerations(position, velocity, mass, density, boundary_volume, n_fluid,
-                            starts, indices, gradients, h, viscosity, boundary_viscosity,
-                            dim, out):
+def viscosity_accelerations(position, velocity, boundary_velocity, mass, density,
+                            boundary_volume, n_fluid, starts, indices, gradients, h, viscosity,
+                            boundary_viscosity, dim, out):
     """Laminar viscosity of kinematic viscosity ν by Monaghan's (2005) Laplacian estimate.
 
     ``a_i = 2(d+2) ν Σ_j (m_j/ρ_j) (v_ij·x_ij)/(|x_ij|² + 0.01 h²) ∇W_ij``, plus the same
-    term with ``ν_b`` against boundary samples at rest (Akinci et al. 2012's friction;
-    ``ν_b = 0`` is free slip). Adds into ``out``; ``gradients`` from
-    :func:`densities_and_gradients`.
+    term with ``ν_b`` against boundary samples moving at ``boundary_velocity`` (m, 3)
+    (Akinci et al. 2012's friction; ``ν_b = 0`` is free slip). Adds into ``out``;
+    ``gradients`` from :func:`densities_and_gradients`.
     """
     for i in nb.prange(n_fluid):
         a0 = 0.0
@@ -213,10 +216,11 @@ def viscosity_accelerations(position, velocity, mass, density, boundary_volume, 
                 v2 = velocity[i, 2] - velocity[j, 2]
                 weight = viscosity * mass[j] / density[j]
             else:
-                v0 = velocity[i, 0]
-                v1 = velocity[i, 1]
-                v2 = velocity[i, 2]
-                weight = boundary_viscosity * boundary_volume[j - n_fluid]
+                b = j - n_fluid
+                v0 = velocity[i, 0] - boundary_velocity[b, 0]
+                v1 = velocity[i, 1] - boundary_velocity[b, 1]
+                v2 = velocity[i, 2] - boundary_velocity[b, 2]
+                weight = boundary_viscosity * boundary_volume[b]
             factor = 2.0 * (dim + 2) * weight * (v0 * d0 + v1 * d1 + v2 * d2) / (
                 r2 + 0.01 * h * h)
             a0 += factor * g0

@@ -98,6 +98,8 @@ class SPHFluid:
     _grid_order: NDArray[np.int64] = field(init=False, repr=False)
     _grid_offsets: NDArray[np.int64] = field(init=False, repr=False)
     _boundary: NDArray[np.float64] = field(init=False, repr=False)
+    _boundary_velocity: NDArray[np.float64] = field(init=False, repr=False)
+    _boundary_moved: bool = field(init=False, repr=False, default=False)
     _search: NeighborSearch = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
@@ -121,22 +123,58 @@ class SPHFluid:
             self._volume = np.asarray(self.boundary_volume, dtype=np.float64).reshape(-1)
             if self._volume.shape[0] != samples.shape[0] or np.any(self._volume <= 0):
                 raise ValueError("boundary_volume needs one positive volume per sample")
+        self._boundary_velocity = np.zeros_like(self._boundary)
         self._search = NeighborSearch(skin=0.0, cell_reach=1)
-        # The samples never move: bin them once into cells a support wide, and each step
-        # only the fluid is sorted and searched (SPlisHSPlasH's static point sets).
+        # Bin the samples once into cells a support wide, and each step only the fluid is
+        # sorted and searched (SPlisHSPlasH's static point sets); moved samples
+        # (move_boundary) are binned again before the next update.
         self._grid_lower = np.zeros(3)
         self._grid_dims = np.ones(3, dtype=np.int64)
+        self._bin_boundary()
+        if len(self._boundary):
+            # The fluid's own grid spans the walls' box, fixed: its stencil is built once.
+            self._search.grid_bounds = (self._grid_lower[: self.dim],
+                                        (self._grid_lower + self._grid_dims * self.support)
+                                        [: self.dim])
+
+    def _bin_boundary(self) -> None:
+        """Cells a support wide over the samples' box, one support beyond them: every
+        fluid particle within reach of a sample lies inside the grid."""
         if len(self._boundary):
             self._grid_lower = self._boundary.min(axis=0) - self.support
             span = self._boundary.max(axis=0) + self.support - self._grid_lower
             self._grid_dims = np.maximum(1, np.ceil(span / self.support)).astype(np.int64)
         self._grid_order, self._grid_offsets = _kernels.bin_static(
             self._boundary, self._grid_lower, self.support, self._grid_dims)
-        if len(self._boundary):
-            # The fluid's own grid spans the walls' box, fixed: its stencil is built once.
-            self._search.grid_bounds = (self._grid_lower[: self.dim],
-                                        (self._grid_lower + self._grid_dims * self.support)
-                                        [: self.dim])
+
+    def move_boundary(self, start: int, position: ArrayLike, velocity: ArrayLike) -> None:
+        """Move boundary samples ``start … start + k − 1`` (a kinematic body) for the next
+        update.
+
+        Parameters
+        ----------
+        start : int
+            Index of the first sample moved.
+        position : array_like, shape (k, d)
+            Their new positions, m.
+        velocity : array_like, shape (d,) or (k, d)
+            Their velocity, m/s: the fluid's density rate and wall friction see the
+            samples' motion (``v_i − v_b``), so a moving body pushes and drags the fluid.
+        """
+        position = np.asarray(position, dtype=np.float64).reshape(-1, self.dim)
+        stop = start + position.shape[0]
+        if not 0 <= start <= stop <= len(self._boundary):
+            raise ValueError(f"boundary samples {start}–{stop - 1} do not exist "
+                             f"({len(self._boundary)} samples)")
+        self._boundary[start:stop, : self.dim] = position
+        self._boundary_velocity[start:stop, : self.dim] = np.broadcast_to(
+            np.asarray(velocity, dtype=np.float64), position.shape)
+        self._boundary_moved = True
+
+    @property
+    def boundary_velocities(self) -> NDArray[np.float64]:
+        """Velocities of the boundary samples, shape (m, 3), m/s (zero unless moved)."""
+        return self._boundary_velocity
 
     @property
     def support(self) -> float:
@@ -179,8 +217,11 @@ class SPHFluid:
     def update(self, position: NDArray[np.float64], mass: NDArray[np.float64]) -> None:
         """Neighbour lists and densities for fluid positions (n, d) and masses (n,)."""
         n = position.shape[0]
-        if self.position.shape[0] != n + len(self._boundary):
+        if self._boundary_moved:
+            self._bin_boundary()
+        if self.position.shape[0] != n + len(self._boundary) or self._boundary_moved:
             self.position = np.concatenate([np.zeros((n, 3)), self._boundary])
+            self._boundary_moved = False
         self.position[:n, : self.dim] = position
         self.mass = mass
         self._gradients = None
@@ -225,7 +266,8 @@ class SPHFluid:
         if self.viscosity == 0 and self.boundary_viscosity == 0:
             return
         _kernels.viscosity_accelerations(
-            self.position, velocity, self.mass, self.density, self._volume, self.n,
+            self.position, velocity, self._boundary_velocity, self.mass, self.density,
+            self._volume, self.n,
             self.lists.starts, self.lists.indices, self.pair_gradients(), self.support,
             self.viscosity, self.boundary_viscosity, self.dim, out)
 

@@ -243,6 +243,7 @@ class DFSPH(PressureSolver):
         """
         _, mass, volume, n, starts, indices, _, _, rest = fluid.kernel_arguments()
         gradients = fluid.pair_gradients()
+        moving = fluid.boundary_velocities
         divergence = np.empty(n)
 
         def push(change: NDArray[np.float64]) -> None:
@@ -250,8 +251,8 @@ class DFSPH(PressureSolver):
                                              change, 1.0 / dt, velocity)
 
         def residual_of() -> NDArray[np.float64]:
-            _kernels.velocity_divergence(velocity, mass, volume, n, starts, indices,
-                                               gradients, rest, divergence)
+            _kernels.velocity_divergence(velocity, moving, mass, volume, n, starts,
+                                         indices, gradients, rest, divergence)
             residual = dt * divergence if source is None else source + dt * divergence
             if active is not None:
                 residual[~active] = 0.0
