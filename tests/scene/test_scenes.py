@@ -5,6 +5,7 @@ import json
 import numpy as np
 import pytest
 
+from motes.porous.wetting import Wetting
 from motes.scene import builtin_scenes, load_scene, parse_scene
 from motes.scene.build import build_scene, lattice_pairs
 from motes.scene.load import SceneError
@@ -35,7 +36,7 @@ ENERGY = {"bounce": "dissipated", "jelly": "dissipated", "droplets": "conserved"
           "dam-break-2d": "dissipated", "dam-break-3d": "dissipated",
           "double-dam-break": "dissipated", "sponge": "fed",
           "wicking": "dissipated", "faucet": "fed",
-          "soak": "dissipated"}
+          "soak": "dissipated", "dunk": "driven"}
 """What each built-in scene does with its total energy (a new scene must say)."""
 
 
@@ -45,6 +46,8 @@ def test_every_builtin_runs_three_frames_and_stays_physical(name):
     built = build_scene(load_scene(name, SHORT[model]).scene)
     system = built.simulation.system
     energy = system.kinetic_energy() + system.potential_energy()
+    wetting = [p for p in system.projections if isinstance(p, Wetting)]
+    water = wetting[0].water(system.particles)["total_water"] if wetting else None
     built.simulation.run(frames=built.frames)
     assert built.simulation.frame == 3
     position = system.particles.position
@@ -58,6 +61,11 @@ def test_every_builtin_runs_three_frames_and_stays_physical(name):
         particles = system.particles
         assert particles.n > 0
         assert np.all(particles.field("age") <= particles.field("lifetime"))
+    elif ENERGY[name] == "driven":
+        # A kinematic body does work on the fluid (energy may grow); its water books hold.
+        assert water is not None
+        total = wetting[0].water(system.particles)["total_water"]
+        assert abs(total - water) <= 1e-12 * water
     elif ENERGY[name] == "fed":
         # A tap feeds fluid in (the water books are checked in tests/porous).
         assert system.particles.n > 0

@@ -30,6 +30,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from motes.porous import _kernels
 from motes.porous.material import PorousMaterial
+from motes.sph.motion import Keyframes
 
 __all__ = ["PorousBody", "lattice_faces"]
 
@@ -58,7 +59,7 @@ def lattice_faces(position: NDArray[np.float64], spacing: float) -> NDArray[np.i
 
 @dataclass(kw_only=True, eq=False)
 class PorousBody:
-    """A static porous solid: lattice samples, their material and water.
+    """A static or kinematic porous solid: lattice samples, their material and water.
 
     Parameters
     ----------
@@ -74,12 +75,20 @@ class PorousBody:
     reservoir : array_like of bool, shape (n,), optional
         Samples held saturated (a water table); the water they supply is counted in
         :attr:`supplied` so that the books still balance.
+    path : Keyframes, optional
+        A kinematic body's translation from ``position`` over time (:meth:`move_to`);
+        static without. The lattice moves rigidly, so its faces stay as they are.
 
     Attributes
     ----------
     water, buffer, drip : ndarray, shape (n,)
         Pore water, buffered water and the drop forming below a seepage face, kg (kg/m
         in 2-D).
+    rest_position : ndarray, shape (n, dim)
+        The samples where ``position`` first put them; ``position`` is ``rest_position``
+        plus :attr:`displacement`.
+    displacement, velocity : ndarray, shape (dim,)
+        The body's translation, m, and its rate, m/s, at the last :meth:`move_to`.
     """
 
     position: NDArray[np.float64]
@@ -88,11 +97,15 @@ class PorousBody:
     gravity: NDArray[np.float64]
     initial_saturation: ArrayLike = 0.0
     reservoir: NDArray[np.bool_] | None = None
+    path: Keyframes | None = None
     water: NDArray[np.float64] = field(init=False)
     buffer: NDArray[np.float64] = field(init=False)
     drip: NDArray[np.float64] = field(init=False)
     supplied: float = field(init=False, default=0.0)
     faces: NDArray[np.int64] = field(init=False, repr=False)
+    rest_position: NDArray[np.float64] = field(init=False, repr=False)
+    displacement: NDArray[np.float64] = field(init=False, repr=False)
+    velocity: NDArray[np.float64] = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         self.position = np.ascontiguousarray(self.position, dtype=np.float64)
@@ -106,6 +119,10 @@ class PorousBody:
         if np.any((start < 0) | (start > 1)):
             raise ValueError("initial saturation must lie in [0, 1]")
         self.faces = lattice_faces(self.position, self.spacing)
+        if self.path is not None and self.path.dim != dim:
+            raise ValueError(f"a {dim}-D porous body needs a {dim}-D path, got {self.path.dim}")
+        self.rest_position = self.position.copy()
+        self.displacement, self.velocity = np.zeros(dim), np.zeros(dim)
         self.water = start * self.capacity
         self.buffer = np.zeros(n)
         self.drip = np.zeros(n)
@@ -117,6 +134,19 @@ class PorousBody:
         self._scratch = np.empty(n), np.empty(n)
 
     # -- geometry --------------------------------------------------------------------------
+
+    @property
+    def moving(self) -> bool:
+        """Whether the body follows a path."""
+        return self.path is not None
+
+    def move_to(self, t: float) -> None:
+        """Place a kinematic body where its path has it at time t (a static one stays)."""
+        if self.path is None:
+            return
+        self.displacement = self.path.offset(t)
+        self.velocity = self.path.velocity(t)
+        np.add(self.rest_position, self.displacement, out=self.position)
 
     @property
     def n(self) -> int:

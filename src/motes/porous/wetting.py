@@ -13,9 +13,12 @@ Between fluid steps (a :class:`motes.projections.Projection`), for each body:
    body already fills that spot (a face under water or on the floor does not drip; the
    drop's water returns to the pores).
 
-To the fluid the body is a boundary: its samples are boundary samples of the
-:class:`~motes.sph.SPHFluid` (lattice volumes, like the tank's walls). Total water —
-free (fluid particles), pore, buffered and dripping — is conserved to round-off.
+To the fluid the body is a boundary: its samples are the last boundary samples of the
+:class:`~motes.sph.SPHFluid` (lattice volumes, like the tank's walls), body after body.
+A kinematic body (one with a ``path``) is moved first, at every call, and its samples
+with it (:meth:`SPHFluid.move_boundary`): the fluid is pushed and dragged by it, and its
+drops leave with its velocity. Total water — free (fluid particles), pore, buffered and
+dripping — is conserved to round-off.
 """
 
 from __future__ import annotations
@@ -64,11 +67,32 @@ class Wetting:
         self.bodies = list(self.bodies)
         self._rng = np.random.default_rng(self.seed)
         self._surfaces = [np.flatnonzero(body.surface) for body in self.bodies]
-        self._trees = [cKDTree(body.position[index])
+        # Trees in each body's own frame (its rest placement): a moving body is queried
+        # at x − displacement and never rebuilt.
+        self._trees = [cKDTree(body.rest_position[index])
                        for body, index in zip(self.bodies, self._surfaces, strict=True)]
+        self._solids = [cKDTree(body.rest_position) for body in self.bodies]
         self._outlets = [self._outlet_offsets(body) for body in self.bodies]
-        walls = self.fluid.boundary_samples
+        samples = self.fluid.boundary_samples
+        first = len(samples) - sum(body.n for body in self.bodies)
+        self._starts = list(first + np.cumsum([0, *[b.n for b in self.bodies[:-1]]]))
+        for body, start in zip(self.bodies, self._starts, strict=True):
+            if first < 0 or not np.allclose(samples[start:start + body.n], body.position):
+                raise ValueError("the porous bodies' samples must be the fluid's last "
+                                 "boundary samples, in order")
+        # Walls and static bodies, which never move.
+        still = np.ones(len(samples), dtype=bool)
+        for body, start in zip(self.bodies, self._starts, strict=True):
+            still[start:start + body.n] = not body.moving
+        walls = samples[still]
         self._walls = cKDTree(walls if len(walls) else np.full((1, self.fluid.dim), 1e30))
+
+    def _move(self, t: float) -> None:
+        """Kinematic bodies to their places at t, and their samples in the fluid."""
+        for body, start in zip(self.bodies, self._starts, strict=True):
+            if body.moving:
+                body.move_to(t)
+                self.fluid.move_boundary(int(start), body.position, body.velocity)
 
     def _outlet_offsets(self, body: PorousBody) -> NDArray[np.float64]:
         """Where a drop is let go, from its sample's centre: below the face, (dim,)."""
@@ -84,6 +108,7 @@ class Wetting:
         dt, self._time = t - self._time, t
         if dt <= 0:
             return False
+        self._move(t)
         changed = False
         for k, body in enumerate(self.bodies):
             changed = self._absorb(k, body, particles, dt) or changed
@@ -94,7 +119,7 @@ class Wetting:
     def _absorb(self, k: int, body: PorousBody, particles: Particles, dt: float) -> bool:
         if particles.n == 0 or body.material.absorption_rate == 0:
             return False
-        distance, nearest = self._trees[k].query(particles.position,
+        distance, nearest = self._trees[k].query(particles.position - body.displacement,
                                                  distance_upper_bound=self._reach(body))
         touching = np.flatnonzero(np.isfinite(distance))
         if touching.size == 0:
@@ -124,6 +149,11 @@ class Wetting:
         distance, _ = self._walls.query(outlets,
                                         distance_upper_bound=self.fluid.spacing)
         blocked = np.isfinite(distance)
+        for other, solid in zip(self.bodies, self._solids, strict=True):
+            if other.moving:  # not in the walls' tree
+                distance, _ = solid.query(outlets - other.displacement,
+                                          distance_upper_bound=self.fluid.spacing)
+                blocked |= np.isfinite(distance)
         if particles.n:
             distance, _ = cKDTree(particles.position).query(
                 outlets, distance_upper_bound=self.fluid.spacing)
@@ -138,7 +168,8 @@ class Wetting:
         before = particles.n
         colors = ({"color": np.full((ready.size, 3), (0.25, 0.55, 0.95))}
                   if "color" in particles.field_names else {})
-        particles.add(body.position[ready] + self._outlets[k], None, drop, **colors)
+        particles.add(body.position[ready] + self._outlets[k],
+                      np.tile(body.velocity, (ready.size, 1)), drop, **colors)
         self.fluid.pressure.particles_changed(np.ones(before, dtype=bool), ready.size)
         self.dripped += int(ready.size)
         return True
@@ -162,3 +193,4 @@ class Wetting:
         self._rng.bit_generator.state = state["rng"]
         for k, body in enumerate(self.bodies):
             body.set_state(state["bodies"][str(k)])
+        self._move(self._time)

@@ -10,7 +10,7 @@ from numpy.typing import NDArray
 from motes.mesh import TriangleMesh, lattice_inside, load_mesh
 from motes.porous import MATERIALS, PorousBody
 from motes.scene.fluid_schema import FluidScene, PorousSpec
-from motes.sph import fluid_block
+from motes.sph import Keyframes, fluid_block
 
 __all__ = ["porous_bodies", "porous_columns", "porous_models"]
 
@@ -32,8 +32,11 @@ def _body(spec: PorousSpec, spacing: float, gravity: NDArray[np.float64]) -> Por
     else:
         assert spec.lower is not None and spec.upper is not None
         samples = fluid_block(spec.lower, spec.upper, step)
-    return PorousBody(position=samples, spacing=step, material=material, gravity=gravity,
-                      initial_saturation=spec.saturation)
+    body = PorousBody(position=samples, spacing=step, material=material, gravity=gravity,
+                      initial_saturation=spec.saturation,
+                      path=Keyframes(spec.path) if spec.path is not None else None)
+    body.move_to(0.0)  # a path may start away from where the body is placed
+    return body
 
 
 def porous_bodies(scene: FluidScene, gravity: NDArray[np.float64]) -> list[PorousBody]:

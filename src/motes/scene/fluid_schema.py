@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 from typing import Annotated, ClassVar, Literal
 
@@ -157,6 +158,10 @@ class PorousSpec(Strict):
     front: Literal["down", "up"] = "down"
     """Which way the wet front of ``wet_front`` in diagnostics.csv travels: down from a
     wetted top (its lowest wet sample) or up from a wetted base (its highest)."""
+    path: list[list[float]] | None = None
+    """A kinematic body: keyframes ``[t, dx, dy(, dz)]`` (s, m) of its translation from
+    where it is placed, linear between keys and held before the first and after the
+    last (static when omitted). The fluid is pushed and dragged by it."""
 
 
 class FluidScene(SceneBase):
@@ -245,6 +250,13 @@ class FluidScene(SceneBase):
                 raise ValueError(f"porous[{k}].offset must have 3 components")
             if body.lower is not None and body.upper is not None:
                 boxes.append((f"porous[{k}]", body.lower, body.upper))
+            if body.path is not None:
+                if not body.path or any(len(row) != self.dim + 1 for row in body.path):
+                    raise ValueError(f"porous[{k}].path needs rows [t, offset] of "
+                                     f"{self.dim + 1} numbers (dim = {self.dim})")
+                times = [row[0] for row in body.path]
+                if any(b <= a for a, b in itertools.pairwise(times)):
+                    raise ValueError(f"porous[{k}].path times must increase strictly")
         if self.container is not None:
             boxes.append(("container", self.container.lower, self.container.upper))
         for path, lower, upper in boxes:
