@@ -31,6 +31,7 @@ from motes.sph import (
 )
 from motes.sph.boundary import boundary_volumes
 from motes.sph.inflow import Inflow
+from motes.sph.outflow import Outflow
 from motes.state import FieldSpec, Particles
 from motes.system import ParticleSystem
 
@@ -88,7 +89,8 @@ def _boundary(scene: FluidScene, lattice_volume: float, bodies: list[PorousBody]
 
 
 def _front_row(fluid: SPHFluid, axis: int | None, wetting: Wetting | None = None,
-               scene: FluidScene | None = None, inflows: list[Inflow] | None = None
+               scene: FluidScene | None = None, inflows: list[Inflow] | None = None,
+               outflows: list[Outflow] | None = None
                ) -> Callable[[Simulation], dict[str, float | int]]:
     def row(sim: Simulation) -> dict[str, float | int]:
         system = sim.system
@@ -110,6 +112,9 @@ def _front_row(fluid: SPHFluid, axis: int | None, wetting: Wetting | None = None
             values["fed_water"] = sum(i.emitted for i in inflows or []) * fluid.particle_mass
             values["absorbed_particles"] = wetting.absorbed
             values["dripped_particles"] = wetting.dripped
+        if outflows:
+            # Water drained so far: total + drained − fed is the water at the start.
+            values["drained_water"] = sum(o.drained_mass for o in outflows)
         return values
     return row
 
@@ -172,10 +177,12 @@ def build_fluid_scene(scene: SceneBase) -> BuiltScene:
                       speed=spec.speed, start=spec.start, stop=spec.stop,
                       color=tuple(scene.color))  # type: ignore[arg-type]
                for spec in scene.inflows]
+    outflows = [Outflow(fluid=fluid, lower=np.asarray(spec.lower), upper=np.asarray(spec.upper))
+                for spec in scene.outflows]
     wetting = Wetting(fluid=fluid, bodies=bodies, seed=scene.seed) if bodies else None
     system = ParticleSystem(particles=particles, forces=[Gravity(acceleration=tuple(gravity))],
                             colliders=colliders,
-                            projections=[*inflows, *([wetting] if wetting else [])])
+                            projections=[*inflows, *outflows, *([wetting] if wetting else [])])
     run = scene.simulation
     stepper = SPHStepper(fluid, courant=run.courant, min_step=run.min_step,
                          max_step=run.max_step)
@@ -207,5 +214,5 @@ def build_fluid_scene(scene: SceneBase) -> BuiltScene:
     return BuiltScene(simulation=simulation, bounds=bounds, spheres=spheres,
                       segments=_tank_edges(scene),
                       frames=run.frames, checkpoint_every=run.checkpoint_every,
-                      observables=_front_row(fluid, axis, wetting, scene, inflows),
+                      observables=_front_row(fluid, axis, wetting, scene, inflows, outflows),
                       models=(lambda: porous_models(bodies)) if bodies else None)

@@ -126,6 +126,18 @@ class InflowSpec(Strict):
     """When feeding stops, s."""
 
 
+class OutflowSpec(Strict):
+    """``[[outflows]]``: a drain — fluid particles whose centres enter the box leave the
+    run (see :class:`motes.sph.outflow.Outflow`); ``drained_water`` in diagnostics.csv
+    counts them."""
+
+    vector_fields: ClassVar[tuple[str, ...]] = ("lower", "upper")
+    lower: Vector
+    """Lower corner, m."""
+    upper: Vector
+    """Upper corner, m."""
+
+
 class PorousSpec(Strict):
     """``[[porous]]``: a static porous solid — a box, or a closed triangle mesh (3-D) —
     that soaks up, carries and drips the water."""
@@ -186,6 +198,8 @@ class FluidScene(SceneBase):
     """Solid triangle meshes (3-D)."""
     inflows: list[InflowSpec] = Field(default_factory=list)
     """Nozzles feeding fluid in."""
+    outflows: list[OutflowSpec] = Field(default_factory=list)
+    """Drains taking fluid out."""
     porous: list[PorousSpec] = Field(default_factory=list)
     """Porous solids wetted by the fluid."""
     front_axis: Literal["x", "y", "z"] | None = None
@@ -213,6 +227,7 @@ class FluidScene(SceneBase):
         groups: list[tuple[str, list[Strict]]] = [
             ("blocks", list(self.blocks)), ("spheres", list(self.spheres)),
             ("meshes", list(self.meshes)), ("inflows", list(self.inflows)),
+            ("outflows", list(self.outflows)),
             ("porous", list(self.porous)),
             ("container", [self.container] if self.container is not None else [])]
         for key, items in groups:
@@ -236,6 +251,9 @@ class FluidScene(SceneBase):
                 raise ValueError(f"inflows[{k}].stop must come after its start")
             if not any(inflow.direction):
                 raise ValueError(f"inflows[{k}].direction must not be zero")
+        for k, drain in enumerate(self.outflows):
+            if any(hi <= lo for lo, hi in zip(drain.lower, drain.upper, strict=True)):
+                raise ValueError(f"outflows[{k}]: upper must exceed lower on every axis")
         if self.meshes and self.dim != 3:
             raise ValueError("meshes need dim = 3")
         spacing = self.fluid.spacing
