@@ -6,7 +6,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 __all__ = ["TriangleMesh", "inside", "lattice_inside", "load_mesh"]
 
@@ -24,6 +24,11 @@ class TriangleMesh:
             raise ValueError("mesh faces refer to vertices that do not exist")
         if self.areas().sum() <= 0:
             raise ValueError("mesh has no surface area")
+
+    def placed(self, scale: float, offset: ArrayLike) -> TriangleMesh:
+        """This mesh scaled about the origin by ``scale``, then moved by ``offset`` (3,), m."""
+        return TriangleMesh(vertices=self.vertices * scale + np.asarray(offset, dtype=float),
+                            triangles=self.triangles)
 
     def areas(self) -> NDArray[np.float64]:
         """Triangle areas, shape (f,)."""

@@ -36,7 +36,7 @@ ENERGY = {"bounce": "dissipated", "jelly": "dissipated", "droplets": "conserved"
           "dam-break-2d": "dissipated", "dam-break-3d": "dissipated",
           "double-dam-break": "dissipated", "sponge": "fed",
           "wicking": "dissipated", "faucet": "fed",
-          "soak": "dissipated", "dunk": "driven"}
+          "soak": "dissipated", "dunk": "driven", "ring-drop": "cohesive"}
 """What each built-in scene does with its total energy (a new scene must say)."""
 
 
@@ -66,6 +66,15 @@ def test_every_builtin_runs_three_frames_and_stays_physical(name):
         assert water is not None
         total = wetting[0].water(system.particles)["total_water"]
         assert abs(total - water) <= 1e-12 * water
+    elif ENERGY[name] == "cohesive":
+        # Surface tension turns surface energy (not in potential_energy) into motion, but
+        # it is internal, like pressure and viscosity: falling free, the fluid's centre of
+        # mass takes gravity's −g t (to the viscosity's small asymmetry at a free surface).
+        particles = system.particles
+        momentum = (particles.mass[:, None] * particles.velocity).sum(axis=0)
+        expected = particles.mass.sum() * built.simulation.t * np.array(
+            [0.0] * (particles.dim - 1) + [-9.81])
+        np.testing.assert_allclose(momentum, expected, atol=1e-4 * np.abs(expected).max())
     elif ENERGY[name] == "fed":
         # A tap feeds fluid in (the water books are checked in tests/porous).
         assert system.particles.n > 0

@@ -11,11 +11,11 @@ from scipy.spatial import cKDTree
 
 from motes.collide import Box
 from motes.forces import Gravity
-from motes.mesh import load_mesh
+from motes.mesh import lattice_inside, load_mesh
 from motes.porous import PorousBody, Wetting
 from motes.scene.build_porous import porous_bodies, porous_columns, porous_models
 from motes.scene.built import BuiltScene, box_edges
-from motes.scene.fluid_schema import FluidScene
+from motes.scene.fluid_schema import FluidBlockSpec, FluidScene
 from motes.scene.schema import SceneBase
 from motes.simulation import Simulation
 from motes.sph import (
@@ -46,7 +46,8 @@ def _gravity(scene: FluidScene) -> NDArray[np.float64]:
     return gravity
 
 
-def _solver(scene: FluidScene, gravity: NDArray[np.float64]) -> PressureSolver:
+def _solver(scene: FluidScene, gravity: NDArray[np.float64],
+            blocks: list[NDArray[np.float64]]) -> PressureSolver:
     settings = scene.fluid
     if settings.solver == "dfsph":
         return DFSPH(density_tolerance=settings.density_tolerance,
@@ -56,7 +57,10 @@ def _solver(scene: FluidScene, gravity: NDArray[np.float64]) -> PressureSolver:
     if sound_speed is None:
         # Becker & Teschner 2007: c_s ≈ 10 v_max keeps density errors near 1 %; a column
         # of height H falls at up to √(2 g H).
-        height = max([b.upper[-1] - b.lower[-1] for b in scene.blocks], default=0.0)
+        height = max([spec.upper[-1] - spec.lower[-1]
+                      if spec.lower is not None and spec.upper is not None
+                      else float(np.ptp(block[:, -1])) + scene.fluid.spacing
+                      for spec, block in zip(scene.blocks, blocks, strict=True)], default=0.0)
         fall = math.sqrt(2.0 * max(float(np.linalg.norm(gravity)), 1e-9) * height)
         sound_speed = 10.0 * max([fall, *(inflow.speed for inflow in scene.inflows)])
     return WCSPH(sound_speed=sound_speed)
@@ -75,9 +79,7 @@ def _boundary(scene: FluidScene, lattice_volume: float, bodies: list[PorousBody]
         volumes.append(np.full(len(walls), lattice_volume))
     surfaces = [sphere_samples(s.center, s.radius, spacing, dim) for s in scene.spheres]
     for spec in scene.meshes:
-        mesh = load_mesh(spec.path)
-        vertices = mesh.vertices * spec.scale + np.asarray(spec.offset)
-        surfaces.append(mesh_samples(type(mesh)(vertices=vertices, triangles=mesh.triangles),
+        surfaces.append(mesh_samples(load_mesh(spec.path).placed(spec.scale, spec.offset),
                                      spacing))
     for surface in surfaces:
         samples.append(surface)
@@ -86,6 +88,22 @@ def _boundary(scene: FluidScene, lattice_volume: float, bodies: list[PorousBody]
         samples.append(body.position)
         volumes.append(np.full(body.n, body.volume))
     return np.concatenate(samples), np.concatenate(volumes)
+
+
+def _block_lattice(scene: FluidScene, spec: FluidBlockSpec) -> NDArray[np.float64]:
+    """A block's particle centres: its box's lattice, or the lattice cells inside its mesh
+    (those outside the tank dropped)."""
+    spacing = scene.fluid.spacing
+    if spec.mesh is None:
+        assert spec.lower is not None and spec.upper is not None
+        return fluid_block(spec.lower, spec.upper, spacing)
+    points = lattice_inside(load_mesh(spec.mesh).placed(spec.scale, spec.offset), spacing)
+    if scene.container is not None:
+        lower, upper = np.asarray(scene.container.lower), np.asarray(scene.container.upper)
+        points = points[np.all((points >= lower) & (points <= upper), axis=1)]
+    if len(points) == 0:
+        raise ValueError(f"block mesh {spec.mesh} holds no lattice cell of spacing {spacing}")
+    return np.asarray(points)
 
 
 def _front_row(fluid: SPHFluid, axis: int | None, wetting: Wetting | None = None,
@@ -148,14 +166,14 @@ def build_fluid_scene(scene: SceneBase) -> BuiltScene:
     gravity = _gravity(scene)
     lattice = SPHFluid(spacing=settings.spacing, dim=dim).lattice_volume
     bodies = porous_bodies(scene, gravity)
+    lattices = [_block_lattice(scene, spec) for spec in scene.blocks]
     samples, volumes = _boundary(scene, lattice, bodies)
     fluid = SPHFluid(spacing=settings.spacing, dim=dim, rest_density=settings.rest_density,
-                     pressure=_solver(scene, gravity), viscosity=settings.viscosity,
+                     pressure=_solver(scene, gravity, lattices), viscosity=settings.viscosity,
                      boundary_viscosity=settings.boundary_viscosity, xsph=settings.xsph,
                      surface_tension=settings.surface_tension,
                      boundary=samples, boundary_volume=volumes)
-    blocks = [_outside(fluid_block(b.lower, b.upper, settings.spacing), bodies)
-              for b in scene.blocks]
+    blocks = [_outside(lattice, bodies) for lattice in lattices]
     count = sum(len(b) for b in blocks)
     particles = Particles(dim, capacity=max(count, 1), fields={
         "color": FieldSpec(shape=(3,), default=0.8),
@@ -199,7 +217,8 @@ def build_fluid_scene(scene: SceneBase) -> BuiltScene:
             bounds[0, :dim] = np.minimum(bounds[0, :dim], np.subtract(inflow.center, inflow.width))
             bounds[1, :dim] = np.maximum(bounds[1, :dim], np.add(inflow.center, inflow.width))
     else:
-        boxes = [(b.lower, b.upper) for b in scene.blocks] + [
+        half = 0.5 * settings.spacing
+        boxes = [(list(b.min(axis=0) - half), list(b.max(axis=0) + half)) for b in lattices] + [
             (p.lower, p.upper) for p in scene.porous
             if p.lower is not None and p.upper is not None] + [
             (list(np.subtract(i.center, i.width)), list(np.add(i.center, i.width)))

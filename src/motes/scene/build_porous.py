@@ -7,7 +7,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from motes.mesh import TriangleMesh, lattice_inside, load_mesh
+from motes.mesh import lattice_inside, load_mesh
 from motes.porous import MATERIALS, PorousBody
 from motes.scene.fluid_schema import FluidScene, PorousSpec
 from motes.sph import Keyframes, fluid_block
@@ -23,9 +23,7 @@ def _body(spec: PorousSpec, spacing: float, gravity: NDArray[np.float64]) -> Por
     material = MATERIALS[spec.material].with_(**changes)
     step = spec.spacing if spec.spacing is not None else spacing
     if spec.mesh is not None:
-        mesh = load_mesh(spec.mesh)
-        mesh = TriangleMesh(vertices=mesh.vertices * spec.scale + np.asarray(spec.offset),
-                            triangles=mesh.triangles)
+        mesh = load_mesh(spec.mesh).placed(spec.scale, spec.offset)
         samples = lattice_inside(mesh, step)
         if len(samples) == 0:
             raise ValueError(f"porous mesh {spec.mesh} holds no lattice cell of spacing {step}")

@@ -63,13 +63,20 @@ class FluidStepping(Strict):
 
 
 class FluidBlockSpec(Strict):
-    """``[[blocks]]``: a box of fluid on the lattice (particles half a spacing in)."""
+    """``[[blocks]]``: fluid on the lattice filling a box (particles half a spacing in) or
+    a closed triangle mesh (3-D: the lattice cells whose centres lie inside it)."""
 
     vector_fields: ClassVar[tuple[str, ...]] = ("lower", "upper", "velocity")
-    lower: Vector
-    """Lower corner, m."""
-    upper: Vector
-    """Upper corner, m."""
+    lower: Vector | None = None
+    """Lower corner of a box, m."""
+    upper: Vector | None = None
+    """Upper corner of a box, m."""
+    mesh: str | None = None
+    """A closed OBJ or PLY mesh instead of a box (relative paths: from the scene file)."""
+    scale: Positive = 1.0
+    """Mesh scale factor."""
+    offset: list[float] = Field(default_factory=lambda: [0.0, 0.0, 0.0])
+    """Mesh translation, m."""
     velocity: Vector | None = None
     """Initial velocity, m/s (rest when omitted)."""
 
@@ -215,9 +222,18 @@ class FluidScene(SceneBase):
         kernels (validating a scene stays light).
         """
         spacing = self.fluid.spacing
-        return sum(math.prod(len(np.arange(lo + 0.5 * spacing, hi - 1e-9 * spacing, spacing))
-                             for lo, hi in zip(b.lower, b.upper, strict=True))
-                   for b in self.blocks)
+        count = sum(math.prod(len(np.arange(lo + 0.5 * spacing, hi - 1e-9 * spacing, spacing))
+                              for lo, hi in zip(b.lower, b.upper, strict=True))
+                    for b in self.blocks if b.lower is not None and b.upper is not None)
+        meshes = [b for b in self.blocks if b.mesh is not None]
+        if meshes:  # only then the mesh kernels
+            from motes.mesh import lattice_inside, load_mesh
+
+            for block in meshes:
+                assert block.mesh is not None
+                mesh = load_mesh(block.mesh).placed(block.scale, block.offset)
+                count += len(lattice_inside(mesh, spacing))
+        return count
 
     @model_validator(mode="after")
     def _consistent(self) -> FluidScene:
@@ -257,8 +273,16 @@ class FluidScene(SceneBase):
         if self.meshes and self.dim != 3:
             raise ValueError("meshes need dim = 3")
         spacing = self.fluid.spacing
-        boxes: list[tuple[str, list[float], list[float]]] = [
-            (f"blocks[{k}]", b.lower, b.upper) for k, b in enumerate(self.blocks)]
+        boxes: list[tuple[str, list[float], list[float]]] = []
+        for k, block in enumerate(self.blocks):
+            if (block.mesh is None) == (block.lower is None or block.upper is None):
+                raise ValueError(f"blocks[{k}]: give either lower and upper (a box) or mesh")
+            if block.mesh is not None and self.dim != 3:
+                raise ValueError(f"blocks[{k}]: a mesh block needs dim = 3")
+            if block.mesh is not None and len(block.offset) != 3:
+                raise ValueError(f"blocks[{k}].offset must have 3 components")
+            if block.lower is not None and block.upper is not None:
+                boxes.append((f"blocks[{k}]", block.lower, block.upper))
         for k, body in enumerate(self.porous):
             if (body.mesh is None) == (body.lower is None or body.upper is None):
                 raise ValueError(f"porous[{k}]: give either lower and upper (a box) or mesh")
@@ -284,6 +308,8 @@ class FluidScene(SceneBase):
         if self.container is not None:
             lo, hi = self.container.lower, self.container.upper
             for k, block in enumerate(self.blocks):
+                if block.lower is None or block.upper is None:
+                    continue  # a mesh block: its fluid is cut to the tank when built
                 if any(b < c - 1e-12 for b, c in zip(block.lower, lo, strict=True)) or any(
                         b > c + 1e-12 for b, c in zip(block.upper, hi, strict=True)):
                     raise ValueError(f"blocks[{k}] reaches outside the container")

@@ -159,7 +159,7 @@ def _strip_tags(loc: tuple[str | int, ...]) -> tuple[str | int, ...]:
     return tuple(kept)
 
 
-_FILE_KEYS = (("meshes", "path"), ("porous", "mesh"))
+_FILE_KEYS = (("meshes", "path"), ("porous", "mesh"), ("blocks", "mesh"))
 """List tables whose entries name files (meshes), resolved against the scene's folder."""
 
 
