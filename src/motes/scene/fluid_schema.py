@@ -274,24 +274,19 @@ class FluidScene(SceneBase):
             raise ValueError("meshes need dim = 3")
         spacing = self.fluid.spacing
         boxes: list[tuple[str, list[float], list[float]]] = []
-        for k, block in enumerate(self.blocks):
-            if (block.mesh is None) == (block.lower is None or block.upper is None):
-                raise ValueError(f"blocks[{k}]: give either lower and upper (a box) or mesh")
-            if block.mesh is not None and self.dim != 3:
-                raise ValueError(f"blocks[{k}]: a mesh block needs dim = 3")
-            if block.mesh is not None and len(block.offset) != 3:
-                raise ValueError(f"blocks[{k}].offset must have 3 components")
-            if block.lower is not None and block.upper is not None:
-                boxes.append((f"blocks[{k}]", block.lower, block.upper))
+        shaped: list[tuple[str, FluidBlockSpec | PorousSpec]] = [
+            *((f"blocks[{k}]", b) for k, b in enumerate(self.blocks)),
+            *((f"porous[{k}]", b) for k, b in enumerate(self.porous))]
+        for where, item in shaped:  # a box or a mesh, each
+            if (item.mesh is None) == (item.lower is None or item.upper is None):
+                raise ValueError(f"{where}: give either lower and upper (a box) or mesh")
+            if item.mesh is not None and self.dim != 3:
+                raise ValueError(f"{where}: a mesh needs dim = 3")
+            if item.mesh is not None and len(item.offset) != 3:
+                raise ValueError(f"{where}.offset must have 3 components")
+            if item.lower is not None and item.upper is not None:
+                boxes.append((where, item.lower, item.upper))
         for k, body in enumerate(self.porous):
-            if (body.mesh is None) == (body.lower is None or body.upper is None):
-                raise ValueError(f"porous[{k}]: give either lower and upper (a box) or mesh")
-            if body.mesh is not None and self.dim != 3:
-                raise ValueError(f"porous[{k}]: a mesh body needs dim = 3")
-            if body.mesh is not None and len(body.offset) != 3:
-                raise ValueError(f"porous[{k}].offset must have 3 components")
-            if body.lower is not None and body.upper is not None:
-                boxes.append((f"porous[{k}]", body.lower, body.upper))
             if body.path is not None:
                 if not body.path or any(len(row) != self.dim + 1 for row in body.path):
                     raise ValueError(f"porous[{k}].path needs rows [t, offset] of "
