@@ -54,7 +54,10 @@ precision mediump float; out vec4 outColor;
 void main() { outColor = vec4(0.55, 0.6, 0.68, 1.0); }`;
 
 const AHEAD = 4;  // frames requested ahead of the playhead while playing
-const CACHE_LIMIT = 24;  // frames (of all models) kept for scrubbing back and forth
+// Frames (of all models) kept for scrubbing back and forth: up to this many bytes, but
+// never fewer than the frames in flight (a 10⁶-particle frame is 16 MB, a 10⁴ one 160 kB).
+const CACHE_BYTES = 512 * 2 ** 20;
+const CACHE_MIN = 2 * AHEAD;
 
 const state = { info: null, frame: 0, playing: false, speed: 1, size: 1, field: "color",
   map: "viridis", range: null, visible: {}, data: null, shown: {}, cache: new Map(),
@@ -173,21 +176,35 @@ function decode(buffer, index, model, field) {
     values: new Float32Array(buffer, 16 + 12 * n, n * channels) };
 }
 
-// One frame of one model, fetched once: { data (null until it arrives), promise }.
+function trim() {
+  let bytes = 0;
+  for (const entry of state.cache.values()) bytes += entry.bytes;
+  for (const [key, entry] of state.cache) {
+    if (bytes <= CACHE_BYTES || state.cache.size <= CACHE_MIN) break;
+    state.cache.delete(key);
+    bytes -= entry.bytes;
+  }
+}
+
+// One frame of one model, fetched once: { data (null until it arrives), bytes, promise }.
 // The cache is least-recently-used; dropping an entry still in flight only costs a refetch.
 function request(index, model) {
   const field = fieldOf(model), key = `${index}:${model}:${field}`;
   let entry = state.cache.get(key);
   if (entry) { state.cache.delete(key); state.cache.set(key, entry); return entry; }
-  entry = { data: null, promise: null };
+  entry = { data: null, bytes: 0, promise: null };
   const target = `api/frame/${index}?field=${encodeURIComponent(field)}&model=${encodeURIComponent(model)}`;
   entry.promise = fetch(target).then((response) => {
     if (!response.ok) throw new Error(`frame ${index} of ${model}: HTTP ${response.status}`);
     return response.arrayBuffer();
-  }).then((buffer) => { entry.data = decode(buffer, index, model, field); return entry.data; });
+  }).then((buffer) => {
+    entry.data = decode(buffer, index, model, field);
+    entry.bytes = buffer.byteLength;
+    trim();
+    return entry.data;
+  });
   entry.promise.catch(() => state.cache.delete(key));
   state.cache.set(key, entry);
-  while (state.cache.size > CACHE_LIMIT) state.cache.delete(state.cache.keys().next().value);
   return entry;
 }
 
