@@ -16,6 +16,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from motes.keyframes import Keyframes
 from motes.mesh import TriangleMesh
 from motes.state import Particles
 
@@ -183,6 +184,7 @@ class Emitter:
     seed: int = 0
     _rng: np.random.Generator = field(init=False, repr=False)
     _carry: float = field(init=False, repr=False, default=0.0)
+    _keyframes: Keyframes | None = field(init=False, repr=False, default=None)
 
     def __post_init__(self) -> None:
         if self.rate < 0 or self.rate_variation < 0:
@@ -199,6 +201,8 @@ class Emitter:
         if self.path is not None and (len(self.path) < 2 or any(
                 b[0] <= a[0] for a, b in zip(self.path, self.path[1:], strict=False))):
             raise ValueError("an emitter path needs two or more keyframes in increasing time")
+        if self.path is not None:
+            self._keyframes = Keyframes(self.path)
         if self.shape not in SHAPES:
             raise ValueError(f"unknown generation shape {self.shape!r}; choose one of "
                              f"{', '.join(SHAPES)}")
@@ -206,17 +210,10 @@ class Emitter:
 
     def place(self, t: float) -> tuple[NDArray[np.float64], NDArray[np.float64] | None]:
         """Centre and velocity of the emitter at time ``t`` (velocity None when fixed)."""
-        if not self.path:
+        if self._keyframes is None:
             velocity = None if self.velocity is None else np.asarray(self.velocity, float)
             return np.asarray(self.center, dtype=np.float64), velocity
-        times = np.array([key[0] for key in self.path], dtype=np.float64)
-        points = np.array([key[1] for key in self.path], dtype=np.float64)
-        center = np.array([np.interp(t, times, points[:, k]) for k in range(points.shape[1])])
-        segment = int(np.clip(np.searchsorted(times, t, side="right") - 1, 0, len(times) - 2))
-        if len(times) < 2 or t < times[0] or t > times[-1]:
-            return center, np.zeros(points.shape[1])
-        slope = (points[segment + 1] - points[segment]) / (times[segment + 1] - times[segment])
-        return center, slope
+        return self._keyframes.at(t), self._keyframes.velocity(t)
 
     def mean_rate(self, t: float) -> float:
         """Mean particles per second at time ``t`` (0 outside [start, stop))."""

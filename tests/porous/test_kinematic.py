@@ -1,5 +1,5 @@
-"""Kinematic porous bodies: keyframed paths, the fluid displaced and pushed by a moving
-body (Archimedes), and the dunk scene's books, drips and resume."""
+"""Kinematic porous bodies: the fluid displaced and pushed by a moving body (Archimedes),
+and the dunk scene's books, drips and resume."""
 
 from __future__ import annotations
 
@@ -12,31 +12,16 @@ import pytest
 from motes.io.runfile import read_frame
 from motes.runner import resume_run, run_scene
 from motes.scene.load import load_scene
-from motes.sph import Keyframes
 
 COARSE = ("fluid.spacing=0.01", "simulation.checkpoint_every=1000")
 """The dunk scene at 1 cm (its pool 50 × 11 cm, its sponge 20 × 6 cm)."""
-
-
-def test_keyframes_interpolate_hold_and_give_segment_velocities():
-    path = Keyframes([[1.0, 0.0, 0.0], [2.0, 0.5, -1.0], [4.0, 0.5, 1.0]])
-    np.testing.assert_allclose(path.offset(0.0), [0.0, 0.0])  # held before the first key
-    np.testing.assert_allclose(path.offset(1.5), [0.25, -0.5])
-    np.testing.assert_allclose(path.offset(3.0), [0.5, 0.0])
-    np.testing.assert_allclose(path.offset(9.0), [0.5, 1.0])  # and after the last
-    np.testing.assert_allclose(path.velocity(0.5), [0.0, 0.0])
-    np.testing.assert_allclose(path.velocity(1.0), [0.5, -1.0])  # right-continuous
-    np.testing.assert_allclose(path.velocity(2.5), [0.0, 1.0])
-    np.testing.assert_allclose(path.velocity(4.0), [0.0, 0.0])
-    with pytest.raises(ValueError, match="increase"):
-        Keyframes([[1.0, 0.0], [1.0, 2.0]])
 
 
 def test_a_sunk_block_raises_the_pool_by_its_volume_over_the_width(tmp_path):
     # The sponge made non-absorbent and lowered 16 cm into the 11 cm pool, wholly under:
     # the water around it rises by its area over the tank's width, 0.2 × 0.06 / 0.5 m.
     run_scene(load_scene("dunk", (*COARSE, "porous.0.absorption_rate=0.0",
-                                  "porous.0.path=[[0.2, 0.0, 0.0], [1.0, 0.0, -0.16]]",
+                                  "porous.0.motion=[[0.2, [0.0, 0.0]], [1.0, [0.0, -0.16]]]",
                                   "simulation.frames=120")), tmp_path)
     spacing, far_width = 0.01, 0.2  # the columns x < 0.1 and x > 0.4, clear of the block
     levels = []

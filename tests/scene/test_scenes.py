@@ -9,6 +9,7 @@ from motes.porous.wetting import Wetting
 from motes.scene import builtin_scenes, load_scene, parse_scene
 from motes.scene.build import build_scene, lattice_pairs
 from motes.scene.load import SceneError
+from motes.sph import MovingBoundary
 
 BUILTINS = sorted(builtin_scenes())
 
@@ -36,7 +37,8 @@ ENERGY = {"bounce": "dissipated", "jelly": "dissipated", "droplets": "conserved"
           "dam-break-2d": "dissipated", "dam-break-3d": "dissipated",
           "double-dam-break": "dissipated", "sponge": "fed",
           "wicking": "dissipated", "faucet": "fed",
-          "soak": "dissipated", "dunk": "driven", "ring-drop": "cohesive"}
+          "soak": "dissipated", "dunk": "driven", "ring-drop": "cohesive",
+          "tow": "driven"}
 """What each built-in scene does with its total energy (a new scene must say)."""
 
 
@@ -62,10 +64,16 @@ def test_every_builtin_runs_three_frames_and_stays_physical(name):
         assert particles.n > 0
         assert np.all(particles.field("age") <= particles.field("lifetime"))
     elif ENERGY[name] == "driven":
-        # A kinematic body does work on the fluid (energy may grow); its water books hold.
-        assert water is not None
-        total = wetting[0].water(system.particles)["total_water"]
-        assert abs(total - water) <= 1e-12 * water
+        # A kinematic body does work on the fluid (energy may grow): it is where its keys
+        # put it, and a porous one's water books hold.
+        movers = [p for p in system.projections if isinstance(p, MovingBoundary)]
+        for mover in movers:
+            samples = mover.fluid.boundary_samples[mover.start:mover.start + len(mover.rest)]
+            np.testing.assert_allclose(samples, mover.positions(built.simulation.t), atol=1e-12)
+        if wetting:
+            total = wetting[0].water(system.particles)["total_water"]
+            assert water is not None and abs(total - water) <= 1e-12 * water
+        assert movers or (wetting and any(body.moving for body in wetting[0].bodies))
     elif ENERGY[name] == "cohesive":
         # Surface tension turns surface energy (not in potential_energy) into motion, but
         # it is internal, like pressure and viscosity: falling free, the fluid's centre of

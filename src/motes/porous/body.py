@@ -28,9 +28,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from motes.keyframes import Keyframes
 from motes.porous import _kernels
 from motes.porous.material import PorousMaterial
-from motes.sph.motion import Keyframes
 
 __all__ = ["PorousBody", "lattice_faces"]
 
@@ -144,7 +144,7 @@ class PorousBody:
         """Place a kinematic body where its path has it at time t (a static one stays)."""
         if self.path is None:
             return
-        self.displacement = self.path.offset(t)
+        self.displacement = self.path.at(t)
         self.velocity = self.path.velocity(t)
         np.add(self.rest_position, self.displacement, out=self.position)
 

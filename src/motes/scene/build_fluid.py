@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -11,6 +13,7 @@ from scipy.spatial import cKDTree
 
 from motes.collide import Box
 from motes.forces import Gravity
+from motes.keyframes import Keyframes
 from motes.mesh import lattice_inside, load_mesh
 from motes.porous import PorousBody, Wetting
 from motes.scene.build_porous import porous_bodies, porous_columns, porous_models
@@ -31,6 +34,7 @@ from motes.sph import (
 )
 from motes.sph.boundary import boundary_volumes
 from motes.sph.inflow import Inflow
+from motes.sph.motion import MovingBoundary
 from motes.sph.outflow import Outflow
 from motes.state import FieldSpec, Particles
 from motes.system import ParticleSystem
@@ -66,10 +70,19 @@ def _solver(scene: FluidScene, gravity: NDArray[np.float64],
     return WCSPH(sound_speed=sound_speed)
 
 
+@dataclass(frozen=True)
+class _Mover:
+    """A kinematic obstacle: its run of boundary samples and their keyframed offset."""
+
+    start: int
+    rest: NDArray[np.float64]
+    keys: Keyframes
+
+
 def _boundary(scene: FluidScene, lattice_volume: float, bodies: list[PorousBody]
-              ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+              ) -> tuple[NDArray[np.float64], NDArray[np.float64], list[_Mover]]:
     """Samples and volumes: the tank's lattice walls and porous bodies are frozen fluid
-    (of their own lattice), obstacles Akinci's."""
+    (of their own lattice), obstacles Akinci's; and the obstacles that move."""
     spacing, dim = scene.fluid.spacing, scene.dim
     samples, volumes = [np.zeros((0, dim))], [np.zeros(0)]
     if scene.container is not None:
@@ -77,17 +90,38 @@ def _boundary(scene: FluidScene, lattice_volume: float, bodies: list[PorousBody]
                                   open_top=scene.container.open_top)
         samples.append(walls)
         volumes.append(np.full(len(walls), lattice_volume))
-    surfaces = [sphere_samples(s.center, s.radius, spacing, dim) for s in scene.spheres]
+    surfaces = [(sphere_samples(s.center, s.radius, spacing, dim), s.motion)
+                for s in scene.spheres]
     for spec in scene.meshes:
-        surfaces.append(mesh_samples(load_mesh(spec.path).placed(spec.scale, spec.offset),
-                                     spacing))
-    for surface in surfaces:
+        surfaces.append((mesh_samples(load_mesh(spec.path).placed(spec.scale, spec.offset),
+                                      spacing), spec.motion))
+    movers = []
+    for surface, motion in surfaces:
+        if motion is not None:
+            movers.append(_Mover(start=sum(len(part) for part in samples), rest=surface,
+                                 keys=Keyframes(motion)))
         samples.append(surface)
         volumes.append(boundary_volumes(surface, 2.0 * spacing, dim))
     for body in bodies:
         samples.append(body.position)
         volumes.append(np.full(body.n, body.volume))
-    return np.concatenate(samples), np.concatenate(volumes)
+    return np.concatenate(samples), np.concatenate(volumes), movers
+
+
+def _obstacle_models(fluid: SPHFluid, movers: list[_Mover]
+                     ) -> dict[str, dict[str, NDArray[Any]]]:
+    """The moving obstacles' samples for run.h5 (``models/obstacles``): drawn and exported
+    per frame, where static obstacles are props of the run."""
+    if not movers:
+        return {}
+    samples = fluid.boundary_samples
+    position = np.concatenate([samples[m.start:m.start + len(m.rest)] for m in movers])
+    count = len(position)
+    return {"obstacles": {"position": position,
+                          "color": np.tile([0.62, 0.64, 0.68], (count, 1)),
+                          "radius": np.full(count, 0.5 * fluid.spacing),
+                          "obstacle": np.concatenate([np.full(len(m.rest), k)
+                                                      for k, m in enumerate(movers)])}}
 
 
 def _block_lattice(scene: FluidScene, spec: FluidBlockSpec) -> NDArray[np.float64]:
@@ -137,12 +171,21 @@ def _front_row(fluid: SPHFluid, axis: int | None, wetting: Wetting | None = None
     return row
 
 
-def _outside(points: NDArray[np.float64], bodies: list[PorousBody]) -> NDArray[np.float64]:
-    """The fluid particles of a block farther than one sample spacing from every body."""
+def _outside(points: NDArray[np.float64], bodies: list[PorousBody], scene: FluidScene
+             ) -> NDArray[np.float64]:
+    """The fluid particles of a block farther than one sample spacing from every porous
+    body, and not within a solid sphere (its radius plus half a spacing, where it starts):
+    fluid inside a solid would blow up at the first step."""
     keep = np.ones(len(points), dtype=bool)
     for body in bodies:
         distance, _ = cKDTree(body.position).query(points, distance_upper_bound=body.spacing)
         keep &= ~np.isfinite(distance)
+    for sphere in scene.spheres:
+        center = np.asarray(sphere.center, dtype=np.float64)
+        if sphere.motion is not None:
+            center = center + Keyframes(sphere.motion).at(0.0)
+        reach = sphere.radius + 0.5 * scene.fluid.spacing
+        keep &= np.linalg.norm(points - center, axis=1) > reach
     return np.asarray(points[keep])
 
 
@@ -167,13 +210,13 @@ def build_fluid_scene(scene: SceneBase) -> BuiltScene:
     lattice = SPHFluid(spacing=settings.spacing, dim=dim).lattice_volume
     bodies = porous_bodies(scene, gravity)
     lattices = [_block_lattice(scene, spec) for spec in scene.blocks]
-    samples, volumes = _boundary(scene, lattice, bodies)
+    samples, volumes, movers = _boundary(scene, lattice, bodies)
     fluid = SPHFluid(spacing=settings.spacing, dim=dim, rest_density=settings.rest_density,
                      pressure=_solver(scene, gravity, lattices), viscosity=settings.viscosity,
                      boundary_viscosity=settings.boundary_viscosity, xsph=settings.xsph,
                      surface_tension=settings.surface_tension,
                      boundary=samples, boundary_volume=volumes)
-    blocks = [_outside(lattice, bodies) for lattice in lattices]
+    blocks = [_outside(lattice, bodies, scene) for lattice in lattices]
     count = sum(len(b) for b in blocks)
     particles = Particles(dim, capacity=max(count, 1), fields={
         "color": FieldSpec(shape=(3,), default=0.8),
@@ -195,12 +238,15 @@ def build_fluid_scene(scene: SceneBase) -> BuiltScene:
                       speed=spec.speed, start=spec.start, stop=spec.stop,
                       color=tuple(scene.color))  # type: ignore[arg-type]
                for spec in scene.inflows]
+    moving = [MovingBoundary(fluid=fluid, start=m.start, rest=m.rest, path=m.keys)
+              for m in movers]
     outflows = [Outflow(fluid=fluid, lower=np.asarray(spec.lower), upper=np.asarray(spec.upper))
                 for spec in scene.outflows]
     wetting = Wetting(fluid=fluid, bodies=bodies, seed=scene.seed) if bodies else None
     system = ParticleSystem(particles=particles, forces=[Gravity(acceleration=tuple(gravity))],
                             colliders=colliders,
-                            projections=[*inflows, *outflows, *([wetting] if wetting else [])])
+                            projections=[*moving, *inflows, *outflows,
+                                         *([wetting] if wetting else [])])
     run = scene.simulation
     stepper = SPHStepper(fluid, courant=run.courant, min_step=run.min_step,
                          max_step=run.max_step)
@@ -227,11 +273,13 @@ def build_fluid_scene(scene: SceneBase) -> BuiltScene:
         upper = np.max([box[1] for box in boxes], axis=0)
         bounds = np.zeros((2, 3))
         bounds[0, :dim], bounds[1, :dim] = lower, upper
-    spheres = np.array([[*s.center, *([0.0] * (3 - dim)), s.radius] for s in scene.spheres],
+    spheres = np.array([[*s.center, *([0.0] * (3 - dim)), s.radius] for s in scene.spheres
+                        if s.motion is None],  # moving ones are drawn from their samples
                        dtype=np.float64).reshape(-1, 4)
     axis = None if scene.front_axis is None else "xyz".index(scene.front_axis)
     return BuiltScene(simulation=simulation, bounds=bounds, spheres=spheres,
                       segments=_tank_edges(scene),
                       frames=run.frames, checkpoint_every=run.checkpoint_every,
                       observables=_front_row(fluid, axis, wetting, scene, inflows, outflows),
-                      models=(lambda: porous_models(bodies)) if bodies else None)
+                      models=((lambda: {**porous_models(bodies), **_obstacle_models(fluid, movers)})
+                              if bodies or movers else None))

@@ -7,10 +7,11 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from motes.keyframes import Keyframes
 from motes.mesh import lattice_inside, load_mesh
 from motes.porous import MATERIALS, PorousBody
 from motes.scene.fluid_schema import FluidScene, PorousSpec
-from motes.sph import Keyframes, fluid_block
+from motes.sph import fluid_block
 
 __all__ = ["porous_bodies", "porous_columns", "porous_models"]
 
@@ -32,8 +33,8 @@ def _body(spec: PorousSpec, spacing: float, gravity: NDArray[np.float64]) -> Por
         samples = fluid_block(spec.lower, spec.upper, step)
     body = PorousBody(position=samples, spacing=step, material=material, gravity=gravity,
                       initial_saturation=spec.saturation,
-                      path=Keyframes(spec.path) if spec.path is not None else None)
-    body.move_to(0.0)  # a path may start away from where the body is placed
+                      path=Keyframes(spec.motion) if spec.motion is not None else None)
+    body.move_to(0.0)  # a motion may start away from where the body is placed
     return body
 
 

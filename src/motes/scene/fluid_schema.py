@@ -101,6 +101,11 @@ class SphereBoundarySpec(Strict):
     """Centre, m."""
     radius: Positive
     """Radius, m."""
+    motion: list[tuple[float, list[float]]] | None = None
+    """A kinematic obstacle: keyframes ``[t, [dx, dy(, dz)]]`` (s, m) of its translation
+    from where it is placed, linear between keys, held outside them (static when
+    omitted). It pushes and drags the fluid, and is drawn and exported per frame as the
+    ``obstacles`` model."""
 
 
 class MeshBoundarySpec(Strict):
@@ -113,6 +118,11 @@ class MeshBoundarySpec(Strict):
     """Multiplies the vertex coordinates."""
     offset: Vector = Field(default_factory=lambda: [0.0, 0.0, 0.0])
     """Added after scaling, m."""
+    motion: list[tuple[float, list[float]]] | None = None
+    """A kinematic obstacle: keyframes ``[t, [dx, dy(, dz)]]`` (s, m) of its translation
+    from where it is placed, linear between keys, held outside them (static when
+    omitted). It pushes and drags the fluid, and is drawn and exported per frame as the
+    ``obstacles`` model."""
 
 
 class InflowSpec(Strict):
@@ -177,8 +187,8 @@ class PorousSpec(Strict):
     front: Literal["down", "up"] = "down"
     """Which way the wet front of ``wet_front`` in diagnostics.csv travels: down from a
     wetted top (its lowest wet sample) or up from a wetted base (its highest)."""
-    path: list[list[float]] | None = None
-    """A kinematic body: keyframes ``[t, dx, dy(, dz)]`` (s, m) of its translation from
+    motion: list[tuple[float, list[float]]] | None = None
+    """A kinematic body: keyframes ``[t, [dx, dy(, dz)]]`` (s, m) of its translation from
     where it is placed, linear between keys and held before the first and after the
     last (static when omitted). The fluid is pushed and dragged by it."""
 
@@ -286,14 +296,18 @@ class FluidScene(SceneBase):
                 raise ValueError(f"{where}.offset must have 3 components")
             if item.lower is not None and item.upper is not None:
                 boxes.append((where, item.lower, item.upper))
-        for k, body in enumerate(self.porous):
-            if body.path is not None:
-                if not body.path or any(len(row) != self.dim + 1 for row in body.path):
-                    raise ValueError(f"porous[{k}].path needs rows [t, offset] of "
-                                     f"{self.dim + 1} numbers (dim = {self.dim})")
-                times = [row[0] for row in body.path]
-                if any(b <= a for a, b in itertools.pairwise(times)):
-                    raise ValueError(f"porous[{k}].path times must increase strictly")
+        moving: list[tuple[str, list[tuple[float, list[float]]] | None]] = [
+            *((f"porous[{k}]", b.motion) for k, b in enumerate(self.porous)),
+            *((f"spheres[{k}]", b.motion) for k, b in enumerate(self.spheres)),
+            *((f"meshes[{k}]", b.motion) for k, b in enumerate(self.meshes))]
+        for where, keys in moving:
+            if keys is None:
+                continue
+            if not keys or any(len(offset) != self.dim for _, offset in keys):
+                raise ValueError(f"{where}.motion needs keys [t, offset] with offsets of "
+                                 f"{self.dim} components (dim = {self.dim})")
+            if any(b[0] <= a[0] for a, b in itertools.pairwise(keys)):
+                raise ValueError(f"{where}.motion times must increase strictly")
         if self.container is not None:
             boxes.append(("container", self.container.lower, self.container.upper))
         for path, lower, upper in boxes:

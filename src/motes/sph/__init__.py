@@ -9,11 +9,11 @@ the external forces, and step it with ``Simulation(method=SPHStepper(fluid), dt=
 from motes.sph.boundary import container_samples, fluid_block, mesh_samples, sphere_samples
 from motes.sph.fluid import SPHFluid
 from motes.sph.kernels import KERNELS, Kernel
-from motes.sph.motion import Keyframes
+from motes.sph.motion import MovingBoundary
 from motes.sph.pressure import DFSPH, PRESSURE_SOLVERS, WCSPH, PressureSolver
 from motes.sph.stepper import SPHStepper
 
-__all__ = ["DFSPH", "KERNELS", "PRESSURE_SOLVERS", "WCSPH", "Kernel", "Keyframes",
+__all__ = ["DFSPH", "KERNELS", "PRESSURE_SOLVERS", "WCSPH", "Kernel", "MovingBoundary",
            "PressureSolver",
            "SPHFluid", "SPHStepper", "container_samples", "fluid_block", "mesh_samples",
            "sphere_samples"]

@@ -1,57 +1,71 @@
-"""Prescribed (kinematic) motion of boundaries: a rigid translation through keyframes."""
+"""Prescribed (kinematic) motion of boundaries: the projection that moves an obstacle's
+samples along keyframes (:class:`motes.keyframes.Keyframes`)."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import NDArray
 
-__all__ = ["Keyframes"]
+from motes.keyframes import Keyframes
+
+if TYPE_CHECKING:
+    from motes.neighbors.grid import NeighborSearch
+    from motes.sph.fluid import SPHFluid
+    from motes.state import Particles
+
+__all__ = ["MovingBoundary"]
 
 
-@dataclass(frozen=True, init=False)
-class Keyframes:
-    """A piecewise-linear translation ``o(t)`` through keys ``(t_k, o_k)``.
+@dataclass(kw_only=True, eq=False)
+class MovingBoundary:
+    """Moves boundary samples ``start … start + k − 1`` of a fluid along a path: a kinematic
+    obstacle (a :class:`motes.projections.Projection`, run between steps).
 
-    Held at the first key's offset before it and at the last key's after it; the velocity
-    is the slope of the segment ``[t_k, t_{k+1})`` holding t (right-continuous), zero
-    outside the keys.
+    At every call, and when a checkpoint is restored, the samples are put at
+    ``rest + path.at(t)`` with the path's velocity (:meth:`SPHFluid.move_boundary`),
+    so the next step's fluid is pushed and dragged by them.
 
     Parameters
     ----------
-    keys : array_like, shape (k, 1 + d)
-        Rows ``[t, o_1, …, o_d]``: time, s, and offset from the body's rest placement, m;
-        times strictly increasing.
+    fluid : SPHFluid
+    start : int
+        Index of the obstacle's first boundary sample.
+    rest : array_like, shape (k, d)
+        Where the samples are at offset zero, m.
+    path : Keyframes
+        The samples' offset from ``rest`` over time, m.
     """
 
-    times: NDArray[np.float64]
-    offsets: NDArray[np.float64]
+    fluid: SPHFluid
+    start: int
+    rest: NDArray[np.float64]
+    path: Keyframes
+    _time: float = field(init=False, default=0.0)
 
-    def __init__(self, keys: ArrayLike) -> None:
-        table = np.asarray(keys, dtype=np.float64)
-        if table.ndim != 2 or table.shape[0] < 1 or table.shape[1] < 2:
-            raise ValueError("keyframes need rows [t, offset...] (at least one)")
-        if np.any(np.diff(table[:, 0]) <= 0):
-            raise ValueError("keyframe times must increase strictly")
-        if not np.all(np.isfinite(table)):
-            raise ValueError("keyframes must be finite")
-        object.__setattr__(self, "times", table[:, 0].copy())
-        object.__setattr__(self, "offsets", table[:, 1:].copy())
+    def __post_init__(self) -> None:
+        self.rest = np.asarray(self.rest, dtype=np.float64).reshape(-1, self.fluid.dim)
+        if self.path.dim != self.fluid.dim:
+            raise ValueError(f"a {self.fluid.dim}-D obstacle needs a {self.fluid.dim}-D path")
+        self._move(0.0)
 
-    @property
-    def dim(self) -> int:
-        return int(self.offsets.shape[1])
+    def positions(self, t: float) -> NDArray[np.float64]:
+        """The samples at time t, shape (k, d), m."""
+        return np.asarray(self.rest + self.path.at(t))
 
-    def offset(self, t: float) -> NDArray[np.float64]:
-        """o(t), m, shape (d,)."""
-        return np.array([np.interp(t, self.times, self.offsets[:, axis])
-                         for axis in range(self.dim)])
+    def _move(self, t: float) -> None:
+        self.fluid.move_boundary(self.start, self.positions(t), self.path.velocity(t))
 
-    def velocity(self, t: float) -> NDArray[np.float64]:
-        """do/dt on the segment holding t, m/s, shape (d,)."""
-        k = int(np.searchsorted(self.times, t, side="right")) - 1
-        if k < 0 or k >= len(self.times) - 1:
-            return np.zeros(self.dim)
-        return np.asarray((self.offsets[k + 1] - self.offsets[k])
-                          / (self.times[k + 1] - self.times[k]))
+    def apply(self, particles: Particles, t: float, search: NeighborSearch | None) -> bool:
+        self._time = t
+        self._move(t)
+        return False  # the particles are untouched
+
+    def get_state(self) -> dict[str, Any]:
+        return {"time": self._time}
+
+    def set_state(self, state: dict[str, Any]) -> None:
+        self._time = float(state["time"])
+        self._move(self._time)
