@@ -4,6 +4,8 @@ keyframes, pushes the water along, keeps it out and resumes bit for bit."""
 
 from __future__ import annotations
 
+import csv
+
 import h5py
 import numpy as np
 import pytest
@@ -51,8 +53,12 @@ def test_the_towed_cylinder_follows_its_keys_and_pushes_the_water(tmp_path):
             fluid = frame["position"][()]
             gap = np.linalg.norm(fluid - [expected_x, 0.1], axis=1)
             assert gap.min() > 0.03 - 0.005, name  # none inside the cylinder
-        pushed = frames["000045"]["velocity"][()][:, 0].sum()  # at 1.5 s, towing
-        assert pushed > 0
+    # Towing at U, the water moves at least as much as the potential flow round the
+    # cylinder, whose kinetic energy is the added mass's ½ ρ π r² U² (Kelvin: the least any
+    # flow with that boundary motion has in an unbounded fluid; walls and waves add).
+    with open(tmp_path / "diagnostics.csv") as handle:
+        rows = {int(r["frame"]): float(r["kinetic"]) for r in csv.DictReader(handle)}
+    assert rows[45] > 0.5 * 1000.0 * np.pi * 0.03**2 * 0.3**2
 
 
 def test_a_resumed_tow_continues_bit_for_bit(tmp_path):

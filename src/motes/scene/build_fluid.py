@@ -174,8 +174,9 @@ def _front_row(fluid: SPHFluid, axis: int | None, wetting: Wetting | None = None
 def _outside(points: NDArray[np.float64], bodies: list[PorousBody], scene: FluidScene
              ) -> NDArray[np.float64]:
     """The fluid particles of a block farther than one sample spacing from every porous
-    body, and not within a solid sphere (its radius plus half a spacing, where it starts):
-    fluid inside a solid would blow up at the first step."""
+    body and from a solid sphere's surface samples (where it starts), as the tank's walls
+    are: fluid overlapping a solid would blow up at the first step (at half a spacing
+    off the samples it starts 46 % compressed)."""
     keep = np.ones(len(points), dtype=bool)
     for body in bodies:
         distance, _ = cKDTree(body.position).query(points, distance_upper_bound=body.spacing)
@@ -184,7 +185,7 @@ def _outside(points: NDArray[np.float64], bodies: list[PorousBody], scene: Fluid
         center = np.asarray(sphere.center, dtype=np.float64)
         if sphere.motion is not None:
             center = center + Keyframes(sphere.motion).at(0.0)
-        reach = sphere.radius + 0.5 * scene.fluid.spacing
+        reach = sphere.radius + scene.fluid.spacing
         keep &= np.linalg.norm(points - center, axis=1) > reach
     return np.asarray(points[keep])
 
