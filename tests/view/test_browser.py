@@ -19,6 +19,7 @@ if shutil.which("chromium") is None or shutil.which("chromedriver") is None:
                 "(apt-get install chromium chromium-driver)", allow_module_level=True)
 
 from selenium import webdriver  # noqa: E402
+from selenium.common.exceptions import WebDriverException  # noqa: E402
 from selenium.webdriver.chrome.service import Service  # noqa: E402
 
 BACKGROUND = np.array([16, 18, 22])  # clear colour 0.063, 0.071, 0.086
@@ -33,7 +34,11 @@ def browser():
                  "--window-size=1000,700"):
         options.add_argument(flag)
     options.set_capability("goog:loggingPrefs", {"browser": "ALL"})
-    driver = webdriver.Chrome(service=Service(shutil.which("chromedriver")), options=options)
+    try:
+        driver = webdriver.Chrome(service=Service(shutil.which("chromedriver")),
+                                  options=options)
+    except WebDriverException as error:  # a broken install (e.g. an interrupted apt-get)
+        pytest.skip(f"chromium did not start: {str(error).splitlines()[0]}")
     yield driver
     driver.quit()
 
