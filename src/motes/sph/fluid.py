@@ -166,10 +166,12 @@ class SPHFluid:
         if not 0 <= start <= stop <= len(self._boundary):
             raise ValueError(f"boundary samples {start}–{stop - 1} do not exist "
                              f"({len(self._boundary)} samples)")
-        self._boundary[start:stop, : self.dim] = position
+        # A body held still (before its first key, after its last) costs no re-binning.
+        if not np.array_equal(self._boundary[start:stop, : self.dim], position):
+            self._boundary[start:stop, : self.dim] = position
+            self._boundary_moved = True
         self._boundary_velocity[start:stop, : self.dim] = np.broadcast_to(
             np.asarray(velocity, dtype=np.float64), position.shape)
-        self._boundary_moved = True
 
     @property
     def boundary_velocities(self) -> NDArray[np.float64]:
@@ -219,9 +221,11 @@ class SPHFluid:
         n = position.shape[0]
         if self._boundary_moved:
             self._bin_boundary()
-        if self.position.shape[0] != n + len(self._boundary) or self._boundary_moved:
+        if self.position.shape[0] != n + len(self._boundary):
             self.position = np.concatenate([np.zeros((n, 3)), self._boundary])
-            self._boundary_moved = False
+        elif self._boundary_moved:
+            self.position[n:] = self._boundary
+        self._boundary_moved = False
         self.position[:n, : self.dim] = position
         self.mass = mass
         self._gradients = None
