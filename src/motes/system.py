@@ -299,7 +299,8 @@ class ParticleSystem:
                 # Keyed by position: a checkpoint stores dicts as groups (their arrays as
                 # datasets) but lists as JSON.
                 "projections": {str(k): p.get_state() if hasattr(p, "get_state") else {}
-                                for k, p in enumerate(self.projections)}}
+                                for k, p in enumerate(self.projections)},
+                "neighbors": {} if self.neighbors is None else self.neighbors.get_state()}
 
     def restore_operator_state(self, state: dict[str, Any]) -> None:
         """Restore :meth:`operator_state`."""
@@ -311,6 +312,8 @@ class ParticleSystem:
         for projection, saved in zip(self.projections, saved_projections, strict=True):
             if hasattr(projection, "set_state"):
                 projection.set_state(saved)
+        if self.neighbors is not None and state.get("neighbors"):
+            self.neighbors.set_state(state["neighbors"])
         if self.life is not None:
             self.life.deaths = int(state.get("deaths", 0))
             if self.life.burst is not None and state.get("burst") is not None:

@@ -14,7 +14,8 @@ import pytest
 
 from motes.io.runfile import read_frame, run_info
 from motes.runner import resume_run, run_scene
-from motes.scene import load_scene
+from motes.scene import builtin_scenes, load_scene
+from tests.conftest import SHORT
 
 
 def _frames(out):
@@ -46,22 +47,19 @@ def test_resume_is_bit_for_bit_with_one_and_two_threads(method, tmp_path):
             np.testing.assert_array_equal(a.arrays[name], b.arrays[name], err_msg=name)
 
 
-def test_resume_with_emitters_is_bit_for_bit(tmp_path):
+@pytest.mark.parametrize("name", sorted(builtin_scenes()))
+def test_every_builtin_scene_resumes_bit_for_bit(name, resumes_bit_for_bit):
+    """Run 2 frames, resume to 4 on another thread count: exactly the straight 4 frames.
+
+    Neighbour lists are rebuilt on restore where the straight run built them (a list built
+    elsewhere holds the same pairs in another order: droplets, flock and lj-melt differed
+    by 1e-16 to 1e-13 before)."""
+    resumes_bit_for_bit(name, SHORT[load_scene(name).scene.model])
+
+
+def test_resume_with_emitters_is_bit_for_bit(resumes_bit_for_bit):
     """Emitter generators and carries are checkpointed, so births continue identically."""
-    loaded = load_scene("fountain", ("simulation.frames=8", "simulation.checkpoint_every=4",
-                                     "emitters[0].rate=3000"))
-    previous = numba.get_num_threads()
-    try:
-        numba.set_num_threads(2)
-        run_scene(loaded, tmp_path / "whole")
-        run_scene(loaded, tmp_path / "split", frames=4)
-        numba.set_num_threads(1)
-        resume_run(tmp_path / "split", frames=8)
-    finally:
-        numba.set_num_threads(previous)
-    for a, b in zip(_frames(tmp_path / "whole"), _frames(tmp_path / "split"), strict=True):
-        for name in a.arrays:
-            np.testing.assert_array_equal(a.arrays[name], b.arrays[name], err_msg=name)
+    resumes_bit_for_bit("fountain", ("emitters[0].rate=3000",), split=4, total=8)
 
 
 def test_ids_appear_in_one_contiguous_run_of_frames(tmp_path):

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from motes.io.runfile import read_frame
-from motes.runner import resume_run, run_scene
+from motes.runner import run_scene
 from motes.scene.load import load_scene
 
 COARSE = ("fluid.spacing=0.01", "simulation.checkpoint_every=1000")
@@ -66,14 +66,5 @@ def test_a_dunked_sponge_keeps_the_books_carries_water_out_and_drips(tmp_path):
             assert not inside.any(), name
 
 
-def test_a_resumed_dunk_continues_bit_for_bit_mid_motion(tmp_path):
-    whole, part = tmp_path / "whole", tmp_path / "part"
-    run_scene(load_scene("dunk", (*COARSE, "simulation.frames=36")), whole)
-    run_scene(load_scene("dunk", (*COARSE, "simulation.frames=30",
-                                  "simulation.checkpoint_every=1")), part)  # going down
-    resume_run(part, frames=36)
-    with h5py.File(whole / "run.h5") as a, h5py.File(part / "run.h5") as b:
-        last = sorted(a["frames"])[-1]
-        for key in ("position", "velocity", "models/porous/position",
-                    "models/porous/saturation"):
-            np.testing.assert_array_equal(a["frames"][last][key][()], b["frames"][last][key][()])
+def test_a_resumed_dunk_continues_bit_for_bit_mid_motion(resumes_bit_for_bit):
+    resumes_bit_for_bit("dunk", COARSE, split=30, total=36)  # split going down

@@ -11,7 +11,7 @@ from plyfile import PlyData
 
 from motes.io.export import export_run
 from motes.porous import MATERIALS, PorousBody
-from motes.runner import resume_run, run_scene
+from motes.runner import run_scene
 from motes.scene.build_porous import porous_models
 from motes.scene.load import load_scene
 
@@ -55,16 +55,8 @@ def test_water_books_balance_and_saturation_stays_in_range(tmp_path, name):
         assert front[-1] > front[0]
 
 
-def test_resumed_sponge_continues_bit_for_bit(tmp_path):
-    whole, part = tmp_path / "whole", tmp_path / "part"
-    run_scene(load_scene("sponge", ("simulation.frames=8",)), whole)
-    run_scene(load_scene("sponge", ("simulation.frames=4", "simulation.checkpoint_every=1")),
-              part)
-    resume_run(part, frames=8)
-    with h5py.File(whole / "run.h5") as a, h5py.File(part / "run.h5") as b:
-        last = sorted(a["frames"])[-1]
-        for key in ("position", "models/porous/saturation", "models/porous/buffer"):
-            np.testing.assert_array_equal(a["frames"][last][key][()], b["frames"][last][key][()])
+def test_resumed_sponge_continues_bit_for_bit(resumes_bit_for_bit):
+    resumes_bit_for_bit("sponge", split=4, total=8)
 
 
 def test_porous_samples_export_their_saturation(tmp_path):

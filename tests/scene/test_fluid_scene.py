@@ -8,7 +8,7 @@ import h5py
 import numpy as np
 import pytest
 
-from motes.runner import resume_run, run_scene
+from motes.runner import run_scene
 from motes.scene.load import load_scene
 
 SMALL = ("fluid.spacing=0.0146", "simulation.frames=4")
@@ -27,16 +27,8 @@ def test_dam_break_run_names_the_model_and_writes_the_front(tmp_path):
     assert all(float(r["mean_density_error"]) < 1e-2 for r in rows)
 
 
-def test_resumed_fluid_run_continues_bit_for_bit(tmp_path):
-    whole, part = tmp_path / "whole", tmp_path / "part"
-    run_scene(load_scene("dam-break-2d", SMALL), whole)
-    run_scene(load_scene("dam-break-2d", (*SMALL[:1], "simulation.frames=2",
-                                          "simulation.checkpoint_every=1")), part)
-    resume_run(part, frames=4)
-    with h5py.File(whole / "run.h5") as a, h5py.File(part / "run.h5") as b:
-        last = sorted(a["frames"])[-1]
-        np.testing.assert_array_equal(a["frames"][last]["position"][()],
-                                      b["frames"][last]["position"][()])
+def test_resumed_fluid_run_continues_bit_for_bit(resumes_bit_for_bit):
+    resumes_bit_for_bit("dam-break-2d", SMALL[:1])
 
 
 @pytest.mark.parametrize(("override", "message"), [

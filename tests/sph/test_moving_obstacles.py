@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from motes.io.runfile import read_frame
-from motes.runner import resume_run, run_scene
+from motes.runner import run_scene
 from motes.scene.load import load_scene
 
 COARSE = ("fluid.spacing=0.01", "simulation.checkpoint_every=1000")
@@ -61,13 +61,5 @@ def test_the_towed_cylinder_follows_its_keys_and_pushes_the_water(tmp_path):
     assert rows[45] > 0.5 * 1000.0 * np.pi * 0.03**2 * 0.3**2
 
 
-def test_a_resumed_tow_continues_bit_for_bit(tmp_path):
-    whole, part = tmp_path / "whole", tmp_path / "part"
-    run_scene(load_scene("tow", (*COARSE, "simulation.frames=24")), whole)
-    run_scene(load_scene("tow", (*COARSE, "simulation.frames=18",
-                                 "simulation.checkpoint_every=1")), part)  # mid-tow
-    resume_run(part, frames=24)
-    with h5py.File(whole / "run.h5") as a, h5py.File(part / "run.h5") as b:
-        last = sorted(a["frames"])[-1]
-        for key in ("position", "velocity", "models/obstacles/position"):
-            np.testing.assert_array_equal(a["frames"][last][key][()], b["frames"][last][key][()])
+def test_a_resumed_tow_continues_bit_for_bit(resumes_bit_for_bit):
+    resumes_bit_for_bit("tow", COARSE, split=18, total=24)  # split mid-tow

@@ -125,6 +125,7 @@ class NeighborSearch:
     _lists: NeighborList | None = field(default=None, repr=False)
     _reference: NDArray[np.float64] | None = field(default=None, repr=False)
     _capacity: int = field(default=0, repr=False)
+    _built_with: int = field(default=0, repr=False)
     _tables: tuple[Any, Any] = field(default=(None, None), repr=False)
     _geometry: tuple[Any, Any] = field(default=(None, None), repr=False)
 
@@ -141,6 +142,29 @@ class NeighborSearch:
         """Drop the kept lists (the particles were reordered or replaced)."""
         self._lists = None
         self._reference = None
+
+    def get_state(self) -> dict[str, Any]:
+        """Where the kept lists were built, for checkpoints.
+
+        A resumed run must reuse the lists an uninterrupted one would have kept: lists
+        rebuilt at another point hold the same pairs in another order, and sums over them
+        differ in the last bits. The lists are rebuilt from these positions on restore
+        (cheaper to store than the lists themselves).
+        """
+        if self._lists is None or self._reference is None:
+            return {"built": False, "builds": self.builds}
+        return {"built": True, "builds": self.builds, "reference": self._reference.copy(),
+                "radius": self._lists.radius, "capacity": self._built_with}
+
+    def set_state(self, state: dict[str, Any]) -> None:
+        """Restore :meth:`get_state`: rebuild the lists exactly as they were built."""
+        self.invalidate()
+        if state.get("built"):
+            self._capacity = int(state["capacity"])
+            reference = np.ascontiguousarray(state["reference"], dtype=np.float64)
+            self._lists = self.build(reference, float(state["radius"]))
+            self._reference = reference
+        self.builds = int(state.get("builds", self.builds))
 
     def query(self, position: NDArray[np.float64], radius: float) -> NeighborList:
         """Neighbour lists complete for ``radius`` at ``position`` (n, d)."""
@@ -213,6 +237,7 @@ class NeighborSearch:
             self._tables = (key, _kernels.neighbour_cells(cells, periodic, reach, box))
         table, shifts = self._tables[1]
         width = 2 * reach + 1
+        self._built_with = self._capacity
         fast = self._capacity > 0 and not np.any(periodic & (cells < width))
         lists, longest = None, -1
         if fast:
