@@ -26,7 +26,7 @@ def main() -> None:
     built = build_scene(load_scene("fire", (
         f"emitters[0].rate={rate}", "emitters[0].rate_variation=0",
         f"emitters[0].lifetime={lifetime}", "emitters[0].lifetime_variation=0.1")).scene)
-    simulation = built.simulation
+    simulation = built.world
     system = simulation.system
     particles = system.particles
     simulation.run(duration=0.45)  # fill up to the steady state

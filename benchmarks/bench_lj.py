@@ -53,13 +53,13 @@ def motes_loop(threads: int) -> tuple[float, float, int]:
     numba.set_num_threads(threads)
     start = time.perf_counter()
     built = build_scene(load_scene("lj-melt").scene)
-    system = built.simulation.system
+    system = built.world.primary.system
     system.potential_energy()  # first force evaluation: lists built, kernels loaded
     startup = time.perf_counter() - start
     start = time.perf_counter()
-    built.simulation.run(frames=built.frames)
+    built.world.run(frames=built.frames)
     loop = time.perf_counter() - start
-    assert built.simulation.steps == 100
+    assert built.world.steps == 100
     assert system.neighbors is not None
     return startup, loop, system.neighbors.builds
 

@@ -55,13 +55,13 @@ name, duration, overrides = sys.argv[1], float(sys.argv[2]), tuple(sys.argv[3:])
 # Load every kernel from Numba's cache on a tiny run first: timing is of the stepping.
 warm = build_scene(load_scene("dam-break-2d", ("fluid.spacing=0.0292",
     "simulation.frames=1")).scene)
-warm.simulation.advance_frame()
+warm.world.advance_frame()
 for solver in ("wcsph", "dfsph"):
     w = build_scene(load_scene("dam-break-2d", ("fluid.spacing=0.0292", "simulation.frames=1",
         f"fluid.solver={solver}")).scene)
-    w.simulation.advance_frame()
+    w.world.advance_frame()
 built = build_scene(load_scene(name, overrides).scene)
-simulation = built.simulation
+simulation = built.world
 frames = round(duration * simulation.fps)
 start = time.perf_counter()
 for _ in range(frames):

@@ -28,7 +28,7 @@ def main() -> None:
     args = parser.parse_args()
     built = build_scene(load_scene("fire", (f"emitters[0].rate={args.rate}",
                                             "emitters[0].rate_variation=0")).scene)
-    simulation = built.simulation
+    simulation = built.world
     particles = simulation.system.particles
     start = time.perf_counter()
     print(f"{'minute':>6}{'live':>8}{'capacity':>10}{'RSS MiB':>10}{'wall s':>8}")

@@ -62,8 +62,8 @@ type = "gravity"
 acceleration = [0.0, 0.0, -9.81]
 """
     built = build_scene(parse_scene(text, "sheet.toml").scene)
-    start = built.simulation.system.particles.position.copy()
-    built.simulation.run(frames=built.frames)
-    position = built.simulation.system.particles.position
+    start = built.world.primary.system.particles.position.copy()
+    built.world.run(frames=built.frames)
+    position = built.world.primary.system.particles.position
     np.testing.assert_array_equal(position[[0, 6]], start[[0, 6]])
     assert position[8, 2] < 1.0

@@ -14,15 +14,15 @@ from typing import Any
 from motes import __version__
 from motes.io.checkpoint import read_checkpoint, write_checkpoint
 from motes.io.diagnostics import DiagnosticsWriter
-from motes.io.runfile import RunFileWriter, run_info
+from motes.io.runfile import RunFileWriter
 from motes.scene.build import BuiltScene, build_scene
 from motes.scene.load import LoadedScene, parse_scene
-from motes.simulation import Simulation
+from motes.world import World
 
 __all__ = ["RunInterruptedError", "RunResult", "prepare_output", "resume_run", "run_scene"]
 
-Progress = Callable[[Simulation, int], None]
-"""Called after every frame with the simulation and the total frame count."""
+Progress = Callable[[World, int], None]
+"""Called after every frame with the world and the total frame count."""
 
 
 class RunInterruptedError(Exception):
@@ -70,52 +70,51 @@ def _stop_on_interrupt() -> Iterator[Callable[[], bool]]:
         signal.signal(signal.SIGINT, previous)
 
 
-def _diagnostics(simulation: Simulation) -> dict[str, float | int]:
-    system = simulation.system
-    kinetic, potential = system.kinetic_energy(), system.potential_energy(simulation.t)
-    return {
-        "frame": simulation.frame, "time": simulation.t, "step": simulation.steps,
-        "particles": system.particles.n, "kinetic": kinetic, "potential": potential,
-        "total": kinetic + potential,
-    }
+def frame_models(world: World) -> dict[str, dict[str, Any]]:
+    """The arrays of every model but the primary, by name (those with any)."""
+    models = {}
+    for name, model in list(world.models.items())[1:]:
+        arrays = model.frame_arrays()
+        if arrays:
+            models[name] = arrays
+    return models
 
 
 def _drive(built: BuiltScene, scene_text: str, model: str, seed: int, out: Path,
            total_frames: int, keep_frames: int, progress: Progress | None) -> RunResult:
     checkpoint_every = built.checkpoint_every
-    rows = built.observables or _diagnostics
-    simulation = built.simulation
-    particles = simulation.system.particles
+    rows = built.observables or World.diagnostics
+    world = built.world
     attributes: dict[str, Any] = {
         "motes_version": __version__, "scene": scene_text, "model": model, "seed": seed,
-        "dim": particles.dim,
-        "fps": simulation.fps, "bounds": built.bounds, "spheres": built.spheres,
+        "dim": world.dim,
+        "fps": world.fps, "bounds": built.bounds, "spheres": built.spheres,
         "segments": built.segments,
     }
     writer = RunFileWriter(out, attributes, keep_frames=keep_frames)
     diagnostics = DiagnosticsWriter(out / "diagnostics.csv", keep_frames=keep_frames)
     checkpoint = out / "checkpoint.h5"
 
-    def observe(sim: Simulation) -> None:
-        writer.write(sim.frame, sim.t, particles, sim.steps,
-                     built.models() if built.models is not None else None)
-        diagnostics.add(rows(sim))
-        if sim.frame % checkpoint_every == 0 or sim.frame == total_frames:
-            write_checkpoint(checkpoint, sim, scene_text)
+    def observe(world: World) -> None:
+        writer.write_arrays(world.frame, world.t, world.steps, world.primary.frame_arrays(),
+                            frame_models(world))
+        diagnostics.add(rows(world))
+        if world.frame % checkpoint_every == 0 or world.frame == total_frames:
+            write_checkpoint(checkpoint, world, scene_text)
         if progress is not None:
-            progress(sim, total_frames)
+            progress(world, total_frames)
 
-    simulation.observers = [observe]
+    world.observers = [observe]
     start = time.perf_counter()
     with _stop_on_interrupt() as stop_requested:
-        while simulation.frame < total_frames:
-            simulation.advance_frame()
-            if stop_requested() and simulation.frame < total_frames:
-                write_checkpoint(checkpoint, simulation, scene_text)
-                raise RunInterruptedError(f"stopped at frame {simulation.frame}; continue with "
-                                  f"'motes resume {out}'")
-    return RunResult(out=out, frames=simulation.frame, time=simulation.t,
-                     steps=simulation.steps, seconds=time.perf_counter() - start)
+        while world.frame < total_frames:
+            world.advance_frame()
+            if stop_requested() and world.frame < total_frames:
+                write_checkpoint(checkpoint, world, scene_text)
+                raise RunInterruptedError(f"stopped at frame {world.frame}; continue with "
+                                          f"'motes resume {out}'")
+    return RunResult(out=out, frames=world.frame, time=world.t,
+                     steps=world.steps, seconds=time.perf_counter() - start)
 
 
 def run_scene(loaded: LoadedScene, out: Path, *, frames: int | None = None,
@@ -133,7 +132,7 @@ def run_scene(loaded: LoadedScene, out: Path, *, frames: int | None = None,
     if frames is not None:
         total = frames
     elif duration is not None:
-        total = max(1, round(duration * built.simulation.fps))
+        total = max(1, round(duration * built.world.fps))
     text = loaded.resolved_toml()
     return _drive(built, text, scene.model, scene.seed, out, total, keep_frames=0,
                   progress=progress)
@@ -143,9 +142,9 @@ def resume_run(out: Path, *, frames: int | None = None,
                progress: Progress | None = None) -> RunResult:
     """Continue the run in ``out`` from its checkpoint, to ``frames`` frames in total.
 
-    The scene is rebuilt from the resolved scene text stored in the checkpoint, then the
-    particles, counters and stepper memory are restored, so the frames that follow are
-    bit-for-bit those of an uninterrupted run.
+    The scene is rebuilt from the resolved scene text stored in the checkpoint, then every
+    model's state (particles, counters, stepper memory) and every coupling's are restored,
+    so the frames that follow are bit-for-bit those of an uninterrupted run.
     """
     path = out / "checkpoint.h5"
     if not path.exists():
@@ -154,18 +153,10 @@ def resume_run(out: Path, *, frames: int | None = None,
     loaded = parse_scene(state["scene"], f"{path} (scene)")
     scene = loaded.scene
     built = build_scene(scene)
-    built.simulation.system.particles.restore(state["particles"])
-    built.simulation.set_state(state["simulation"])
-    done = built.simulation.frame
+    built.world.load_state_dict(state["world"])
+    done = built.world.frame
     total = frames if frames is not None else max(built.frames, done)
     if total < done:
         raise ValueError(f"the run already has {done} frames; ask for more than that")
     return _drive(built, state["scene"], scene.model, scene.seed, out, total, keep_frames=done + 1,
                   progress=progress)
-
-
-def frames_in(out: Path) -> int:
-    """Number of frames stored in ``OUT/run.h5``."""
-    return int(run_info(out)["frame_count"])
-
-

@@ -19,7 +19,7 @@ def _mean_polarization(noise: float, steps: int = 800, burn_in: int = 300,
             *(f"{k}={v}" for k, v in overrides.items())]
     built = build_scene(load_scene("vicsek", tuple(sets)).scene)
     values: list[float] = []
-    simulation = built.simulation
+    simulation = built.world
     for _ in range(steps):
         simulation.advance_frame()
         if simulation.steps > burn_in:
@@ -33,8 +33,8 @@ def test_issue_overrides_work_exactly_as_written():
     assert (scene.noise, scene.count, scene.box, scene.speed, scene.radius, scene.steps,
             scene.seed) == (2.0, 300, 7.0, 0.03, 1.0, 500, 1)
     built = build_scene(scene)
-    assert built.simulation.system.particles.n == 300
-    speeds = np.linalg.norm(built.simulation.system.particles.velocity, axis=1)
+    assert built.world.primary.system.particles.n == 300
+    speeds = np.linalg.norm(built.world.primary.system.particles.velocity, axis=1)
     np.testing.assert_allclose(speeds, 0.03)
 
 
@@ -64,16 +64,15 @@ def test_polarisation_falls_monotonically_with_noise():
 def test_resume_is_bit_for_bit():
     """The noise is a hash of (seed, id, step): a restored state continues identically."""
     scene = load_scene("vicsek", ("steps=60", "output_every=1")).scene
-    straight = build_scene(scene).simulation
+    straight = build_scene(scene).world
     for _ in range(60):
         straight.advance_frame()
-    first = build_scene(scene).simulation
+    first = build_scene(scene).world
     for _ in range(25):
         first.advance_frame()
-    saved, particles = first.get_state(), first.system.particles.snapshot()
-    resumed = build_scene(scene).simulation
-    resumed.system.particles.restore(particles)
-    resumed.set_state(saved)
+    saved = first.state_dict()
+    resumed = build_scene(scene).world
+    resumed.load_state_dict(saved)
     for _ in range(35):
         resumed.advance_frame()
     np.testing.assert_array_equal(resumed.system.particles.position,

@@ -156,4 +156,4 @@ def test_ctrl_c_stops_at_a_frame_boundary_with_a_checkpoint(tmp_path):
 def json_frame(checkpoint):
     import json
 
-    return int(json.loads(checkpoint["simulation"].attrs["frame"]))
+    return int(json.loads(checkpoint["world"].attrs["frame"]))

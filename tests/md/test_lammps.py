@@ -57,7 +57,7 @@ def lammps_thermo(tmp_path, cells=20, temperature=1.44, seed=87287, steps=100, e
 
 def test_step_zero_matches_lammps_to_every_printed_digit(tmp_path):
     step0 = lammps_thermo(tmp_path, steps=0)[0]
-    system = build_scene(load_scene("lj-melt").scene).simulation.system
+    system = build_scene(load_scene("lj-melt").scene).world.primary.system
     line = thermo(system)
     ours = ["0"] + [f"{value:.8g}" for value in (line.temp, line.pe, line.ke, line.etotal,
                                                  line.press)]
@@ -72,8 +72,8 @@ def test_later_steps_agree_statistically_over_seeds(tmp_path):
     ours = []
     for seed in seeds:
         built = build_scene(load_scene("lj-melt", ("lattice.cells=10", f"seed={seed}")).scene)
-        built.simulation.run(frames=built.frames)
-        line = thermo(built.simulation.system, built.simulation.t)
+        built.world.run(frames=built.frames)
+        line = thermo(built.world.primary.system, built.world.t)
         ours.append([line.temp, line.pe, line.ke, line.etotal, line.press])
     ours = np.array(ours)
     for column, name in enumerate(["temp", "pe", "ke", "etotal", "press"]):

@@ -71,9 +71,9 @@ def test_nve_energy_error_is_second_order_in_the_step():
             "lattice.cells=5", f"steps={steps}", f"thermo_every={steps // 20}",
             "potential.shift=true", f"dt={dt}")).scene)
         energies = []
-        built.simulation.observers = [
+        built.world.observers = [
             lambda s, e=energies: e.append(thermo(s.system, s.t).etotal)]
-        built.simulation.run(frames=built.frames)
+        built.world.run(frames=built.frames)
         spread.append(max(energies) - min(energies))
     assert spread[0] / spread[1] == pytest.approx(4.0, rel=0.15)
 

@@ -37,7 +37,7 @@ def _particles(tmp_path: Path, block: str) -> np.ndarray:
     scene_file = tmp_path / "scene.toml"
     scene_file.write_text(SCENE.format(block=block))
     built = build_scene(load_scene(str(scene_file)).scene)
-    return built.simulation.system.particles.position
+    return built.world.primary.system.particles.position
 
 
 def test_a_box_shaped_mesh_gives_the_box_blocks_particles(tmp_path):

@@ -5,11 +5,11 @@ import json
 import numpy as np
 import pytest
 
-from motes.porous.wetting import Wetting
+from motes.coupling import Wetting
+from motes.rigid import KinematicObstacles
 from motes.scene import builtin_scenes, load_scene, parse_scene
 from motes.scene.build import build_scene, lattice_pairs
 from motes.scene.load import SceneError
-from motes.sph import MovingBoundary
 
 BUILTINS = sorted(builtin_scenes())
 
@@ -46,12 +46,12 @@ ENERGY = {"bounce": "dissipated", "jelly": "dissipated", "droplets": "conserved"
 def test_every_builtin_runs_three_frames_and_stays_physical(name):
     model = load_scene(name).scene.model
     built = build_scene(load_scene(name, SHORT[model]).scene)
-    system = built.simulation.system
+    system = built.world.primary.system
     energy = system.kinetic_energy() + system.potential_energy()
-    wetting = [p for p in system.projections if isinstance(p, Wetting)]
-    water = wetting[0].water(system.particles)["total_water"] if wetting else None
-    built.simulation.run(frames=built.frames)
-    assert built.simulation.frame == 3
+    wetting = [c for c in built.world.couplings if isinstance(c, Wetting)]
+    water = wetting[0].water()["total_water"] if wetting else None
+    built.world.run(frames=built.frames)
+    assert built.world.frame == 3
     position = system.particles.position
     lower, upper = built.bounds[0, : position.shape[1]], built.bounds[1, : position.shape[1]]
     # Inside the container (or, for periodic boxes, wrapped into it).
@@ -66,12 +66,19 @@ def test_every_builtin_runs_three_frames_and_stays_physical(name):
     elif ENERGY[name] == "driven":
         # A kinematic body does work on the fluid (energy may grow): it is where its keys
         # put it, and a porous one's water books hold.
-        movers = [p for p in system.projections if isinstance(p, MovingBoundary)]
+        # The fluid's samples where the keys put the obstacles (the fluid's own record,
+        # not the obstacle model's).
+        movers = [m for m in built.world.models.values() if isinstance(m, KinematicObstacles)]
+        fluid = built.world.primary.fluid
         for mover in movers:
-            samples = mover.fluid.boundary_samples[mover.start:mover.start + len(mover.rest)]
-            np.testing.assert_allclose(samples, mover.positions(built.simulation.t), atol=1e-12)
+            starts = built.world.couplings[0].solids[0][1]
+            for body, start in enumerate(starts):
+                rest = mover.rest[body]
+                samples = fluid.boundary_samples[start:start + len(rest)]
+                keyed = rest + mover.paths[body].at(built.world.t)
+                np.testing.assert_allclose(samples, keyed, atol=1e-12)
         if wetting:
-            total = wetting[0].water(system.particles)["total_water"]
+            total = wetting[0].water()["total_water"]
             assert water is not None and abs(total - water) <= 1e-12 * water
         assert movers or (wetting and any(body.moving for body in wetting[0].bodies))
     elif ENERGY[name] == "cohesive":
@@ -80,7 +87,7 @@ def test_every_builtin_runs_three_frames_and_stays_physical(name):
         # mass takes gravity's −g t (to the viscosity's small asymmetry at a free surface).
         particles = system.particles
         momentum = (particles.mass[:, None] * particles.velocity).sum(axis=0)
-        expected = particles.mass.sum() * built.simulation.t * np.array(
+        expected = particles.mass.sum() * built.world.t * np.array(
             [0.0] * (particles.dim - 1) + [-9.81])
         np.testing.assert_allclose(momentum, expected, atol=1e-4 * np.abs(expected).max())
     elif ENERGY[name] == "fed":
@@ -114,9 +121,9 @@ def test_overrides_reach_nested_keys_and_list_items():
 
 
 def test_same_seed_builds_the_same_particles_and_another_seed_does_not():
-    a = build_scene(load_scene("bounce", seed=5).scene).simulation.system.particles
-    b = build_scene(load_scene("bounce", seed=5).scene).simulation.system.particles
-    c = build_scene(load_scene("bounce", seed=6).scene).simulation.system.particles
+    a = build_scene(load_scene("bounce", seed=5).scene).world.primary.system.particles
+    b = build_scene(load_scene("bounce", seed=5).scene).world.primary.system.particles
+    c = build_scene(load_scene("bounce", seed=6).scene).world.primary.system.particles
     np.testing.assert_array_equal(a.position, b.position)
     assert not np.array_equal(a.position, c.position)
 

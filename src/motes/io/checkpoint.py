@@ -10,9 +10,12 @@ import h5py
 import numpy as np
 
 from motes.io.atomic import atomic_path
-from motes.simulation import Simulation
+from motes.world import World
 
-__all__ = ["read_checkpoint", "write_checkpoint"]
+__all__ = ["FORMAT", "read_checkpoint", "write_checkpoint"]
+
+FORMAT = 2
+"""Version of the checkpoint layout (2: one ``world`` tree of every model's state)."""
 
 
 def _write_tree(group: h5py.Group, data: dict[str, Any]) -> None:
@@ -33,33 +36,20 @@ def _read_tree(group: h5py.Group) -> dict[str, Any]:
     return data
 
 
-def write_checkpoint(path: Path, simulation: Simulation, scene_text: str,
-                     rng_states: dict[str, Any] | None = None) -> None:
-    """Write the simulation's state at a frame boundary, atomically."""
+def write_checkpoint(path: Path, world: World, scene_text: str) -> None:
+    """Write the world's state at a frame boundary (:meth:`World.state_dict`), atomically."""
     with atomic_path(Path(path)) as temporary, h5py.File(temporary, "w") as file:
         file.attrs["scene"] = scene_text
-        file.attrs["format"] = 1
-        particles = simulation.system.particles.snapshot()
-        group = file.create_group("particles")
-        for key, value in particles.items():
-            group.create_dataset(key, data=value)
-        _write_tree(file.create_group("simulation"), simulation.get_state())
-        file.attrs["rng"] = json.dumps(rng_states or {})
+        file.attrs["format"] = FORMAT
+        _write_tree(file.create_group("world"), world.state_dict())
 
 
 def read_checkpoint(path: Path) -> dict[str, Any]:
-    """``{"scene": text, "particles": {...}, "simulation": {...}, "rng": {...}}``."""
+    """``{"scene": text, "world": state}`` (``state`` for :meth:`World.load_state_dict`)."""
     with h5py.File(Path(path), "r") as file:
-        particles = {}
-        for key, item in file["particles"].items():
-            if isinstance(item, h5py.Group):
-                for sub, dataset in item.items():
-                    particles[f"{key}/{sub}"] = np.asarray(dataset)
-            else:
-                particles[key] = np.asarray(item)
-        return {
-            "scene": str(file.attrs["scene"]),
-            "particles": particles,
-            "simulation": _read_tree(file["simulation"]),
-            "rng": json.loads(str(file.attrs["rng"])),
-        }
+        found = int(file.attrs.get("format", 0))
+        if found != FORMAT:
+            raise ValueError(f"{path}: checkpoint format {found}, this motes reads format "
+                             f"{FORMAT} (written by motes before the world of models); rerun "
+                             f"the scene")
+        return {"scene": str(file.attrs["scene"]), "world": _read_tree(file["world"])}

@@ -71,20 +71,25 @@ class RunFileWriter:
         ``models`` holds the arrays of further models by name (a porous body's samples),
         stored as ``models/<name>/<field>`` in the frame.
         """
+        arrays = {"position": particles.position, "velocity": particles.velocity,
+                  "mass": particles.mass, "id": particles.id}
+        arrays.update({name: particles.field(name) for name in particles.field_names})
+        self.write_arrays(index, time, step, arrays, models)
+
+    def write_arrays(self, index: int, time: float, step: int, arrays: dict[str, NDArray[Any]],
+                     models: dict[str, dict[str, NDArray[Any]]] | None = None) -> None:
+        """Write frame ``index`` from the primary model's arrays (``position`` first) and
+        the further models' (``models/<name>/<field>``), and publish it in the index."""
         path = self.frames_dir / f"{frame_name(index)}.h5"
         with atomic_path(path) as temporary, h5py.File(temporary, "w") as file:
             group = file.create_group("frame")
             group.attrs["time"] = time
             group.attrs["step"] = step
-            group.create_dataset("position", data=particles.position)
-            group.create_dataset("velocity", data=particles.velocity)
-            group.create_dataset("mass", data=particles.mass)
-            group.create_dataset("id", data=particles.id)
-            for name in particles.field_names:
-                group.create_dataset(name, data=particles.field(name))
-            for model, arrays in (models or {}).items():
+            for name, values in arrays.items():
+                group.create_dataset(name, data=values)
+            for model, model_arrays in (models or {}).items():
                 subgroup = group.create_group(f"models/{model}")
-                for name, values in arrays.items():
+                for name, values in model_arrays.items():
                     subgroup.create_dataset(name, data=values)
         self.count = index + 1
         self._write_index()

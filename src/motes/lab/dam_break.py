@@ -69,6 +69,7 @@ class FrontCurve:
 def front_curve(resolution: int = 20, solver: str = "dfsph", until: float = 3.0,
                 overrides: Sequence[str] = ()) -> FrontCurve:
     """Run the built-in ``dam-break-2d`` with ``a / resolution`` spacing up to T = ``until``."""
+    from motes.particles import ParticleModel
     from motes.scene.build import build_scene
     from motes.scene.load import load_scene
 
@@ -80,8 +81,10 @@ def front_curve(resolution: int = 20, solver: str = "dfsph", until: float = 3.0,
                                          f"fluid.solver={solver}", f"simulation.fps={fps}",
                                          f"simulation.frames={frames}", *overrides))
     built = build_scene(loaded.scene)
-    simulation = built.simulation
-    particles = simulation.system.particles
+    simulation = built.world
+    fluid = simulation.primary
+    assert isinstance(fluid, ParticleModel)
+    particles = fluid.particles
     dim = particles.dim
     lower, upper = built.bounds[0, :dim], built.bounds[1, :dim]
     scale = math.sqrt(2 * gravity / WIDTH)

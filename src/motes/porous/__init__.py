@@ -2,6 +2,6 @@
 
 from motes.porous.body import PorousBody, lattice_faces
 from motes.porous.material import MATERIALS, PorousMaterial
-from motes.porous.wetting import Wetting
+from motes.porous.model import PorousModel
 
-__all__ = ["MATERIALS", "PorousBody", "PorousMaterial", "Wetting", "lattice_faces"]
+__all__ = ["MATERIALS", "PorousBody", "PorousMaterial", "PorousModel", "lattice_faces"]

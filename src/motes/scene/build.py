@@ -447,7 +447,7 @@ def build_particle_scene(scene: SceneBase) -> BuiltScene:
     wires = [_circle_segments(c, scene.dim) for c in scene.constraints
              if isinstance(c, CircleConstraintSpec)]
     segments = np.concatenate([segments, *wires]) if wires else segments
-    return BuiltScene(simulation=simulation, bounds=_bounds(scene, particles), spheres=spheres,
+    return BuiltScene(world=simulation, bounds=_bounds(scene, particles), spheres=spheres,
                       segments=segments, frames=settings.frames,
                       checkpoint_every=settings.checkpoint_every)
 

@@ -22,6 +22,7 @@ from motes.scene.schema import SceneBase
 from motes.simulation import Simulation
 from motes.state import FieldSpec, Particles
 from motes.system import ParticleSystem
+from motes.world import World
 
 __all__ = ["build_flock_scene", "build_vicsek_scene"]
 
@@ -35,10 +36,11 @@ def _random_directions(rng: np.random.Generator, count: int, dim: int) -> NDArra
     return direction / np.linalg.norm(direction, axis=1, keepdims=True)
 
 
-def _flock_row(sim: Simulation, radius: float, domain: Domain | None
+def _flock_row(world: World, radius: float, domain: Domain | None
                ) -> dict[str, float | int]:
-    position, velocity = sim.system.particles.position, sim.system.particles.velocity
-    return {"frame": sim.frame, "step": sim.steps, "time": sim.t,
+    particles = world.primary.frame_arrays()
+    position, velocity = particles["position"], particles["velocity"]
+    return {"frame": world.frame, "step": world.steps, "time": world.t,
             "polarization": polarization(velocity),
             "nn_distance": nearest_neighbor_distance(position, domain),
             "clusters": cluster_count(position, radius, domain)}
@@ -62,7 +64,7 @@ def build_vicsek_scene(scene: SceneBase) -> BuiltScene:
     simulation = Simulation(system=system, method="symplectic_euler", dt=scene.dt,
                             fps=1.0 / (scene.output_every * scene.dt))
     bounds = np.array([[0.0, 0.0, 0.0], [scene.box, scene.box, 0.0]])
-    return BuiltScene(simulation=simulation, bounds=bounds, spheres=np.zeros((0, 4)),
+    return BuiltScene(world=simulation, bounds=bounds, spheres=np.zeros((0, 4)),
                       segments=box_edges(bounds), frames=scene.steps // scene.output_every,
                       checkpoint_every=scene.checkpoint_every,
                       observables=lambda sim: _flock_row(sim, scene.radius, domain))
@@ -121,7 +123,7 @@ def build_flock_scene(scene: SceneBase) -> BuiltScene:
             corners = np.zeros((2, 3))
             corners[0, :dim], corners[1, :dim] = shape.lower, shape.upper
             segments.append(box_edges(corners))
-    return BuiltScene(simulation=simulation, bounds=bounds, spheres=spheres,
+    return BuiltScene(world=simulation, bounds=bounds, spheres=spheres,
                       segments=np.concatenate(segments), frames=run.frames,
                       checkpoint_every=run.checkpoint_every,
                       observables=lambda sim: _flock_row(sim, settings.radius, domain))

@@ -1,29 +1,33 @@
-"""Build ``model = "fluid"`` scenes: fluid blocks, a tank and obstacles, stepped by SPH."""
+"""Build ``model = "fluid"`` scenes: a world of an SPH fluid in a tank, and the solids it
+meets — static obstacles (boundary samples), moving obstacles and porous bodies (models of
+their own, joined to the fluid by couplings)."""
 
 from __future__ import annotations
 
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 from scipy.spatial import cKDTree
 
 from motes.collide import Box
+from motes.coupling import SolidBoundary, Wetting
 from motes.forces import Gravity
 from motes.keyframes import Keyframes
 from motes.mesh import lattice_inside, load_mesh
-from motes.porous import PorousBody, Wetting
-from motes.scene.build_porous import porous_bodies, porous_columns, porous_models
+from motes.porous import PorousBody
+from motes.porous.model import PorousModel
+from motes.rigid import KinematicObstacles
+from motes.scene.build_porous import porous_bodies, porous_columns
 from motes.scene.built import BuiltScene, box_edges
 from motes.scene.fluid_schema import FluidBlockSpec, FluidScene
 from motes.scene.schema import SceneBase
-from motes.simulation import Simulation
 from motes.sph import (
     DFSPH,
     WCSPH,
+    FluidModel,
     PressureSolver,
     SPHFluid,
     SPHStepper,
@@ -34,10 +38,10 @@ from motes.sph import (
 )
 from motes.sph.boundary import boundary_volumes
 from motes.sph.inflow import Inflow
-from motes.sph.motion import MovingBoundary
 from motes.sph.outflow import Outflow
 from motes.state import FieldSpec, Particles
 from motes.system import ParticleSystem
+from motes.world import Coupling, Model, World
 
 __all__ = ["build_fluid_scene"]
 
@@ -72,10 +76,12 @@ def _solver(scene: FluidScene, gravity: NDArray[np.float64],
 
 @dataclass(frozen=True)
 class _Mover:
-    """A kinematic obstacle: its run of boundary samples and their keyframed offset."""
+    """A kinematic obstacle: its run of boundary samples, their volumes and their
+    keyframed offset."""
 
     start: int
     rest: NDArray[np.float64]
+    volume: NDArray[np.float64]
     keys: Keyframes
 
 
@@ -97,31 +103,16 @@ def _boundary(scene: FluidScene, lattice_volume: float, bodies: list[PorousBody]
                                       spacing), spec.motion))
     movers = []
     for surface, motion in surfaces:
+        volume = boundary_volumes(surface, 2.0 * spacing, dim)
         if motion is not None:
             movers.append(_Mover(start=sum(len(part) for part in samples), rest=surface,
-                                 keys=Keyframes(motion)))
+                                 volume=volume, keys=Keyframes(motion)))
         samples.append(surface)
-        volumes.append(boundary_volumes(surface, 2.0 * spacing, dim))
+        volumes.append(volume)
     for body in bodies:
         samples.append(body.position)
         volumes.append(np.full(body.n, body.volume))
     return np.concatenate(samples), np.concatenate(volumes), movers
-
-
-def _obstacle_models(fluid: SPHFluid, movers: list[_Mover]
-                     ) -> dict[str, dict[str, NDArray[Any]]]:
-    """The moving obstacles' samples for run.h5 (``models/obstacles``): drawn and exported
-    per frame, where static obstacles are props of the run."""
-    if not movers:
-        return {}
-    samples = fluid.boundary_samples
-    position = np.concatenate([samples[m.start:m.start + len(m.rest)] for m in movers])
-    count = len(position)
-    return {"obstacles": {"position": position,
-                          "color": np.tile([0.62, 0.64, 0.68], (count, 1)),
-                          "radius": np.full(count, 0.5 * fluid.spacing),
-                          "obstacle": np.concatenate([np.full(len(m.rest), k)
-                                                      for k, m in enumerate(movers)])}}
 
 
 def _block_lattice(scene: FluidScene, spec: FluidBlockSpec) -> NDArray[np.float64]:
@@ -140,28 +131,23 @@ def _block_lattice(scene: FluidScene, spec: FluidBlockSpec) -> NDArray[np.float6
     return np.asarray(points)
 
 
-def _front_row(fluid: SPHFluid, axis: int | None, wetting: Wetting | None = None,
+def _front_row(fluid: FluidModel, axis: int | None, wetting: Wetting | None = None,
                scene: FluidScene | None = None, inflows: list[Inflow] | None = None,
                outflows: list[Outflow] | None = None
-               ) -> Callable[[Simulation], dict[str, float | int]]:
-    def row(sim: Simulation) -> dict[str, float | int]:
-        system = sim.system
-        summary = fluid.state_summary()
+               ) -> Callable[[World], dict[str, float | int]]:
+    def row(world: World) -> dict[str, float | int]:
         values: dict[str, float | int] = {
-            "frame": sim.frame, "time": sim.t, "step": sim.steps,
-            "particles": system.particles.n, "kinetic": system.kinetic_energy(),
-            "potential": system.potential_energy(sim.t),
-            "mean_density_error": summary["mean_density_error"],
-            "max_density_error": summary["max_density_error"], "volume": summary["volume"],
-            "iterations": summary.get("density_iterations", 0)}
+            "frame": world.frame, "time": world.t, "step": fluid.steps,
+            "particles": fluid.count(), "kinetic": fluid.kinetic_energy(),
+            "potential": fluid.potential_energy(world.t), **fluid.diagnostics(world.t)}
         if axis is not None:
-            position = system.particles.position
+            position = fluid.particles.position
             values["front"] = float(position[:, axis].max()) if len(position) else 0.0
         if wetting is not None and scene is not None:
-            values.update(wetting.water(system.particles))
+            values.update(wetting.water())
             values.update(porous_columns(list(wetting.bodies), scene.porous))
             # Water fed in so far: total_water − fed_water is the water at the start.
-            values["fed_water"] = sum(i.emitted for i in inflows or []) * fluid.particle_mass
+            values["fed_water"] = sum(i.emitted for i in inflows or []) * fluid.fluid.particle_mass
             values["absorbed_particles"] = wetting.absorbed
             values["dripped_particles"] = wetting.dripped
         if outflows:
@@ -239,15 +225,10 @@ def build_fluid_scene(scene: SceneBase) -> BuiltScene:
                       speed=spec.speed, start=spec.start, stop=spec.stop,
                       color=tuple(scene.color))  # type: ignore[arg-type]
                for spec in scene.inflows]
-    moving = [MovingBoundary(fluid=fluid, start=m.start, rest=m.rest, path=m.keys)
-              for m in movers]
     outflows = [Outflow(fluid=fluid, lower=np.asarray(spec.lower), upper=np.asarray(spec.upper))
                 for spec in scene.outflows]
-    wetting = Wetting(fluid=fluid, bodies=bodies, seed=scene.seed) if bodies else None
     system = ParticleSystem(particles=particles, forces=[Gravity(acceleration=tuple(gravity))],
-                            colliders=colliders,
-                            projections=[*moving, *inflows, *outflows,
-                                         *([wetting] if wetting else [])])
+                            colliders=colliders, projections=[*inflows, *outflows])
     run = scene.simulation
     stepper = SPHStepper(fluid, courant=run.courant, min_step=run.min_step,
                          max_step=run.max_step)
@@ -256,7 +237,30 @@ def build_fluid_scene(scene: SceneBase) -> BuiltScene:
     largest = min(run.max_step, fluid.pressure.max_step(fluid))
     first = (min(run.first_step, largest) if run.first_step is not None
              else max(run.min_step, 0.1 * largest))
-    simulation = Simulation(system=system, method=stepper, dt=first, fps=run.fps)
+    water = FluidModel(system, stepper, first, fps=run.fps)
+    models: list[Model] = [water]
+    couplings: list[Coupling] = []
+    solids = []
+    if movers:
+        obstacles = KinematicObstacles([m.rest for m in movers], [m.volume for m in movers],
+                                       [m.keys for m in movers], spacing=settings.spacing)
+        models.append(obstacles)
+        solids.append((obstacles.boundary_samples, [m.start for m in movers]))
+    porous = PorousModel(bodies) if bodies else None
+    if porous is not None:
+        models.append(porous)
+        first_body = len(samples) - sum(body.n for body in bodies)
+        solids.append((porous.boundary_samples,
+                       list(first_body + np.cumsum([0, *[b.n for b in bodies[:-1]]]))))
+    if solids:
+        boundary = SolidBoundary(fluid, solids)
+        boundary.publish(0.0)  # solids where they are at t = 0 before anything reads them
+        couplings.append(boundary)
+    wetting = None
+    if porous is not None:
+        wetting = Wetting(fluid=fluid, particles=particles, porous=porous, seed=scene.seed)
+        couplings.append(wetting)
+    world = World(models, couplings, fps=run.fps)
     if scene.container is not None:
         bounds = np.zeros((2, 3))
         bounds[0, :dim], bounds[1, :dim] = scene.container.lower, scene.container.upper
@@ -278,9 +282,7 @@ def build_fluid_scene(scene: SceneBase) -> BuiltScene:
                         if s.motion is None],  # moving ones are drawn from their samples
                        dtype=np.float64).reshape(-1, 4)
     axis = None if scene.front_axis is None else "xyz".index(scene.front_axis)
-    return BuiltScene(simulation=simulation, bounds=bounds, spheres=spheres,
+    return BuiltScene(world=world, bounds=bounds, spheres=spheres,
                       segments=_tank_edges(scene),
                       frames=run.frames, checkpoint_every=run.checkpoint_every,
-                      observables=_front_row(fluid, axis, wetting, scene, inflows, outflows),
-                      models=((lambda: {**porous_models(bodies), **_obstacle_models(fluid, movers)})
-                              if bodies or movers else None))
+                      observables=_front_row(water, axis, wetting, scene, inflows, outflows))

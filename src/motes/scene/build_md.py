@@ -15,6 +15,7 @@ from motes.scene.schema import SceneBase
 from motes.simulation import Simulation
 from motes.state import FieldSpec, Particles
 from motes.system import ParticleSystem
+from motes.world import World
 
 __all__ = ["build_md_scene"]
 
@@ -42,13 +43,13 @@ def build_md_scene(scene: SceneBase) -> BuiltScene:
     simulation = Simulation(system=system, method=scene.method, dt=scene.dt,
                             fps=1.0 / (scene.thermo_every * scene.dt))
 
-    def observables(sim: Simulation) -> dict[str, float | int]:
-        line = thermo(sim.system, sim.t)
-        return {"step": sim.steps, "time": sim.t, "temp": line.temp, "pe": line.pe,
+    def observables(world: World) -> dict[str, float | int]:
+        line = thermo(system, world.t)
+        return {"step": world.steps, "time": world.t, "temp": line.temp, "pe": line.pe,
                 "ke": line.ke, "etotal": line.etotal, "press": line.press}
 
     bounds = np.zeros((2, 3))
     bounds[1, :dim] = upper
-    return BuiltScene(simulation=simulation, bounds=bounds, spheres=np.zeros((0, 4)),
+    return BuiltScene(world=simulation, bounds=bounds, spheres=np.zeros((0, 4)),
                       segments=np.zeros((0, 2, 3)), frames=scene.steps // scene.thermo_every,
                       checkpoint_every=scene.checkpoint_every, observables=observables)

@@ -10,6 +10,7 @@ from numpy.typing import NDArray
 from motes.keyframes import Keyframes
 from motes.mesh import lattice_inside, load_mesh
 from motes.porous import MATERIALS, PorousBody
+from motes.porous.model import sample_arrays
 from motes.scene.fluid_schema import FluidScene, PorousSpec
 from motes.sph import fluid_block
 
@@ -44,27 +45,9 @@ def porous_bodies(scene: FluidScene, gravity: NDArray[np.float64]) -> list[Porou
 
 
 def porous_models(bodies: list[PorousBody]) -> dict[str, dict[str, NDArray[Any]]]:
-    """The bodies' samples for run.h5 (``models/porous``), all bodies together.
-
-    ``color`` is the albedo darkened by saturation (``c_dry (1 − a S)``: a water film
-    lowers diffuse reflectance), ``gloss`` the highlight strength rising from matte when
-    dry to wet sheen (``0.05 + 0.6 S``), ``body`` the index of each sample's body.
-    """
-    if not bodies:
-        return {}
-    saturation = np.concatenate([b.saturation for b in bodies])
-    dry = np.concatenate([np.tile(b.material.dry_color, (b.n, 1)) for b in bodies])
-    darkening = np.concatenate([np.full(b.n, b.material.wet_darkening) for b in bodies])
-    return {"porous": {
-        "position": np.concatenate([b.position for b in bodies]),
-        "saturation": saturation,
-        "water": np.concatenate([b.water for b in bodies]),
-        "buffer": np.concatenate([b.buffer for b in bodies]),
-        "color": dry * (1.0 - darkening * saturation)[:, None],
-        "gloss": 0.05 + 0.6 * saturation,
-        "radius": np.concatenate([np.full(b.n, 0.5 * b.spacing) for b in bodies]),
-        "body": np.concatenate([np.full(b.n, k) for k, b in enumerate(bodies)]),
-    }}
+    """The bodies' samples as ``run.h5`` stores them (``models/porous``), all bodies
+    together (:func:`motes.porous.model.sample_arrays`)."""
+    return {"porous": sample_arrays(bodies)} if bodies else {}
 
 
 def porous_columns(bodies: list[PorousBody], specs: list[PorousSpec]

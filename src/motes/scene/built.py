@@ -1,16 +1,15 @@
-"""What building a scene gives: a simulation and what the runner and renderer need."""
+"""What building a scene gives: a world and what the runner and renderer need."""
 
 from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
 from itertools import product
-from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-from motes.simulation import Simulation
+from motes.world import World
 
 __all__ = ["BuiltScene", "box_edges"]
 
@@ -21,7 +20,7 @@ class BuiltScene:
 
     Attributes
     ----------
-    simulation : Simulation
+    world : World
     bounds : ndarray, shape (2, 3)
         Lower and upper corner of the region worth framing (z = 0 for 2-D scenes).
     spheres : ndarray, shape (k, 4)
@@ -33,21 +32,17 @@ class BuiltScene:
     checkpoint_every : int
         Frames between checkpoints.
     observables : callable, optional
-        ``observables(simulation) -> row`` for diagnostics.csv; the default row has frame,
-        time, step, particles and the energies.
-    models : callable, optional
-        ``models() -> {name: {field: array}}``: per-frame arrays of models beside the
-        particles (porous bodies), written to ``run.h5`` as ``models/<name>``.
+        ``observables(world) -> row`` for diagnostics.csv; the default
+        (:meth:`World.diagnostics`) has frame, time, step, particles and the energies.
     """
 
-    simulation: Simulation
+    world: World
     bounds: NDArray[np.float64]
     spheres: NDArray[np.float64]
     segments: NDArray[np.float64]
     frames: int
     checkpoint_every: int
-    observables: Callable[[Simulation], dict[str, float | int]] | None = None
-    models: Callable[[], dict[str, dict[str, NDArray[Any]]]] | None = None
+    observables: Callable[[World], dict[str, float | int]] | None = None
 
 
 def box_edges(bounds: NDArray[np.float64]) -> NDArray[np.float64]:

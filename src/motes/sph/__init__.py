@@ -3,17 +3,17 @@
 Build a :class:`SPHFluid` (spacing, rest density, a pressure solver from
 :data:`PRESSURE_SOLVERS`, boundary samples from :mod:`motes.sph.boundary`), put the fluid
 particles (mass ``fluid.particle_mass``) in a :class:`motes.system.ParticleSystem` with
-the external forces, and step it with ``Simulation(method=SPHStepper(fluid), dt=...)``.
+the external forces, and step it as a :class:`FluidModel` (an SPH stepper's world model).
 """
 
 from motes.sph.boundary import container_samples, fluid_block, mesh_samples, sphere_samples
 from motes.sph.fluid import SPHFluid
 from motes.sph.kernels import KERNELS, Kernel
-from motes.sph.motion import MovingBoundary
+from motes.sph.model import FluidModel
 from motes.sph.pressure import DFSPH, PRESSURE_SOLVERS, WCSPH, PressureSolver
 from motes.sph.stepper import SPHStepper
 
-__all__ = ["DFSPH", "KERNELS", "PRESSURE_SOLVERS", "WCSPH", "Kernel", "MovingBoundary",
+__all__ = ["DFSPH", "KERNELS", "PRESSURE_SOLVERS", "WCSPH", "FluidModel", "Kernel",
            "PressureSolver",
            "SPHFluid", "SPHStepper", "container_samples", "fluid_block", "mesh_samples",
            "sphere_samples"]

@@ -1,6 +1,7 @@
 """Two-way coupling of porous bodies and an SPH fluid: absorption, transport, dripping.
 
-Between fluid steps (a :class:`motes.projections.Projection`), for each body:
+A world coupling (:class:`motes.world.Coupling`): in its exchange phase, after the fluid
+and the porous model stepped to t, for each body:
 
 1. **Absorption.** A fluid particle within ``reach`` of a surface sample whose saturation
    is S is drawn in with chance ``1 − exp(−r (1 − S) Δt)`` (r the material's absorption
@@ -14,11 +15,10 @@ Between fluid steps (a :class:`motes.projections.Projection`), for each body:
    drop's water returns to the pores).
 
 To the fluid the body is a boundary: its samples are the last boundary samples of the
-:class:`~motes.sph.SPHFluid` (lattice volumes, like the tank's walls), body after body.
-A kinematic body (one with a ``path``) is moved first, at every call, and its samples
-with it (:meth:`SPHFluid.move_boundary`): the fluid is pushed and dragged by it, and its
-drops leave with its velocity. Total water — free (fluid particles), pore, buffered and
-dripping — is conserved to round-off.
+:class:`~motes.sph.SPHFluid` (lattice volumes, like the tank's walls), body after body,
+moved with a kinematic body by the boundary coupling (:class:`motes.coupling.SolidBoundary`);
+its drops leave with its velocity. Total water — free (fluid particles), pore, buffered
+and dripping — is conserved to round-off.
 """
 
 from __future__ import annotations
@@ -31,23 +31,27 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.spatial import cKDTree
 
-from motes.neighbors.grid import NeighborSearch
 from motes.porous.body import PorousBody
+from motes.porous.model import PorousModel
 from motes.sph.fluid import SPHFluid
 from motes.state import Particles
+from motes.world.coupling import Coupling
 
 __all__ = ["Wetting"]
 
 
 @dataclass(kw_only=True, eq=False)
-class Wetting:
-    """Couples porous bodies to an SPH fluid between steps.
+class Wetting(Coupling):
+    """Couples porous bodies to an SPH fluid: water in, through and out of the pores.
 
     Parameters
     ----------
     fluid : SPHFluid
         The fluid (its spacing, particle mass and solver memory).
-    bodies : sequence of PorousBody
+    particles : Particles
+        The fluid's particles.
+    porous : PorousModel
+        The bodies.
     seed : int
         Seed of the absorption draws.
     reach : float or None
@@ -56,15 +60,17 @@ class Wetting:
     """
 
     fluid: SPHFluid
-    bodies: Sequence[PorousBody]
+    particles: Particles
+    porous: PorousModel
     seed: int = 0
     reach: float | None = None
+    name: str = "wetting"
     absorbed: int = field(init=False, default=0)
     dripped: int = field(init=False, default=0)
     _time: float = field(init=False, default=0.0)
 
     def __post_init__(self) -> None:
-        self.bodies = list(self.bodies)
+        self.bodies: Sequence[PorousBody] = self.porous.bodies
         self._rng = np.random.default_rng(self.seed)
         self._surfaces = [np.flatnonzero(body.surface) for body in self.bodies]
         # Trees in each body's own frame (its rest placement): a moving body is queried
@@ -87,13 +93,6 @@ class Wetting:
         walls = samples[still]
         self._walls = cKDTree(walls if len(walls) else np.full((1, self.fluid.dim), 1e30))
 
-    def _move(self, t: float) -> None:
-        """Kinematic bodies to their places at t, and their samples in the fluid."""
-        for body, start in zip(self.bodies, self._starts, strict=True):
-            if body.moving:
-                body.move_to(t)
-                self.fluid.move_boundary(int(start), body.position, body.velocity)
-
     def _outlet_offsets(self, body: PorousBody) -> NDArray[np.float64]:
         """Where a drop is let go, from its sample's centre: below the face, (dim,)."""
         g = body.gravity
@@ -104,11 +103,12 @@ class Wetting:
         return self.reach if self.reach is not None else (
             self.fluid.spacing + 0.5 * body.spacing)
 
-    def apply(self, particles: Particles, t: float, search: NeighborSearch | None) -> bool:
+    def exchange(self, t: float, dt: float) -> bool:
+        # The interval from the coupling's own clock: what a resumed run measures too.
         dt, self._time = t - self._time, t
         if dt <= 0:
             return False
-        self._move(t)
+        particles = self.particles
         changed = False
         for k, body in enumerate(self.bodies):
             changed = self._absorb(k, body, particles, dt) or changed
@@ -174,23 +174,24 @@ class Wetting:
         self.dripped += int(ready.size)
         return True
 
-    def water(self, particles: Particles) -> dict[str, float]:
+    def water(self) -> dict[str, float]:
         """The water books, kg (kg/m in 2-D): free, absorbed, buffered and total."""
-        free = float(particles.mass.sum())
-        absorbed = sum(float(b.water.sum()) for b in self.bodies)
-        buffered = sum(float(b.buffer.sum() + b.drip.sum()) for b in self.bodies)
+        free = float(self.particles.mass.sum())
+        held = self.porous.water()
+        absorbed, buffered = held["absorbed_water"], held["buffered_water"]
         return {"free_water": free, "absorbed_water": absorbed, "buffered_water": buffered,
                 "total_water": free + absorbed + buffered}
 
-    def get_state(self) -> dict[str, Any]:
-        return {"time": self._time, "absorbed": self.absorbed, "dripped": self.dripped,
-                "rng": self._rng.bit_generator.state,
-                "bodies": {str(k): body.get_state() for k, body in enumerate(self.bodies)}}
+    def books(self) -> dict[str, float]:
+        """Fluid particles absorbed and dripped so far, and the water books."""
+        return {"absorbed_particles": self.absorbed, "dripped_particles": self.dripped,
+                **self.water()}
 
-    def set_state(self, state: dict[str, Any]) -> None:
+    def state_dict(self) -> dict[str, Any]:
+        return {"time": self._time, "absorbed": self.absorbed, "dripped": self.dripped,
+                "rng": self._rng.bit_generator.state}
+
+    def load_state_dict(self, state: dict[str, Any]) -> None:
         self._time = float(state["time"])
         self.absorbed, self.dripped = int(state["absorbed"]), int(state["dripped"])
         self._rng.bit_generator.state = state["rng"]
-        for k, body in enumerate(self.bodies):
-            body.set_state(state["bodies"][str(k)])
-        self._move(self._time)

@@ -1,0 +1,5 @@
+"""Particle systems as world models."""
+
+from motes.particles.model import ParticleModel
+
+__all__ = ["ParticleModel"]
