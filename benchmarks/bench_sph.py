@@ -67,7 +67,7 @@ start = time.perf_counter()
 for _ in range(frames):
     simulation.advance_frame()
 wall = time.perf_counter() - start
-print("WALL", wall, "STEPS", simulation.steps, "N", simulation.system.particles.n,
+print("WALL", wall, "STEPS", simulation.steps, "N", simulation.primary.particles.n,
       "T", simulation.t, flush=True)
 """
 
