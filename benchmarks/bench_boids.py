@@ -22,10 +22,10 @@ from scipy.spatial import cKDTree
 
 from motes.boids import Flock
 from motes.neighbors.grid import Domain, NeighborSearch
-from motes.projections import SpatialSort, SpeedLimit
-from motes.simulation import Simulation
+from motes.particles.projections import SpatialSort, SpeedLimit
+from motes.particles.system import ParticleSystem
 from motes.state import Particles
-from motes.system import ParticleSystem
+from motes.world.simulation import Simulation
 
 RADIUS, MAX_SPEED, MAX_ACCEL, DT = 1.0, 2.0, 4.0, 0.02
 

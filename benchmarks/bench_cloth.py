@@ -14,7 +14,7 @@ import time
 import numpy as np
 
 from motes.lab.stiffness import hanging_cloth, is_stable, rest_lengths
-from motes.simulation import Simulation
+from motes.world.simulation import Simulation
 
 
 def main() -> None:

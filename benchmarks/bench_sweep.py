@@ -6,7 +6,7 @@ separately): (sweep wall time × workers) / runs − mean in-task run time = wha
 scheduling, the folder handling, the result file and the contact-sheet still cost per run.
 Speed-up: ``--runs`` Vicsek runs of ``--count`` particles (at the paper's density) × ``--steps``
 steps, done one after
-another in this process with ``motes.runner.run_scene``, then as a sweep on 2 workers (each
+another in this process with ``motes.app.runner.run_scene``, then as a sweep on 2 workers (each
 with one Numba thread, as the serial loop after ``numba.set_num_threads(1)``).
 
 Usage: ``python benchmarks/bench_sweep.py``
@@ -24,7 +24,7 @@ from pathlib import Path
 import dask
 import numba
 
-from motes.runner import run_scene
+from motes.app.runner import run_scene
 from motes.scene.load import load_scene
 from motes.sweeps import plan_runs, sweep
 from motes.sweeps.run import worker_environment

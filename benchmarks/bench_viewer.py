@@ -29,7 +29,7 @@ import h5py
 from selenium import webdriver
 from selenium.webdriver.chrome.service import Service
 
-from motes.runner import run_scene
+from motes.app.runner import run_scene
 from motes.scene.load import load_scene
 from motes.view.server import ViewerServer
 

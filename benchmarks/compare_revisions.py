@@ -57,7 +57,8 @@ world.run(frames=built.frames)
 print("LOOP", time.perf_counter() - start)
 """,
     "dam-break-3d dfsph 0.5 s": """
-warm = build_scene(load_scene("dam-break-2d", ("fluid.spacing=0.0292", "simulation.frames=1")).scene)
+warm = build_scene(load_scene("dam-break-2d",
+                              ("fluid.spacing=0.0292", "simulation.frames=1")).scene)
 world_of(warm).advance_frame()
 built = build_scene(load_scene("dam-break-3d").scene)
 world = world_of(built)

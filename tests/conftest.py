@@ -9,8 +9,8 @@ import numba
 import numpy as np
 import pytest
 
+from motes.app.runner import resume_run, run_scene
 from motes.io.runfile import read_frame, run_info
-from motes.runner import resume_run, run_scene
 from motes.scene import load_scene
 
 SHORT = {"particles": ("simulation.frames=3",),

@@ -141,7 +141,7 @@ def test_validate_and_show_and_scenes_and_schema(tmp_path):
 
 
 def test_help_is_quick_to_import():
-    code = ("import time, sys; t = time.perf_counter(); import motes.cli; "
+    code = ("import time, sys; t = time.perf_counter(); import motes.app.cli; "
             "print(time.perf_counter() - t); print('numba' in sys.modules)")
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     _seconds, numba_loaded = result.stdout.split()

@@ -3,11 +3,11 @@
 import numpy as np
 import pytest
 
-from motes.collide import Box, Plane, Sphere
+from motes.contact.colliders import Box, Plane, Sphere
 from motes.forces import Gravity
-from motes.simulation import Simulation
+from motes.particles.system import ParticleSystem
 from motes.state import Particles
-from motes.system import ParticleSystem
+from motes.world.simulation import Simulation
 
 G = 9.81
 

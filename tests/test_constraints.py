@@ -5,11 +5,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from motes.constraints import CircleWire, ConstraintSolver, Distance, Pin
 from motes.forces import Gravity
-from motes.simulation import Simulation
+from motes.forces.constraints import CircleWire, ConstraintSolver, Distance, Pin
+from motes.particles.system import ParticleSystem
 from motes.state import Particles
-from motes.system import ParticleSystem
+from motes.world.simulation import Simulation
 
 
 @pytest.mark.parametrize("constraint", [

@@ -2,7 +2,8 @@
 
 from typer.testing import CliRunner
 
-from motes.cli import DEMO_SCENE, app
+from motes.app.cli import app
+from motes.app.cli.runs import DEMO_SCENE
 from motes.scene import builtin_scenes
 
 

@@ -3,12 +3,12 @@
 import numpy as np
 import pytest
 
-from motes.emit import LIFE_FIELDS, Emitter, sample_cone
 from motes.forces import CurlNoise, Gravity
-from motes.life import Curve, Life
-from motes.simulation import Simulation
+from motes.particles.emit import LIFE_FIELDS, Emitter, sample_cone
+from motes.particles.life import Curve, Life
+from motes.particles.system import ParticleSystem
 from motes.state import FieldSpec, Particles
-from motes.system import ParticleSystem
+from motes.world.simulation import Simulation
 
 
 def _particles(dim=3):
@@ -183,7 +183,7 @@ def test_curl_noise_pointwise_kernel_matches_its_array_form():
 
 
 def test_dying_shells_burst_into_sparks_that_inherit_velocity_and_colour():
-    from motes.life import Burst
+    from motes.particles.life import Burst
 
     particles = _particles()
     burst = Burst(count=50, speed=2.0, lifetime=1.0, inherit=1.0, brightness=2.0, seed=3)
@@ -224,7 +224,7 @@ def _two_triangles(tmp_path):
 
 
 def test_obj_and_ply_meshes_load_the_same_triangles(tmp_path):
-    from motes.mesh import load_mesh
+    from motes.geometry.mesh import load_mesh
 
     obj, ply = _two_triangles(tmp_path)
     text = tmp_path / "pair_ascii.ply"
@@ -240,7 +240,7 @@ def test_obj_and_ply_meshes_load_the_same_triangles(tmp_path):
 
 
 def test_mesh_surface_samples_are_uniform_by_area(tmp_path):
-    from motes.mesh import load_mesh
+    from motes.geometry.mesh import load_mesh
 
     mesh = load_mesh(_two_triangles(tmp_path)[0])
     points, normals = mesh.sample(200000, np.random.default_rng(5))
@@ -256,7 +256,7 @@ def test_mesh_surface_samples_are_uniform_by_area(tmp_path):
 
 
 def test_mesh_emitter_ejects_along_the_normals(tmp_path):
-    from motes.mesh import load_mesh
+    from motes.geometry.mesh import load_mesh
 
     mesh = load_mesh(_two_triangles(tmp_path)[0])
     particles = _particles()
@@ -292,7 +292,7 @@ def test_genesis_rings_place_children_on_the_sphere_staggered_by_distance():
 
 
 def test_particles_die_on_touching_a_collider_when_asked():
-    from motes.collide import Plane
+    from motes.contact.colliders import Plane
 
     floor = Plane(point=(0, 0, 0), normal=(0, 0, 1), restitution=0.5)
     emitter = Emitter(rate=5000, center=(0, 0, 1.0), direction=(0, 0, -1), speed=3.0,

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from motes.keyframes import Keyframes
+from motes.geometry.keyframes import Keyframes
 
 
 def test_keyframes_interpolate_hold_and_give_segment_velocities():

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from motes.mesh import TriangleMesh, inside, lattice_inside
+from motes.geometry.mesh import TriangleMesh, inside, lattice_inside
 
 
 def _cube(low: float, high: float) -> TriangleMesh:

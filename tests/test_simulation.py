@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 
 from motes.forces import CallableForce, DampedSprings, Gravity
-from motes.simulation import Simulation, SimulationError
+from motes.particles.system import ParticleSystem
 from motes.state import Particles
-from motes.system import ParticleSystem
+from motes.world.simulation import Simulation, SimulationError
 
 
 def _spring_pair(stiffness=100.0):

@@ -6,8 +6,8 @@ import pytest
 from motes.forces import CallableForce, DampedSprings, Gravity, LinearDrag
 from motes.ode import METHODS, ExplicitRK
 from motes.ode.integrate import FunctionSystem
+from motes.particles.system import ParticleSystem
 from motes.state import Particles
-from motes.system import ParticleSystem
 
 RK_METHODS = sorted(name for name, cls in METHODS.items() if issubclass(cls, ExplicitRK))
 
@@ -59,7 +59,7 @@ def test_energy_of_a_spring_pair_is_conserved_by_verlet():
     particles.add([[0.0, 0.0], [1.5, 0.0]], [[0.0, 0.3], [0.0, -0.3]])
     system = ParticleSystem(particles=particles, forces=[
         DampedSprings(pairs=[[0, 1]], rest_length=1.0, stiffness=4.0)])
-    from motes.simulation import Simulation
+    from motes.world.simulation import Simulation
 
     energy = system.kinetic_energy() + system.potential_energy()
     energies = []

@@ -20,8 +20,8 @@ from pathlib import Path
 
 import numpy as np
 
+from motes.app.runner import run_scene
 from motes.io.runfile import read_frame, run_info
-from motes.runner import run_scene
 from motes.scene import builtin_scenes, load_scene
 
 SHORT = {"particles": ("simulation.frames=3",),

@@ -19,15 +19,19 @@ _EXPORTS: dict[str, str] = {
     "ButcherTableau": "motes.ode",
     "NonFiniteStateError": "motes.ode",
     "Particles": "motes.state",
-    "ParticleSystem": "motes.system",
-    "Simulation": "motes.simulation",
+    "ParticleSystem": "motes.particles.system",
+    "Simulation": "motes.world.simulation",
+    "World": "motes.world",
+    "Model": "motes.world",
+    "Coupling": "motes.world",
+    "ParticleModel": "motes.particles",
     "Gravity": "motes.forces",
     "LinearDrag": "motes.forces",
     "DampedSprings": "motes.forces",
     "CallableForce": "motes.forces",
-    "Plane": "motes.collide",
-    "Sphere": "motes.collide",
-    "Box": "motes.collide",
+    "Plane": "motes.contact.colliders",
+    "Sphere": "motes.contact.colliders",
+    "Box": "motes.contact.colliders",
     "sweep": "motes.sweeps",
 }
 
@@ -36,16 +40,20 @@ __all__ = [
     "Box",
     "ButcherTableau",
     "CallableForce",
+    "Coupling",
     "DampedSprings",
     "Gravity",
     "LinearDrag",
+    "Model",
     "NonFiniteStateError",
     "OdeResult",
+    "ParticleModel",
     "ParticleSystem",
     "Particles",
     "Plane",
     "Simulation",
     "Sphere",
+    "World",
     "__version__",
     "get_stepper",
     "integrate",
@@ -53,7 +61,7 @@ __all__ = [
 ]
 
 if TYPE_CHECKING:
-    from motes.collide import Box, Plane, Sphere
+    from motes.contact.colliders import Box, Plane, Sphere
     from motes.forces import CallableForce, DampedSprings, Gravity, LinearDrag
     from motes.ode import (
         METHODS,
@@ -63,10 +71,11 @@ if TYPE_CHECKING:
         get_stepper,
         integrate,
     )
-    from motes.simulation import Simulation
+    from motes.particles import ParticleModel, ParticleSystem
     from motes.state import Particles
     from motes.sweeps import sweep
-    from motes.system import ParticleSystem
+    from motes.world import Coupling, Model, World
+    from motes.world.simulation import Simulation
 
 
 def __getattr__(name: str) -> Any:

@@ -1,5 +1,5 @@
 """``python -m motes`` runs the command line."""
 
-from motes.cli import main
+from motes.app.cli import main
 
 main()

@@ -208,7 +208,7 @@ class Particles:
         """Put the particles in the order ``order`` (a permutation of ``range(n)``).
 
         Ids go with their particles; only storage order changes, e.g. to keep neighbours
-        near each other in memory (see :class:`motes.projections.SpatialSort`).
+        near each other in memory (see :class:`motes.particles.projections.SpatialSort`).
         """
         order = np.asarray(order, dtype=np.int64)
         if order.shape != (self.n,):

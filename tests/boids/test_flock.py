@@ -7,12 +7,12 @@ import pytest
 
 from motes.boids import Flock, Goal, polarization
 from motes.boids import _kernels as kernels
-from motes.collide import Box, Plane, Sphere
+from motes.contact.colliders import Box, Plane, Sphere
 from motes.neighbors.grid import NeighborSearch
-from motes.projections import SpeedLimit
-from motes.simulation import Simulation
+from motes.particles.projections import SpeedLimit
+from motes.particles.system import ParticleSystem
 from motes.state import FieldSpec, Particles
-from motes.system import ParticleSystem
+from motes.world.simulation import Simulation
 
 QUIET = {"avoidance": 0.0, "separation": 0.0, "alignment": 0.0, "cohesion": 0.0}
 
@@ -240,7 +240,7 @@ def test_bad_parameters():
 
 def test_spatial_sort_changes_storage_order_not_the_flight():
     """Sorting into cell order is a relabelling: the same boids fly the same paths."""
-    from motes.projections import SpatialSort
+    from motes.particles.projections import SpatialSort
 
     rng = np.random.default_rng(11)
     position, velocity = rng.uniform(0, 6, (300, 3)), rng.normal(size=(300, 3))

@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 
 from motes.forces import CallableForce, ForceContext, Gravity, LinearDrag
-from motes.simulation import Simulation
+from motes.particles.system import ParticleSystem
 from motes.state import Particles
-from motes.system import ParticleSystem
+from motes.world.simulation import Simulation
 
 
 def test_projectile_with_gravity_and_drag_matches_closed_form():

@@ -9,8 +9,8 @@ from motes.forces import Wind
 from motes.forces.base import ForceContext
 from motes.ode import ExplicitRK, RungeKutta4
 from motes.ode.integrate import FunctionSystem
+from motes.particles.system import ParticleSystem
 from motes.state import Particles
-from motes.system import ParticleSystem
 
 
 @pytest.mark.parametrize("dim", [2, 3])

@@ -6,10 +6,10 @@ import xml.etree.ElementTree as ET
 import numpy as np
 import pytest
 
+from motes.app.runner import run_scene
 from motes.io.export import export_run
 from motes.io.export_usd import usd_available
 from motes.io.runfile import read_frame, run_info
-from motes.runner import run_scene
 from motes.scene import load_scene
 
 

@@ -12,8 +12,8 @@ import numba
 import numpy as np
 import pytest
 
+from motes.app.runner import resume_run, run_scene
 from motes.io.runfile import read_frame, run_info
-from motes.runner import resume_run, run_scene
 from motes.scene import builtin_scenes, load_scene
 from tests.conftest import SHORT
 

@@ -5,7 +5,7 @@ import json
 import pytest
 from typer.testing import CliRunner
 
-from motes.cli import app
+from motes.app.cli import app
 
 runner = CliRunner()
 

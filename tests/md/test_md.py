@@ -5,9 +5,9 @@ import csv
 import numpy as np
 import pytest
 
+from motes.app.runner import run_scene
 from motes.md import lattice, radial_distribution, temperature, thermal_velocities
 from motes.neighbors import Domain
-from motes.runner import run_scene
 from motes.scene import load_scene
 
 

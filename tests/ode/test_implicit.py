@@ -9,9 +9,9 @@ from motes.cloth import cloth_grid
 from motes.forces import DampedSprings, Gravity, LinearDrag
 from motes.forces.base import ForceContext
 from motes.ode import filtered_cg
-from motes.simulation import Simulation, SimulationError
+from motes.particles.system import ParticleSystem
 from motes.state import FieldSpec, Particles
-from motes.system import ParticleSystem
+from motes.world.simulation import Simulation, SimulationError
 
 
 def _cloth(stiffness=1e4, counts=(12, 12), spacing=0.05, mass=5e-4, damping=0.02,

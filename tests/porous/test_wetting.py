@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 from plyfile import PlyData
 
+from motes.app.runner import run_scene
 from motes.io.export import export_run
 from motes.porous import MATERIALS, PorousBody
-from motes.runner import run_scene
 from motes.scene.build_porous import porous_models
 from motes.scene.load import load_scene
 

@@ -8,7 +8,7 @@ import h5py
 import numpy as np
 import pytest
 
-from motes.runner import run_scene
+from motes.app.runner import run_scene
 from motes.scene.load import load_scene
 
 SMALL = ("fluid.spacing=0.0146", "simulation.frames=4")

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from scipy.spatial import cKDTree
 
-from motes.mesh import TriangleMesh
+from motes.geometry.mesh import TriangleMesh
 from motes.sph import SPHFluid, container_samples, fluid_block, mesh_samples, sphere_samples
 from motes.sph.boundary import boundary_volumes
 

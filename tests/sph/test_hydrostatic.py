@@ -25,7 +25,7 @@ import numpy as np
 import pytest
 
 from motes.forces import Gravity
-from motes.simulation import Simulation
+from motes.particles.system import ParticleSystem
 from motes.sph import (
     DFSPH,
     PRESSURE_SOLVERS,
@@ -37,7 +37,7 @@ from motes.sph import (
     fluid_block,
 )
 from motes.state import Particles
-from motes.system import ParticleSystem
+from motes.world.simulation import Simulation
 
 SPACING, WIDTH, HEIGHT, REST, G = 0.01, 0.05, 0.2, 1000.0, 9.81
 DENSITY_BOUND = {"wcsph": 0.01, "dfsph": 0.001}

@@ -10,8 +10,8 @@ import h5py
 import numpy as np
 import pytest
 
+from motes.app.runner import run_scene
 from motes.io.runfile import read_frame
-from motes.runner import run_scene
 from motes.scene.load import load_scene
 
 COARSE = ("fluid.spacing=0.01", "simulation.checkpoint_every=1000")

@@ -8,8 +8,8 @@ import csv
 import numpy as np
 import pytest
 
+from motes.app.runner import run_scene
 from motes.io.runfile import read_frame
-from motes.runner import run_scene
 from motes.scene.load import SceneError, load_scene
 from motes.sph import SPHFluid
 from motes.sph.outflow import Outflow

@@ -11,10 +11,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from motes.simulation import Simulation
+from motes.particles.system import ParticleSystem
 from motes.sph import DFSPH, PRESSURE_SOLVERS, WCSPH, SPHFluid, SPHStepper, fluid_block
 from motes.state import Particles
-from motes.system import ParticleSystem
+from motes.world.simulation import Simulation
 
 SIDE, SPACING = 0.04, 0.002
 

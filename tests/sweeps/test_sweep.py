@@ -17,7 +17,7 @@ import pytest
 
 pytest.importorskip("distributed")
 
-from motes.runner import run_scene
+from motes.app.runner import run_scene
 from motes.scene.load import load_scene
 from motes.sweeps import plan_runs, sweep
 from motes.sweeps.run import SweepError

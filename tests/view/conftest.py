@@ -9,8 +9,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from motes.app.runner import run_scene
 from motes.io.runfile import RunFileWriter
-from motes.runner import run_scene
 from motes.scene.load import load_scene
 from motes.state import Particles
 from motes.view.server import ViewerServer

@@ -86,7 +86,7 @@ def test_oversized_requests_and_other_methods_are_refused(viewer):
 def test_missing_or_corrupt_output_gives_one_line_errors(tmp_path):
     from typer.testing import CliRunner
 
-    from motes.cli import app
+    from motes.app.cli import app
 
     runner = CliRunner()
     result = runner.invoke(app, ["view", str(tmp_path / "nothing")])

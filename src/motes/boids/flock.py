@@ -6,7 +6,7 @@ acceleration from each behaviour — collision avoidance (here: obstacles, then 
 from flockmates), velocity matching (alignment), flock centring (cohesion), then goals, a
 migratory urge and wander. The requests are combined by *prioritised acceleration
 allocation* (or a weighted sum) and capped at the maximum acceleration; the speed limits of
-"geometric flight" are a :class:`motes.projections.SpeedLimit` applied after each step.
+"geometric flight" are a :class:`motes.particles.projections.SpeedLimit` applied after each step.
 
 The force is ``m a`` so the boid flies with acceleration ``a`` whatever its mass; integrate
 with ``symplectic_euler`` (the steering is not smooth, so higher order buys nothing).
@@ -23,7 +23,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from motes.boids import _kernels
-from motes.collide import Box, Plane, Sphere
+from motes.contact.colliders import Box, Plane, Sphere
 from motes.forces.base import ForceContext
 from motes.forces.pair import periodic_box, three_columns
 

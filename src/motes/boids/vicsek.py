@@ -24,7 +24,7 @@ __all__ = ["VicsekAlignment"]
 
 @dataclass(kw_only=True)
 class VicsekAlignment:
-    """Vicsek's heading rule as a :class:`motes.projections.Projection` (2-D).
+    """Vicsek's heading rule as a :class:`motes.particles.projections.Projection` (2-D).
 
     Parameters
     ----------

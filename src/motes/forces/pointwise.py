@@ -2,7 +2,7 @@
 
 Unary forces (gravity, drag, wind, vortices, noise fields) never look at other
 particles, so a whole explicit Runge–Kutta step can run particle by particle with every
-stage held in cache (:mod:`motes._fused_rk`). A pointwise force opts in by giving, next
+stage held in cache (:mod:`motes.particles._kernels`). A pointwise force opts in by giving, next
 to its ``accumulate`` method:
 
 * ``pointwise_kernel``: a Numba function, compiled with ``inline="always"``, with the

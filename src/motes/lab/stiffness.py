@@ -18,9 +18,9 @@ import numpy as np
 
 from motes.cloth import cloth_grid
 from motes.forces import DampedSprings, Gravity
-from motes.simulation import Simulation, SimulationError
+from motes.particles.system import ParticleSystem
 from motes.state import FieldSpec, Particles
-from motes.system import ParticleSystem
+from motes.world.simulation import Simulation, SimulationError
 
 __all__ = ["StiffnessStudy", "hanging_cloth", "is_stable", "rest_lengths", "run_stiffness"]
 

@@ -9,7 +9,7 @@ from numpy.typing import NDArray
 
 from motes.md.velocity import degrees_of_freedom, temperature
 from motes.neighbors.grid import Domain, NeighborSearch
-from motes.system import ParticleSystem
+from motes.particles.system import ParticleSystem
 
 __all__ = ["Thermo", "radial_distribution", "thermo"]
 

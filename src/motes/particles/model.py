@@ -12,7 +12,7 @@ from motes.ode import _kernels as ode_kernels
 from motes.ode.base import Stepper
 from motes.ode.driver import NonFiniteStateError, advance
 from motes.ode.registry import get_stepper
-from motes.system import ParticleSystem
+from motes.particles.system import ParticleSystem
 from motes.world.model import Model
 
 __all__ = ["ParticleModel"]

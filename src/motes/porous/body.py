@@ -28,7 +28,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from motes.keyframes import Keyframes
+from motes.geometry.keyframes import Keyframes
 from motes.porous import _kernels
 from motes.porous.material import PorousMaterial
 

@@ -9,8 +9,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from motes.geometry.keyframes import Keyframes
 from motes.geometry.samples import BoundarySamples
-from motes.keyframes import Keyframes
 from motes.world.model import Model
 
 __all__ = ["KinematicObstacles"]

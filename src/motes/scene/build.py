@@ -11,9 +11,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from motes.cloth import chain_pairs, cloth_grid, mesh_springs
-from motes.collide import Box, Collider, Plane, Sphere
-from motes.constraints import CircleWire, Constraint, ConstraintSolver, Distance, Pin
-from motes.emit import Emitter
+from motes.contact.colliders import Box, Collider, Plane, Sphere
 from motes.forces import (
     Attractor,
     Buoyancy,
@@ -27,9 +25,12 @@ from motes.forces import (
     Wind,
 )
 from motes.forces.base import Force
-from motes.life import Burst, Curve, Life
-from motes.mesh import load_mesh
+from motes.forces.constraints import CircleWire, Constraint, ConstraintSolver, Distance, Pin
+from motes.geometry.mesh import load_mesh
 from motes.neighbors.grid import NeighborSearch
+from motes.particles.emit import Emitter
+from motes.particles.life import Burst, Curve, Life
+from motes.particles.system import ParticleSystem
 from motes.scene.build_flock import build_flock_scene, build_vicsek_scene
 from motes.scene.build_fluid import build_fluid_scene
 from motes.scene.build_md import build_md_scene
@@ -63,9 +64,8 @@ from motes.scene.schema import (
     VortexSpec,
     WindSpec,
 )
-from motes.simulation import Simulation
 from motes.state import FieldSpec, Particles
-from motes.system import ParticleSystem
+from motes.world.simulation import Simulation
 
 __all__ = ["SCENE_BUILDERS", "BuiltScene", "build_scene", "lattice_pairs"]
 

@@ -7,9 +7,10 @@ from numpy.typing import NDArray
 
 from motes.boids import Flock, Goal, VicsekAlignment
 from motes.boids.observables import cluster_count, nearest_neighbor_distance, polarization
-from motes.collide import Box, Plane, Sphere
+from motes.contact.colliders import Box, Plane, Sphere
 from motes.neighbors.grid import Domain, NeighborSearch
-from motes.projections import SpatialSort, SpeedLimit
+from motes.particles.projections import SpatialSort, SpeedLimit
+from motes.particles.system import ParticleSystem
 from motes.scene.built import BuiltScene, box_edges
 from motes.scene.flock_schema import (
     BoxObstacle,
@@ -19,10 +20,9 @@ from motes.scene.flock_schema import (
     VicsekScene,
 )
 from motes.scene.schema import SceneBase
-from motes.simulation import Simulation
 from motes.state import FieldSpec, Particles
-from motes.system import ParticleSystem
 from motes.world import World
+from motes.world.simulation import Simulation
 
 __all__ = ["build_flock_scene", "build_vicsek_scene"]
 

@@ -12,11 +12,12 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.spatial import cKDTree
 
-from motes.collide import Box
+from motes.contact.colliders import Box
 from motes.coupling import SolidBoundary, Wetting
 from motes.forces import Gravity
-from motes.keyframes import Keyframes
-from motes.mesh import lattice_inside, load_mesh
+from motes.geometry.keyframes import Keyframes
+from motes.geometry.mesh import lattice_inside, load_mesh
+from motes.particles.system import ParticleSystem
 from motes.porous import PorousBody
 from motes.porous.model import PorousModel
 from motes.rigid import KinematicObstacles
@@ -40,7 +41,6 @@ from motes.sph.boundary import boundary_volumes
 from motes.sph.inflow import Inflow
 from motes.sph.outflow import Outflow
 from motes.state import FieldSpec, Particles
-from motes.system import ParticleSystem
 from motes.world import Coupling, Model, World
 
 __all__ = ["build_fluid_scene"]

@@ -9,13 +9,13 @@ from motes.md.lattice import lattice
 from motes.md.observables import thermo
 from motes.md.velocity import thermal_velocities
 from motes.neighbors.grid import Domain, NeighborSearch
+from motes.particles.system import ParticleSystem
 from motes.scene.built import BuiltScene
 from motes.scene.md_schema import MDScene
 from motes.scene.schema import SceneBase
-from motes.simulation import Simulation
 from motes.state import FieldSpec, Particles
-from motes.system import ParticleSystem
 from motes.world import World
+from motes.world.simulation import Simulation
 
 __all__ = ["build_md_scene"]
 

@@ -7,8 +7,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from motes.keyframes import Keyframes
-from motes.mesh import lattice_inside, load_mesh
+from motes.geometry.keyframes import Keyframes
+from motes.geometry.mesh import lattice_inside, load_mesh
 from motes.porous import MATERIALS, PorousBody
 from motes.porous.model import sample_arrays
 from motes.scene.fluid_schema import FluidScene, PorousSpec

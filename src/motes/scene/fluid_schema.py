@@ -237,7 +237,7 @@ class FluidScene(SceneBase):
                     for b in self.blocks if b.lower is not None and b.upper is not None)
         meshes = [b for b in self.blocks if b.mesh is not None]
         if meshes:  # only then the mesh kernels
-            from motes.mesh import lattice_inside, load_mesh
+            from motes.geometry.mesh import lattice_inside, load_mesh
 
             for block in meshes:
                 assert block.mesh is not None

@@ -283,7 +283,7 @@ class MeshClothGroup(Strict):
     """Drawn radius, m."""
 
     def particle_count(self) -> int:
-        from motes.mesh import load_mesh
+        from motes.geometry.mesh import load_mesh
 
         return int(load_mesh(self.mesh).vertices.shape[0])
 

@@ -2,7 +2,7 @@
 
 Build a :class:`SPHFluid` (spacing, rest density, a pressure solver from
 :data:`PRESSURE_SOLVERS`, boundary samples from :mod:`motes.sph.boundary`), put the fluid
-particles (mass ``fluid.particle_mass``) in a :class:`motes.system.ParticleSystem` with
+particles (mass ``fluid.particle_mass``) in a :class:`motes.particles.system.ParticleSystem` with
 the external forces, and step it as a :class:`FluidModel` (an SPH stepper's world model).
 """
 

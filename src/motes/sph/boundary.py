@@ -14,7 +14,7 @@ from numpy.typing import ArrayLike, NDArray
 from scipy.spatial import cKDTree
 
 from motes.forces.pair import three_columns
-from motes.mesh import TriangleMesh
+from motes.geometry.mesh import TriangleMesh
 from motes.neighbors.grid import NeighborSearch
 from motes.sph import _kernels
 from motes.sph.kernels import KERNELS

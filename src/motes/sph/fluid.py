@@ -4,7 +4,7 @@
 fluid and boundary samples, the densities, the Akinci boundary volumes — and the
 non-pressure accelerations of the fluid (viscosity, XSPH). Time stepping is
 :class:`motes.sph.stepper.SPHStepper`; pressure is a :class:`motes.sph.pressure.PressureSolver`.
-The fluid particles are all the particles of the :class:`motes.system.ParticleSystem`
+The fluid particles are all the particles of the :class:`motes.particles.system.ParticleSystem`
 being stepped, each of mass ``ρ0 · spacing^d``; the system's own forces (gravity, wind,
 any motes force) are the external forces.
 """

@@ -26,7 +26,7 @@ def _orthonormal(direction: NDArray[np.float64]) -> NDArray[np.float64]:
 class Inflow:
     """A nozzle that feeds fluid particles in at ``speed`` along ``direction``.
 
-    Between steps (as a :class:`motes.projections.Projection`), whenever the last layer
+    Between steps (as a :class:`motes.particles.projections.Projection`), whenever the last layer
     has moved one spacing out of the nozzle, a new layer of lattice particles appears at
     the nozzle's mouth with the inflow velocity — a slot of ``width`` in 2-D, a disc of
     diameter ``width`` in 3-D — so the jet leaves as a continuous block of fluid at the

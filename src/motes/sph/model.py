@@ -3,9 +3,9 @@
 from __future__ import annotations
 
 from motes.particles.model import ParticleModel
+from motes.particles.system import ParticleSystem
 from motes.sph.fluid import SPHFluid
 from motes.sph.stepper import SPHStepper
-from motes.system import ParticleSystem
 
 __all__ = ["FluidModel"]
 

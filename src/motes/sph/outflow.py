@@ -18,7 +18,7 @@ __all__ = ["Outflow"]
 @dataclass(kw_only=True, eq=False)
 class Outflow:
     """A region that drains the fluid: between steps (a
-    :class:`motes.projections.Projection`), every particle whose centre lies in the box
+    :class:`motes.particles.projections.Projection`), every particle whose centre lies in the box
     ``lower``–``upper`` is removed and counted, so long runs fed by inflows stay bounded
     and the water books still balance (:attr:`drained` particles of the fluid's mass).
 

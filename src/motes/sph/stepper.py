@@ -27,15 +27,15 @@ import numpy as np
 from numpy.typing import NDArray
 
 from motes.ode.base import OdeSystem, StepInfo, Stepper
+from motes.particles.system import ParticleSystem
 from motes.sph import _kernels
 from motes.sph.fluid import SPHFluid
-from motes.system import ParticleSystem
 
 __all__ = ["SPHStepper"]
 
 
 class SPHStepper(Stepper):
-    """Advance a :class:`~motes.system.ParticleSystem` of fluid particles by SPH steps.
+    """Advance a :class:`~motes.particles.system.ParticleSystem` of fluid particles by SPH steps.
 
     Parameters
     ----------

@@ -84,7 +84,7 @@ def run_task(scene_text: str, origin: str, spec: RunSpec, out_root: str,
     Errors propagate (so the scheduler can retry); the record of a failed run is made by
     the caller from the final exception.
     """
-    from motes.runner import run_scene
+    from motes.app.runner import run_scene
     from motes.scene.load import parse_scene
 
     root = Path(out_root)

@@ -10,19 +10,19 @@ import numpy as np
 import scipy.sparse as sp
 from numpy.typing import NDArray
 
-from motes._fused_rk import fused_rk_kernel
-from motes.collide import Collider
-from motes.constraints import ConstraintSolver
-from motes.emit import Emitter
+from motes.contact.colliders import Collider
 from motes.forces.base import ConservativeForce, Force, ForceContext
+from motes.forces.constraints import ConstraintSolver
 from motes.forces.fields import Gravity
 from motes.forces.jacobians import DifferentiableForce
 from motes.forces.pointwise import PointwiseForce, chain_kernels, pack_parameters
-from motes.life import Life
 from motes.neighbors.grid import NeighborSearch
 from motes.ode.implicit import CGResult, filtered_cg
 from motes.ode.tableau import ButcherTableau
-from motes.projections import Projection
+from motes.particles._kernels import fused_rk_kernel
+from motes.particles.emit import Emitter
+from motes.particles.life import Life
+from motes.particles.projections import Projection
 from motes.state import Particles
 
 __all__ = ["ParticleSystem"]
@@ -61,7 +61,7 @@ class ParticleSystem:
     Notes
     -----
     Colliders decide resting contact from the speed that the system's :class:`Gravity`
-    forces add in one step (see :func:`motes._collide_kernels._respond`).
+    forces add in one step (see :func:`motes.contact._kernels._respond`).
     """
 
     particles: Particles

@@ -1,4 +1,4 @@
-"""Numba kernels of triangle-mesh queries (see :mod:`motes.mesh`)."""
+"""Numba kernels of triangle-mesh queries (see :mod:`motes.geometry.mesh`)."""
 
 from __future__ import annotations
 

@@ -62,7 +62,7 @@ class TriangleMesh:
 
 def inside(mesh: TriangleMesh, points: NDArray[np.float64]) -> NDArray[np.bool_]:
     """Which points (n, 3) lie inside a closed mesh: an odd number of ray crossings."""
-    from motes import _mesh_kernels
+    from motes.geometry import _kernels as _mesh_kernels
 
     a, b, c = (np.ascontiguousarray(mesh.vertices[mesh.triangles[:, k]], dtype=np.float64)
                for k in range(3))

@@ -3,7 +3,7 @@
 Collisions are discontinuous, so they run between ODE steps on the particles' stored
 state, never inside a derivative evaluation (Witkin & Baraff, *Particle System
 Dynamics*, "Collisions"). The shared response is documented in
-:func:`motes._collide_kernels._respond`.
+:func:`motes.contact._kernels._respond`.
 
 How to add a collider
 ---------------------
@@ -24,7 +24,7 @@ from typing import Protocol, runtime_checkable
 import numpy as np
 from numpy.typing import NDArray
 
-from motes import _collide_kernels as kernels
+from motes.contact import _kernels as kernels
 
 __all__ = ["Box", "Collider", "Plane", "Sphere"]
 

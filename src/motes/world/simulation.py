@@ -12,7 +12,7 @@ from collections.abc import Sequence
 
 from motes.ode.base import Stepper
 from motes.particles.model import ParticleModel
-from motes.system import ParticleSystem
+from motes.particles.system import ParticleSystem
 from motes.world.world import Observer, World, WorldError
 
 __all__ = ["Observer", "Simulation", "SimulationError"]

@@ -16,8 +16,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from motes.keyframes import Keyframes
-from motes.mesh import TriangleMesh
+from motes.geometry.keyframes import Keyframes
+from motes.geometry.mesh import TriangleMesh
 from motes.state import Particles
 
 __all__ = ["LIFE_FIELDS", "Emitter", "sample_cone", "sample_shape"]

@@ -1,0 +1,1 @@
+"""The command line and what drives a scene into a run folder."""

@@ -1,0 +1,15 @@
+"""The ``motes`` Typer application and its ``lab`` group (commands register on import)."""
+
+from __future__ import annotations
+
+import typer
+
+app = typer.Typer(
+    help="motes: physically-based particle animation.",
+    no_args_is_help=True,
+    add_completion=False,
+    pretty_exceptions_enable=False,
+)
+lab_app = typer.Typer(help="The integrator lab: convergence, stability and the rotation field.",
+                      no_args_is_help=True)
+app.add_typer(lab_app, name="lab")

@@ -1,0 +1,148 @@
+"""What every command shares: one-line errors, scene loading, progress, render and export
+after a run."""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Iterator
+from contextlib import contextmanager
+from enum import StrEnum
+from pathlib import Path
+from typing import Annotated, Any, NoReturn
+
+import typer
+
+
+def fail(message: str, code: int = 2) -> NoReturn:
+    """Print ``motes: error: message`` to stderr and exit."""
+    typer.echo(f"motes: error: {message}", err=True)
+    raise typer.Exit(code)
+
+
+def writable_file(path: Path) -> Path:
+    if not path.parent.exists():
+        fail(f"cannot write {path}: folder {path.parent} does not exist")
+    if path.is_dir():
+        fail(f"cannot write {path}: it is a folder")
+    return path
+
+
+def print_json(data: Any) -> None:
+    typer.echo(json.dumps(data, indent=2, default=float))
+
+
+class MovieFormat(StrEnum):
+    mp4 = "mp4"
+    gif = "gif"
+    png = "png"
+    none = "none"
+
+
+SetOption = Annotated[
+    list[str] | None,
+    typer.Option("--set", help="Override a scene value: key.path=value (TOML syntax)."),
+]
+
+
+@contextmanager
+def user_errors() -> Iterator[None]:
+    """Turn the exceptions that mean "your input is wrong" into one line and exit code 2."""
+    from motes.scene.load import SceneError
+    from motes.world.simulation import SimulationError
+
+    try:
+        yield
+    except SceneError as error:
+        fail(str(error))
+    except SimulationError as error:
+        fail(str(error), code=1)
+    except (ValueError, KeyError, FileNotFoundError) as error:
+        fail(str(error).strip("'\""))
+    except OSError as error:
+        where = f" {error.filename}" if error.filename else ""
+        fail(f"cannot write{where}: {error.strerror or error}")
+
+
+def load(scene: str, overrides: list[str] | None, seed: int | None = None) -> Any:
+    from motes.scene.load import load_scene
+
+    if seed is not None and seed < 0:
+        fail(f"--seed must be ≥ 0, got {seed}")
+    return load_scene(scene, tuple(overrides or ()), seed=seed)
+
+
+def progress_printer(quiet: bool) -> Any:
+    """A per-frame callback: a rich bar on a terminal, plain lines elsewhere, nothing if quiet."""
+    if quiet:
+        return None, None
+    import time
+
+    from rich.console import Console
+
+    console = Console(stderr=True)
+    started = time.perf_counter()
+    if console.is_terminal:
+        from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
+
+        bar = Progress(TextColumn("frame {task.completed}/{task.total}"), BarColumn(),
+                       TextColumn("t={task.fields[t]:.3f} s  {task.fields[rate]:.0f} steps/s"),
+                       TimeRemainingColumn(), console=console, transient=True)
+        task = bar.add_task("run", total=1, t=0.0, rate=0.0)
+        bar.start()
+
+        def update(sim: Any, total: int) -> None:
+            elapsed = max(time.perf_counter() - started, 1e-9)
+            bar.update(task, completed=sim.frame, total=total, t=sim.t, rate=sim.steps / elapsed)
+
+        return update, bar.stop
+    last = [0.0]
+
+    def plain(sim: Any, total: int) -> None:
+        now = time.perf_counter()
+        if now - last[0] >= 2.0 or sim.frame == total:
+            last[0] = now
+            rate = sim.steps / max(now - started, 1e-9)
+            console.print(f"frame {sim.frame}/{total}  t={sim.t:.4g} s  steps={sim.steps}  "
+                          f"{rate:.0f} steps/s", highlight=False)
+
+    return plain, None
+
+
+def finish(out: Path, render: MovieFormat, export: str | None, quiet: bool,
+            render_settings: dict[str, Any]) -> None:
+    """Render and export after a run or resume."""
+    if render is not MovieFormat.none:
+        from motes.render.movie import MovieSettings, render_run
+
+        path = render_run(out, MovieSettings.from_scene(render_settings), render.value)
+        if not quiet:
+            typer.echo(f"wrote {path}")
+    if export:
+        from motes.io.export import export_run
+
+        for path in export_run(out, tuple(f.strip() for f in export.split(",") if f.strip())):
+            if not quiet:
+                typer.echo(f"wrote {path}")
+
+
+def check_threads(threads: int | None) -> None:
+    if threads is None:
+        return
+    import numba
+
+    limit = int(numba.config.NUMBA_NUM_THREADS)  # type: ignore[attr-defined]
+    if not 1 <= threads <= limit:
+        fail(f"--threads must be between 1 and {limit}, got {threads}")
+    numba.set_num_threads(threads)
+
+
+def check_export(export: str | None) -> None:
+    if export:
+        from motes.io.export import EXPORT_FORMATS
+        from motes.io.export_usd import usd_available
+
+        for kind in (f.strip() for f in export.split(",") if f.strip()):
+            if kind not in EXPORT_FORMATS:
+                fail(f"--export: unknown format {kind!r}; allowed: {', '.join(EXPORT_FORMATS)}")
+            if kind == "usd" and not usd_available():
+                fail("--export usd needs usd-core: pip install 'motes[usd]'")

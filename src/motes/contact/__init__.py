@@ -1,0 +1,1 @@
+"""Contact with colliders: planes, boxes, spheres and meshes, with restitution and friction."""
