@@ -106,15 +106,16 @@ def test_sphere_container_conserves_energy_with_elastic_walls():
 
 
 @pytest.mark.parametrize(
-    "make",
+    ("make", "message"),
     [
-        lambda: Plane(point=(0, 0), normal=(0, 0)),
-        lambda: Plane(point=(0, 0), normal=(0, 1), restitution=1.5),
-        lambda: Sphere(center=(0, 0), radius=-1.0),
-        lambda: Box(lower=(0, 0), upper=(0, 1)),
-        lambda: Box(lower=(0, 0), upper=(1, 1), friction=-0.1),
+        (lambda: Plane(point=(0, 0), normal=(0, 0)), "normal ≠ 0"),
+        (lambda: Plane(point=(0, 0), normal=(0, 1), restitution=1.5),
+         r"restitution must be in \[0, 1\], got 1.5"),
+        (lambda: Sphere(center=(0, 0), radius=-1.0), "sphere radius must be > 0"),
+        (lambda: Box(lower=(0, 0), upper=(0, 1)), "must be below upper"),
+        (lambda: Box(lower=(0, 0), upper=(1, 1), friction=-0.1), "friction must be ≥ 0"),
     ],
 )
-def test_bad_colliders_are_refused(make):
-    with pytest.raises(ValueError):
+def test_bad_colliders_are_refused(make, message):
+    with pytest.raises(ValueError, match=message):
         make()

@@ -6,6 +6,7 @@ import pytest
 from motes.forces import CurlNoise, Gravity
 from motes.particles.emit import LIFE_FIELDS, Emitter, sample_cone
 from motes.particles.life import Curve, Life
+from motes.particles.operators import StepContext
 from motes.particles.system import ParticleSystem
 from motes.state import FieldSpec, Particles
 from motes.world.simulation import Simulation
@@ -144,7 +145,7 @@ def test_ramps_interpolate_over_normalised_age():
     curve = Curve(stops=[(0.0, (1.0, 1.0, 1.0)), (0.5, (1.0, 0.5, 0.0)), (1.0, (0.0, 0.0, 0.0))])
     values = curve(np.array([0.0, 0.25, 0.5, 1.0]))
     np.testing.assert_allclose(values, [[1, 1, 1], [1, 0.75, 0.5], [1, 0.5, 0], [0, 0, 0]])
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match="increasing positions within"):
         Curve(stops=[(0.5, 1.0), (0.2, 0.0)])
 
 
@@ -192,7 +193,7 @@ def test_dying_shells_burst_into_sparks_that_inherit_velocity_and_colour():
     particles.add(np.array([[0.0, 0.0, 5.0], [1.0, 1.0, 1.0]]), velocity, mass=0.1,
                   age=[0.95, 0.2], lifetime=[1.0, 1.0], tint=[[0.5, 0.2, 0.1], [0.1, 0.1, 0.1]],
                   generation=0.0)
-    life.apply(particles, 0.1)  # the first particle dies, the second lives
+    life.apply(particles, StepContext(t=0.1, dt=0.1))  # the first dies, the second lives
     sparks = particles.field("generation") == 1
     assert sparks.sum() == 50 and particles.n == 51
     # Mean spark velocity = parent velocity (isotropic kicks average out), colour × 2.
@@ -203,7 +204,7 @@ def test_dying_shells_burst_into_sparks_that_inherit_velocity_and_colour():
     np.testing.assert_allclose(particles.position[sparks], [[0.0, 0.0, 5.0]] * 50)
     # Sparks do not burst again when they die; the other shell lives on.
     particles.field("age")[sparks] = 2.0
-    life.apply(particles, 0.1)
+    life.apply(particles, StepContext(t=0.2, dt=0.1))
     assert particles.n == 1 and particles.field("generation")[0] == 0
 
 

@@ -59,12 +59,15 @@ def test_blow_up_is_reported_with_the_frame_and_keeps_the_last_good_state():
 
 
 @pytest.mark.parametrize(
-    "kwargs", [{"dt": 0.0}, {"dt": -1.0}, {"fps": 0.0}, {"method": "rk4"}, {"method": "nope"}]
+    ("kwargs", "message"),
+    [({"dt": 0.0}, "dt must be > 0"), ({"dt": -1.0}, "dt must be > 0"),
+     ({"fps": 0.0}, "fps must be > 0"), ({"method": "rk4"}, "fixed-step method; give dt"),
+     ({"method": "nope"}, "nope")],
 )
-def test_bad_settings_are_refused(kwargs):
+def test_bad_settings_are_refused(kwargs, message):
     system, _ = _spring_pair()
     settings = {"method": "rk4", "dt": 0.01, **kwargs}
     if kwargs == {"method": "rk4"}:
         settings.pop("dt")
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=message):
         Simulation(system=system, **settings)

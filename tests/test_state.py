@@ -46,19 +46,35 @@ def test_remove_keeps_order_and_never_reuses_ids():
 
 
 @pytest.mark.parametrize(
-    ("kwargs", "error"),
+    ("kwargs", "error", "message"),
     [
-        ({"position": [[0.0, 0.0]], "mass": -1.0}, ValueError),
-        ({"position": [[0.0, 0.0]], "mass": 0.0}, ValueError),
-        ({"position": [[0.0, 0.0, 0.0]]}, ValueError),
-        ({"position": [[0.0, 0.0]], "unknown": 1.0}, KeyError),
+        ({"position": [[0.0, 0.0]], "mass": -1.0}, ValueError, "masses must be positive"),
+        ({"position": [[0.0, 0.0]], "mass": 0.0}, ValueError, "masses must be positive"),
+        ({"position": [[0.0, 0.0, 0.0]]}, ValueError, r"shape \(k, 2\), got \(1, 3\)"),
+        ({"position": [[0.0, 0.0]], "unknown": 1.0}, KeyError, "unknown particle fields"),
     ],
 )
-def test_bad_particles_are_refused(kwargs, error):
-    with pytest.raises(error):
+def test_bad_particles_are_refused(kwargs, error, message):
+    with pytest.raises(error, match=message):
         Particles(2).add(**kwargs)
 
 
 def test_dimension_must_be_two_or_three():
     with pytest.raises(ValueError, match="dim"):
         Particles(4)
+
+
+def test_an_added_field_starts_at_its_default_grows_and_survives_removal():
+    particles = Particles(2, capacity=2)
+    particles.add(np.zeros((2, 2)), mass=1.0)
+    particles.add_field("heat", FieldSpec(default=3.0))
+    np.testing.assert_array_equal(particles.field("heat"), [3.0, 3.0])
+    particles.field("heat")[1] = 7.0
+    particles.add(np.ones((3, 2)), mass=1.0)  # past the capacity: the field grows too
+    np.testing.assert_array_equal(particles.field("heat"), [3.0, 7.0, 3.0, 3.0, 3.0])
+    particles.remove(np.array([True, False, False, False, False]))
+    np.testing.assert_array_equal(particles.field("heat"), [7.0, 3.0, 3.0, 3.0])
+    with pytest.raises(ValueError, match="particle field 'heat' exists already"):
+        particles.add_field("heat")
+    with pytest.raises(ValueError, match="particle field 'position' exists already"):
+        particles.add_field("position")

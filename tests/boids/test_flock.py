@@ -9,6 +9,7 @@ from motes.boids import Flock, Goal, polarization
 from motes.boids import _kernels as kernels
 from motes.contact.colliders import Box, Plane, Sphere
 from motes.neighbors.grid import NeighborSearch
+from motes.particles.operators import StepContext
 from motes.particles.projections import SpeedLimit
 from motes.particles.system import ParticleSystem
 from motes.state import FieldSpec, Particles
@@ -221,7 +222,7 @@ def test_hash_uniform_is_uniform():
 def test_speed_limit():
     particles = Particles(2, capacity=3)
     particles.add(np.zeros((3, 2)), [[0.1, 0.0], [0.0, 5.0], [0.0, 0.0]], 1.0)
-    assert SpeedLimit(minimum=0.5, maximum=2.0).apply(particles, 0.0, None)
+    assert SpeedLimit(minimum=0.5, maximum=2.0).apply(particles, StepContext(t=0.0, dt=0.0))
     np.testing.assert_allclose(particles.velocity, [[0.5, 0.0], [0.0, 2.0], [0.0, 0.0]])
     with pytest.raises(ValueError, match="speed limits"):
         SpeedLimit(minimum=2.0, maximum=1.0)
@@ -249,7 +250,7 @@ def test_spatial_sort_changes_storage_order_not_the_flight():
         flock = Flock(radius=1.0, max_speed=2.0, max_accel=4.0)
         system = _flock_system(position, velocity, flock, limits=(0.5, 2.0))
         if sort:
-            system.projections.insert(0, SpatialSort(every=3, cell=1.0))
+            system.operators.insert(0, SpatialSort(every=3, cell=1.0))
         _run(system, 0.2, dt=0.02)
         by_id = np.argsort(system.particles.id)
         runs.append((system.particles.id.copy(), system.particles.position[by_id]))

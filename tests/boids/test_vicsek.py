@@ -1,4 +1,4 @@
-"""The Vicsek model against the facts of Vicsek et al. 1995 (REFERENCES §3)."""
+"""The Vicsek model against the facts of Vicsek et al. 1995 (*Phys. Rev. Lett.* 75, 1226)."""
 
 from __future__ import annotations
 

@@ -69,7 +69,7 @@ def test_callable_force_with_wrong_shape_is_reported():
 
 
 def test_negative_drag_is_refused():
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"drag coefficient must be ≥ 0, got -1\.0"):
         LinearDrag(coefficient=-1.0)
 
 

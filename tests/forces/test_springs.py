@@ -89,10 +89,11 @@ def test_index_out_of_range_is_reported():
 
 
 @pytest.mark.parametrize(
-    "kwargs",
-    [{"pairs": [[0, 0]]}, {"pairs": [[-1, 0]]}, {"pairs": [[0, 1]], "stiffness": -1.0}],
+    ("kwargs", "message"),
+    [({"pairs": [[0, 0]]}, "two different particles"), ({"pairs": [[-1, 0]]}, "indices must be"),
+     ({"pairs": [[0, 1]], "stiffness": -1.0}, "spring stiffness must be finite and ≥ 0")],
 )
-def test_bad_springs_are_refused(kwargs):
+def test_bad_springs_are_refused(kwargs, message):
     values = {"pairs": [[0, 1]], "rest_length": 1.0, "stiffness": 1.0, **kwargs}
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=message):
         DampedSprings(**values)

@@ -43,5 +43,5 @@ def test_read_arrays_returns_just_the_arrays_asked_for(run):
 
 
 def test_read_arrays_of_a_missing_model_raises_key_error(run):
-    with pytest.raises(KeyError):
+    with pytest.raises(KeyError, match="cloth"):
         read_arrays(run, 0, ("position",), model="cloth")

@@ -1,4 +1,5 @@
-"""Long-time behaviour on the Kepler orbit (e = 0.5), REFERENCES §6."""
+"""Long-time behaviour on the Kepler orbit (e = 0.5): energy and angular momentum are
+invariants of the exact flow."""
 
 import numpy as np
 import pytest

@@ -37,7 +37,7 @@ def test_required_orders(name, order, oscillator_study):
      ("verlet", 2.28e-3)],
 )
 def test_global_error_matches_reference_table(name, error):
-    """|x(10) − cos 10| at h = 0.1 as tabulated in REFERENCES §6."""
+    """|x(10) − cos 10| at h = 0.1 (the exact solution is cos t; the table is the lecture's)."""
     result = integrate(OSC.rhs, OSC.initial_state(), (0.0, 10.0), dt=0.1, method=name)
     assert OSC.error(result.y[-1]) == pytest.approx(error, rel=5e-3)
 

@@ -47,7 +47,7 @@ def test_order_conditions(name):
 
 
 def test_tableaus_are_read_only():
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match="read-only"):
         TABLEAUS["rk4"].b[0] = 1.0
 
 

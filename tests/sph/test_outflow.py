@@ -10,6 +10,7 @@ import pytest
 
 from motes.app.runner import run_scene
 from motes.io.runfile import read_frame
+from motes.particles.operators import StepContext
 from motes.scene.load import SceneError, load_scene
 from motes.sph import SPHFluid
 from motes.sph.outflow import Outflow
@@ -39,10 +40,10 @@ def test_outflow_removes_exactly_the_particles_in_its_box():
     particles = Particles(2)
     particles.add(np.array([[0.05, 0.05], [0.5, 0.5], [0.95, 0.2]]), None, 2.0)
     drain = Outflow(fluid=fluid, lower=np.array([0.4, 0.0]), upper=np.array([1.0, 0.6]))
-    assert drain.apply(particles, 0.1, None)
+    assert drain.apply(particles, StepContext(t=0.1, dt=0.1))
     np.testing.assert_array_equal(particles.position, [[0.05, 0.05]])
     assert drain.drained == 2 and drain.drained_mass == 4.0
-    assert not drain.apply(particles, 0.2, None)
+    assert not drain.apply(particles, StepContext(t=0.2, dt=0.1))
 
 
 def test_an_empty_drain_is_refused_with_its_place():

@@ -16,15 +16,15 @@ from typing import Any
 import numpy as np
 
 from motes.boids import _kernels
-from motes.neighbors.grid import NeighborSearch
+from motes.particles.operators import Operator, StepContext
 from motes.state import Particles
 
 __all__ = ["VicsekAlignment"]
 
 
 @dataclass(kw_only=True)
-class VicsekAlignment:
-    """Vicsek's heading rule as a :class:`motes.particles.projections.Projection` (2-D).
+class VicsekAlignment(Operator):
+    """Vicsek's heading rule as a between-step operator (2-D).
 
     Parameters
     ----------
@@ -51,7 +51,8 @@ class VicsekAlignment:
         if not 0 <= self.noise <= 4 * np.pi:
             raise ValueError(f"Vicsek noise must be in [0, 4π], got {self.noise}")
 
-    def apply(self, particles: Particles, t: float, search: NeighborSearch | None) -> bool:
+    def apply(self, particles: Particles, step: StepContext) -> bool:
+        search = step.search
         if particles.dim != 2:
             raise ValueError("the Vicsek model is 2-D")
         if search is None:

@@ -26,7 +26,7 @@ from numpy.typing import NDArray
 from motes.neighbors.grid import NeighborList, NeighborSearch
 from motes.state import Particles
 
-__all__ = ["ConservativeForce", "Force", "ForceContext"]
+__all__ = ["ConservativeForce", "Force", "ForceContext", "UniformAcceleration"]
 
 
 @dataclass(frozen=True, slots=True)
@@ -89,3 +89,15 @@ class ConservativeForce(Force, Protocol):
 
     def energy(self, ctx: ForceContext) -> float:
         """Potential energy at ``ctx``, joules."""
+
+
+@runtime_checkable
+class UniformAcceleration(Force, Protocol):
+    """A force that accelerates every particle alike (gravity).
+
+    Colliders tell a resting contact from a bounce by the speed such forces add in one
+    step, so a body at rest on the floor stays at rest instead of jittering.
+    """
+
+    def uniform_acceleration(self) -> float:
+        """The size of the acceleration, m/s²."""

@@ -36,6 +36,10 @@ class Gravity:
             raise ValueError(f"gravity acceleration must be 2 or 3 finite numbers, got {g}")
         object.__setattr__(self, "_g", g)
 
+    def uniform_acceleration(self) -> float:
+        """``|g|``, m/s²."""
+        return float(np.linalg.norm(self.acceleration))
+
     def _check(self, ctx: ForceContext) -> None:
         if self._g.shape[0] != ctx.dim:
             raise ValueError(f"gravity has {self._g.shape[0]} components for a {ctx.dim}-D system")

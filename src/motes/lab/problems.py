@@ -1,4 +1,9 @@
-"""Test problems with known solutions for the integrator lab (REFERENCES §6)."""
+"""Test problems with known solutions for the integrator lab.
+
+The harmonic oscillator (closed form) and the Kepler orbit (energy, angular momentum and
+the Runge–Lenz vector are invariants; Hairer, Lubich & Wanner, *Geometric Numerical
+Integration*, 2006, §I.2).
+"""
 
 from __future__ import annotations
 

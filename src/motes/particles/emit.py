@@ -18,6 +18,7 @@ from numpy.typing import NDArray
 
 from motes.geometry.keyframes import Keyframes
 from motes.geometry.mesh import TriangleMesh
+from motes.particles.operators import Operator, StepContext
 from motes.state import Particles
 
 __all__ = ["LIFE_FIELDS", "Emitter", "sample_cone", "sample_shape"]
@@ -104,7 +105,7 @@ def sample_shape(shape: str, center: NDArray[np.float64], size: NDArray[np.float
 
 
 @dataclass(kw_only=True)
-class Emitter:
+class Emitter(Operator):
     """A source of particles.
 
     Parameters
@@ -290,6 +291,10 @@ class Emitter:
                       alpha=alpha, alpha_birth=alpha,
                       generation=2.0 if source_rows is not None else 0.0)
         return count
+
+    def apply(self, particles: Particles, step: StepContext) -> bool:
+        """Give birth to the particles of the step that just ended (Reeves' generation)."""
+        return self.emit(particles, step.t - step.dt, step.dt) > 0
 
     def get_state(self) -> dict[str, Any]:
         """Generator state and the fractional carry, for checkpoints."""

@@ -9,6 +9,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from motes.particles.operators import Operator, StepContext
 from motes.state import Particles
 
 __all__ = ["Burst", "Curve", "Life"]
@@ -114,7 +115,7 @@ class Burst:
 
 
 @dataclass(kw_only=True)
-class Life:
+class Life(Operator):
     """Ages particles, kills them, and applies ramps (Reeves' extinction and dynamics).
 
     Death: when age exceeds lifetime, when the ``alpha × brightness`` intensity drops below
@@ -143,6 +144,7 @@ class Life:
     burst: Burst | None = None
     kill_on_contact: Sequence[Any] = ()
     deaths: int = 0
+    _touching: NDArray[np.bool_] | None = field(default=None, init=False, repr=False)
 
     def touching(self, particles: Particles) -> NDArray[np.bool_] | None:
         """Particles at or inside a ``kill_on_contact`` collider; call before colliders act."""
@@ -153,14 +155,18 @@ class Life:
             hit |= collider.distance(particles.position) <= 0.0
         return hit
 
-    def apply(self, particles: Particles, dt: float,
-              touching: NDArray[np.bool_] | None = None) -> bool:
-        """Advance ages by ``dt``, remove the dead, update ramped fields. True if any died.
+    def sensor(self) -> ContactSensor:
+        """The operator that marks particles at a deadly collider: runs before colliders."""
+        return ContactSensor(self)
 
-        ``touching`` marks particles that met a deadly collider this step (:meth:`touching`).
-        """
+    def apply(self, particles: Particles, step: StepContext) -> bool:
+        """Advance ages by ``step.dt``, remove the dead, update ramped fields. True if any
+        died. Particles that met a deadly collider this step (marked by :meth:`sensor`
+        before the colliders acted) die too."""
+        touching, self._touching = self._touching, None
         if particles.n == 0:
             return False
+        dt = step.dt
         age = particles.field("age")
         age += dt
         lifetime = particles.field("lifetime")
@@ -193,3 +199,26 @@ class Life:
         if parents is not None and self.burst is not None:
             self.burst.spawn(particles, *parents)
         return removed > 0
+
+    def get_state(self) -> dict[str, Any]:
+        """Deaths so far and the burst's generator, for checkpoints."""
+        return {"deaths": self.deaths,
+                "burst": None if self.burst is None else self.burst.get_state()}
+
+    def set_state(self, state: dict[str, Any]) -> None:
+        """Restore :meth:`get_state`."""
+        self.deaths = int(state.get("deaths", 0))
+        if self.burst is not None and state.get("burst") is not None:
+            self.burst.set_state(state["burst"])
+
+
+class ContactSensor(Operator):
+    """Marks, before the colliders move them, the particles at a ``kill_on_contact``
+    collider, for the :class:`Life` operator that runs after them."""
+
+    def __init__(self, life: Life) -> None:
+        self.life = life
+
+    def apply(self, particles: Particles, step: StepContext) -> bool:
+        self.life._touching = self.life.touching(particles)
+        return False

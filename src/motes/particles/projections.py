@@ -1,40 +1,26 @@
 """Projections: rules that reset part of the state between steps.
 
 Some models are not forces: "geometric flight" caps a boid's speed (Reynolds 1987) and the
-Vicsek model replaces headings outright. A projection runs after each accepted step (after
-periodic wrapping and colliders) on the particles' stored state.
-
-How to add a projection
------------------------
-Write a keyword-only dataclass with ``apply(particles, t, search) -> bool`` that changes
-``particles`` in place and returns True if it changed anything (so a stepper drops cached
-derivatives). A projection that carries memory between steps (a step counter) adds
-``get_state() -> dict`` and ``set_state(dict)`` so checkpoints resume bit for bit.
+Vicsek model replaces headings outright. Projections are between-step operators
+(:mod:`motes.particles.operators`, where the contract is) that run after the colliders
+on the particles' stored state.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, Protocol, runtime_checkable
+from typing import Any
 
 import numpy as np
 
-from motes.neighbors.grid import NeighborSearch
+from motes.particles.operators import Operator, StepContext
 from motes.state import Particles
 
-__all__ = ["Projection", "SpatialSort", "SpeedLimit"]
-
-
-@runtime_checkable
-class Projection(Protocol):
-    """Changes the stored state after a step."""
-
-    def apply(self, particles: Particles, t: float, search: NeighborSearch | None) -> bool:
-        """Project ``particles`` in place at time ``t``; True if anything changed."""
+__all__ = ["SpatialSort", "SpeedLimit"]
 
 
 @dataclass(frozen=True, kw_only=True)
-class SpeedLimit:
+class SpeedLimit(Operator):
     """Clamp every speed into ``[minimum, maximum]``, keeping the direction.
 
     A particle at rest stays at rest (it has no direction to speed up along).
@@ -48,7 +34,7 @@ class SpeedLimit:
             raise ValueError(f"speed limits need 0 ≤ minimum ≤ maximum, got {self.minimum}, "
                              f"{self.maximum}")
 
-    def apply(self, particles: Particles, t: float, search: NeighborSearch | None) -> bool:
+    def apply(self, particles: Particles, step: StepContext) -> bool:
         velocity = particles.velocity
         speed = np.sqrt(np.einsum("ij,ij->i", velocity, velocity))
         clamped = np.clip(speed, self.minimum, self.maximum)
@@ -60,7 +46,7 @@ class SpeedLimit:
 
 
 @dataclass(kw_only=True)
-class SpatialSort:
+class SpatialSort(Operator):
     """Every ``every`` steps, store the particles in grid-cell order (LAMMPS ``atom_modify sort``).
 
     Neighbour gathers then read memory close together, which keeps large systems of moving
@@ -83,7 +69,7 @@ class SpatialSort:
         if self.every < 1 or not self.cell > 0:
             raise ValueError("SpatialSort needs every ≥ 1 and cell > 0")
 
-    def apply(self, particles: Particles, t: float, search: NeighborSearch | None) -> bool:
+    def apply(self, particles: Particles, step: StepContext) -> bool:
         self.steps += 1
         if (self.steps - 1) % self.every or particles.n < 2:
             return False
@@ -94,8 +80,8 @@ class SpatialSort:
             key = key * (int(cells[:, axis].max()) + 1) + cells[:, axis]
         order = np.argsort(key, kind="stable")
         particles.reorder(order)
-        if search is not None:
-            search.invalidate()
+        if step.search is not None:
+            step.search.invalidate()
         return True
 
     def get_state(self) -> dict[str, Any]:

@@ -11,9 +11,8 @@ import scipy.sparse as sp
 from numpy.typing import NDArray
 
 from motes.contact.colliders import Collider
-from motes.forces.base import ConservativeForce, Force, ForceContext
+from motes.forces.base import ConservativeForce, Force, ForceContext, UniformAcceleration
 from motes.forces.constraints import ConstraintSolver
-from motes.forces.fields import Gravity
 from motes.forces.jacobians import DifferentiableForce
 from motes.forces.pointwise import PointwiseForce, chain_kernels, pack_parameters
 from motes.neighbors.grid import NeighborSearch
@@ -22,7 +21,7 @@ from motes.ode.tableau import ButcherTableau
 from motes.particles._kernels import fused_rk_kernel
 from motes.particles.emit import Emitter
 from motes.particles.life import Life
-from motes.particles.projections import Projection
+from motes.particles.operators import Collisions, Operator, StepContext
 from motes.state import Particles
 
 __all__ = ["ParticleSystem"]
@@ -37,7 +36,9 @@ class ParticleSystem:
 
     The state vector is the particles' block ``[x, v]`` (see :class:`Particles`);
     :meth:`derivative` clears the force accumulator, lets every force add into it and
-    writes ``[v, f/m]``. Colliders run between steps (:meth:`post_step`).
+    writes ``[v, f/m]``. Between-step operators (colliders, projections, life, emitters:
+    :mod:`motes.particles.operators`) run after every step in one ordered list
+    (:meth:`post_step`).
 
     Parameters
     ----------
@@ -51,17 +52,23 @@ class ParticleSystem:
         Give birth to particles between steps (Reeves' generation).
     life : Life, optional
         Ages, kills and ramps particles between steps (needs the emitters' fields).
-    projections : sequence of Projection
+    projections : sequence of Operator
         Rules that reset state after each step, after the colliders (speed limits, the
-        Vicsek heading rule).
+        Vicsek heading rule, nozzles, drains).
     constraints : ConstraintSolver, optional
         Hard constraints (rods, wires, pins): their Lagrange-multiplier forces are added
         after the applied forces in every evaluation.
+    operators : sequence of Operator, optional
+        The between-step operators in the order they run, given explicitly. Without it
+        they are made from the lists above, in Reeves' order: the life's contact sensor,
+        the colliders (:class:`~motes.particles.operators.Collisions`), the projections,
+        the life (the old age and die), the emitters (then the new are born).
 
     Notes
     -----
-    Colliders decide resting contact from the speed that the system's :class:`Gravity`
-    forces add in one step (see :func:`motes.contact._kernels._respond`).
+    Colliders decide resting contact from the speed that the system's uniform
+    accelerations (:class:`motes.forces.base.UniformAcceleration`: gravity) add in one
+    step (see :func:`motes.contact._kernels._respond`).
     """
 
     particles: Particles
@@ -70,13 +77,25 @@ class ParticleSystem:
     neighbors: NeighborSearch | None = None
     emitters: Sequence[Emitter] = ()
     life: Life | None = None
-    projections: Sequence[Projection] = ()
+    projections: Sequence[Operator] = ()
     constraints: ConstraintSolver | None = None
+    operators: Sequence[Operator] = ()
 
     def __post_init__(self) -> None:
         self.forces = list(self.forces)
         self.colliders = list(self.colliders)
         self.projections = list(self.projections)
+        self.emitters = list(self.emitters)
+        if self.operators and (self.colliders or self.projections or self.emitters
+                               or self.life is not None):
+            raise ValueError("give the operators as one ordered list or as colliders, "
+                             "projections, life and emitters, not both")
+        if not self.operators:
+            life = [] if self.life is None else [self.life]
+            sensor = [self.life.sensor()] if self.life is not None else []
+            collisions = [Collisions(self.colliders)] if self.colliders else []
+            self.operators = [*sensor, *collisions, *self.projections, *life, *self.emitters]
+        self.operators = list(self.operators)
         for force in self.forces:
             if not isinstance(force, Force):
                 raise TypeError(f"{force!r} has no accumulate(ctx, out) method")
@@ -259,65 +278,39 @@ class ParticleSystem:
         return True
 
     def post_step(self, t: float, dt: float) -> bool:
-        """After a step: wrap periodic axes, resolve collisions, project, age and emit.
+        """After a step: wrap periodic axes, then run every operator in order.
 
-        Returns True if anything but wrapping changed the state (wrapping changes no
-        physics, so it does not invalidate a stepper's cached derivative).
+        Returns True if any operator changed the state (wrapping changes no physics, so it
+        does not invalidate a stepper's cached derivative).
         """
         if self.neighbors is not None and self.neighbors.domain is not None:
             self.neighbors.domain.wrap(self.particles.position)
-        touching = self.life.touching(self.particles) if self.life is not None else None
-        contacts = 0
-        if self.colliders:
-            gravity = sum(float(np.linalg.norm(f.acceleration))
-                          for f in self.forces if isinstance(f, Gravity))
-            for collider in self.colliders:
-                contacts += collider.apply(
-                    self.particles.position, self.particles.velocity, gravity * dt
-                )
-        projected = False
-        for projection in self.projections:
-            projected = projection.apply(self.particles, t, self.neighbors) or projected
-        return self._life_and_birth(t, dt, touching) or contacts > 0 or projected
-
-    def _life_and_birth(self, t: float, dt: float,
-                        touching: NDArray[np.bool_] | None = None) -> bool:
-        """Reeves' per-step order: the old age and die, then the new are born."""
+        uniform = sum(f.uniform_acceleration() for f in self.forces
+                      if isinstance(f, UniformAcceleration))
+        step = StepContext(t=t, dt=dt, search=self.neighbors, resting_speed=uniform * dt)
         changed = False
-        if self.life is not None:
-            changed = self.life.apply(self.particles, dt, touching)
-        for emitter in self.emitters:
-            changed = emitter.emit(self.particles, t - dt, dt) > 0 or changed
+        for operator in self.operators:
+            changed = operator.apply(self.particles, step) or changed
         return changed
 
     def operator_state(self) -> dict[str, Any]:
-        """Emitter, burst and projection memory, for checkpoints (particles are saved apart)."""
-        burst = None if self.life is None or self.life.burst is None else self.life.burst
-        return {"emitters": [e.get_state() for e in self.emitters],
-                "deaths": 0 if self.life is None else self.life.deaths,
-                "burst": None if burst is None else burst.get_state(),
-                # Keyed by position: a checkpoint stores dicts as groups (their arrays as
-                # datasets) but lists as JSON.
-                "projections": {str(k): p.get_state() if hasattr(p, "get_state") else {}
-                                for k, p in enumerate(self.projections)},
+        """Every operator's memory and the neighbour search's, for checkpoints (particles
+        are saved apart)."""
+        # Keyed by position: a checkpoint stores dicts as groups (their arrays as datasets)
+        # but lists as JSON.
+        return {"operators": {str(k): op.get_state() for k, op in enumerate(self.operators)},
                 "neighbors": {} if self.neighbors is None else self.neighbors.get_state()}
 
     def restore_operator_state(self, state: dict[str, Any]) -> None:
         """Restore :meth:`operator_state`."""
-        for emitter, saved in zip(self.emitters, state.get("emitters", []), strict=True):
-            emitter.set_state(saved)
-        saved_projections = state.get("projections", {})
-        if isinstance(saved_projections, dict):
-            saved_projections = [saved_projections[str(k)] for k in range(len(saved_projections))]
-        for projection, saved in zip(self.projections, saved_projections, strict=True):
-            if hasattr(projection, "set_state"):
-                projection.set_state(saved)
+        saved = state.get("operators", {})
+        if len(saved) != len(self.operators):
+            raise ValueError(f"the checkpoint holds {len(saved)} operators, the system has "
+                             f"{len(self.operators)}")
+        for k, operator in enumerate(self.operators):
+            operator.set_state(saved[str(k)])
         if self.neighbors is not None and state.get("neighbors"):
             self.neighbors.set_state(state["neighbors"])
-        if self.life is not None:
-            self.life.deaths = int(state.get("deaths", 0))
-            if self.life.burst is not None and state.get("burst") is not None:
-                self.life.burst.set_state(state["burst"])
 
     def kinetic_energy(self) -> float:
         """``Σ ½ m v²``, J."""

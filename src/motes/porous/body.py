@@ -15,9 +15,9 @@ water at the Darcy rate ``ρ_w (K/μ)(2ψ/d + ρ_w |g|) d^(dim−1)`` into its *
 and a drop falls when that store reaches one fluid particle's mass.
 
 Finite volumes on the lattice instead of an SPH Laplacian between samples (Lenaerts et
-al. 2008; REFERENCES §1.2): the two-point flux is exact for Darcy flow on a lattice and
-needs no kernel correction at the body's faces, and a static or rigidly moving lattice
-keeps its face table for good.
+al. 2008, *Porous flow in particle-based fluid simulations*): the two-point flux is exact
+for Darcy flow on a lattice and needs no kernel correction at the body's faces, and a
+static or rigidly moving lattice keeps its face table for good.
 """
 
 from __future__ import annotations
@@ -170,15 +170,6 @@ class PorousBody:
     def surface(self) -> NDArray[np.bool_]:
         """Samples with at least one open face."""
         return np.asarray((self.faces < 0).any(axis=1))
-
-    def outward_normals(self) -> NDArray[np.float64]:
-        """Unit outward normals of surface samples (sum of open faces), 0 inside, (n, dim)."""
-        normal = np.zeros((self.n, self.dim))
-        for axis in range(self.dim):
-            normal[:, axis] = ((self.faces[:, 2 * axis + 1] < 0).astype(float)
-                               - (self.faces[:, 2 * axis] < 0))
-        length = np.linalg.norm(normal, axis=1, keepdims=True)
-        return np.divide(normal, length, out=np.zeros_like(normal), where=length > 0)
 
     def _seepage_faces(self) -> NDArray[np.bool_]:
         """Samples whose face in gravity's direction is open (bottom faces)."""

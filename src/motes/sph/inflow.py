@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from motes.neighbors.grid import NeighborSearch
+from motes.particles.operators import Operator, StepContext
 from motes.sph.fluid import SPHFluid
 from motes.state import Particles
 
@@ -23,10 +23,10 @@ def _orthonormal(direction: NDArray[np.float64]) -> NDArray[np.float64]:
 
 
 @dataclass(kw_only=True, eq=False)
-class Inflow:
+class Inflow(Operator):
     """A nozzle that feeds fluid particles in at ``speed`` along ``direction``.
 
-    Between steps (as a :class:`motes.particles.projections.Projection`), whenever the last layer
+    Between steps (a :class:`motes.particles.operators.Operator`), whenever the last layer
     has moved one spacing out of the nozzle, a new layer of lattice particles appears at
     the nozzle's mouth with the inflow velocity — a slot of ``width`` in 2-D, a disc of
     diameter ``width`` in 3-D — so the jet leaves as a continuous block of fluid at the
@@ -87,7 +87,8 @@ class Inflow:
             coordinates = coordinates[np.linalg.norm(coordinates, axis=1) <= half]
         return np.asarray(coordinates @ across)
 
-    def apply(self, particles: Particles, t: float, search: NeighborSearch | None) -> bool:
+    def apply(self, particles: Particles, step: StepContext) -> bool:
+        t = step.t
         last, self._time = self._time, t
         begin, end = max(last, self.start), min(t, self.stop)
         if end <= begin:

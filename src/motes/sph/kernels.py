@@ -14,8 +14,8 @@ The constants are checked by integrating W to 1 (tests), not copied.
   15/(2π) (3-D); its Laplacian ``∇²W = σ_lap / h^(d+2) · (1 − q)`` with σ_lap = 45/π (3-D,
   exact) and 40/π (2-D). In 2-D the exact Laplacian is not of this form; 40/π is the
   constant for which ``∫ r² ∇²W dV = 2d`` holds, as it does for every normalised kernel
-  (integrate by parts: ``∇²r² = 2d``) — REFERENCES §5.1 lists 20/π and 40/π as both in use;
-  20/π halves the viscosity.
+  (integrate by parts: ``∇²r² = 2d``) — both 20/π and 40/π are in use in the literature
+  after Müller et al. 2003; 20/π halves the viscosity.
 """
 
 from __future__ import annotations

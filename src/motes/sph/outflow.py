@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from motes.neighbors.grid import NeighborSearch
+from motes.particles.operators import Operator, StepContext
 from motes.sph.fluid import SPHFluid
 from motes.state import Particles
 
@@ -16,11 +16,11 @@ __all__ = ["Outflow"]
 
 
 @dataclass(kw_only=True, eq=False)
-class Outflow:
-    """A region that drains the fluid: between steps (a
-    :class:`motes.particles.projections.Projection`), every particle whose centre lies in the box
-    ``lower``–``upper`` is removed and counted, so long runs fed by inflows stay bounded
-    and the water books still balance (:attr:`drained` particles of the fluid's mass).
+class Outflow(Operator):
+    """A region that drains the fluid: between steps (a between-step operator), every
+    particle whose centre lies in the box ``lower``–``upper`` is removed and counted, so
+    long runs fed by inflows stay bounded and the water books still balance
+    (:attr:`drained` particles of the fluid's mass).
 
     Parameters
     ----------
@@ -43,7 +43,7 @@ class Outflow:
         if np.any(self.upper <= self.lower):
             raise ValueError("an outflow's upper corner must exceed its lower on every axis")
 
-    def apply(self, particles: Particles, t: float, search: NeighborSearch | None) -> bool:
+    def apply(self, particles: Particles, step: StepContext) -> bool:
         if particles.n == 0:
             return False
         position = particles.position
