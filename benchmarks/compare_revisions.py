@@ -6,7 +6,8 @@ the same cores, as ratios (new / old). For refactorings that must not slow anyth
     python benchmarks/compare_revisions.py /tmp/motes-before/src src [--repeats 5]
 
 Each case runs its Numba kernels once (compiling into the tree's own cache) before the
-timed part; the figure is the median over fresh processes of the timed loop alone (the
+timed part; the figures are the medians over fresh processes (and the median of the ratios
+of runs taken one after the other) of the timed loop alone (the
 short loops: the fastest of a few in each process, as they are noisy on shared cores).
 """
 
@@ -76,11 +77,26 @@ world.run(frames=round(0.1 * world.fps))
 print("LOOP", time.perf_counter() - start)
 """,
     "boids 10^5 x 20 steps (min of 3)": """
-sys.path.insert(0, "benchmarks")
-from bench_boids import DT, make_system
 import motes
-system = make_system(100_000, 2.0)
-sim = motes.Simulation(system=system, method="symplectic_euler", dt=DT, fps=1 / DT)
+from motes.boids import Flock
+from motes.neighbors.grid import Domain, NeighborSearch
+try:
+    from motes.particles.projections import SpatialSort, SpeedLimit
+except ImportError:  # before the packages of the world redesign
+    from motes.projections import SpatialSort, SpeedLimit
+n, side = 100_000, (100_000 / 2.0) ** (1 / 3)
+rng = np.random.default_rng(0)
+particles = motes.Particles(3, capacity=n)
+direction = rng.normal(size=(n, 3))
+direction /= np.linalg.norm(direction, axis=1, keepdims=True)
+particles.add(rng.uniform(0.0, side, (n, 3)), direction, 1.0)
+flock = Flock(radius=1.0, field_of_view=270.0, max_speed=2.0, max_accel=4.0,
+              separation=0.6, alignment=0.4, cohesion=0.3, arbitration="sum")
+domain = Domain(lower=[0.0] * 3, upper=[side] * 3, periodic=[True] * 3)
+system = motes.ParticleSystem(particles=particles, forces=[flock],
+    neighbors=NeighborSearch(domain=domain, skin=0.15),
+    projections=[SpatialSort(every=20, cell=1.0), SpeedLimit(minimum=0.5, maximum=2.0)])
+sim = motes.Simulation(system=system, method="symplectic_euler", dt=0.02, fps=50.0)
 sim.run(frames=5)
 times = []
 for _ in range(3):
@@ -108,7 +124,7 @@ def main() -> None:
     parser.add_argument("--threads", type=int, default=2)
     parser.add_argument("--cases", nargs="*", default=list(CASES))
     args = parser.parse_args()
-    print(f"{'case':<28} {'old s':>8} {'new s':>8} {'new/old':>8}")
+    print(f"{'case':<36} {'old s':>8} {'new s':>8} {'new/old':>8} {'pairs':>8}")
     for case in args.cases:
         old, new = [], []
         _time(args.old, case, args.threads), _time(args.new, case, args.threads)  # caches
@@ -116,7 +132,10 @@ def main() -> None:
             old.append(_time(args.old, case, args.threads))
             new.append(_time(args.new, case, args.threads))
         a, b = statistics.median(old), statistics.median(new)
-        print(f"{case:<28} {a:>8.3f} {b:>8.3f} {b / a:>8.3f}", flush=True)
+        # The median of the ratios of runs taken one after the other: less exposed to the
+        # machine's slow drifts than the ratio of medians.
+        pairs = statistics.median(n / o for o, n in zip(old, new, strict=True))
+        print(f"{case:<36} {a:>8.3f} {b:>8.3f} {b / a:>8.3f} {pairs:>8.3f}", flush=True)
 
 
 if __name__ == "__main__":
