@@ -49,9 +49,9 @@ def test_fused_pointwise_step_equals_the_stage_by_stage_step(name, dim):
 
 def test_coupled_forces_use_the_generic_path():
     springs = DampedSprings(pairs=[[0, 1]], rest_length=1.0, stiffness=1.0)
-    assert _system(3, [springs], n=2)._pointwise is None
-    assert _system(3, [CallableForce(function=lambda t, x, v, m: 0 * x)], n=2)._pointwise is None
-    assert _system(3, [Gravity(acceleration=(0, 0, -1))], n=2)._pointwise is not None
+    assert _system(3, [springs], n=2).fused_plan is None
+    assert _system(3, [CallableForce(function=lambda t, x, v, m: 0 * x)], n=2).fused_plan is None
+    assert _system(3, [Gravity(acceleration=(0, 0, -1))], n=2).fused_plan is not None
 
 
 def test_energy_of_a_spring_pair_is_conserved_by_verlet():

@@ -8,7 +8,7 @@ import pytest
 from motes.cloth import cloth_grid
 from motes.forces import DampedSprings, Gravity, LinearDrag
 from motes.forces.base import ForceContext
-from motes.ode import filtered_cg
+from motes.linalg import filtered_cg
 from motes.particles.system import ParticleSystem
 from motes.state import FieldSpec, Particles
 from motes.world.simulation import Simulation, SimulationError

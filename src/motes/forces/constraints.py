@@ -7,7 +7,7 @@ Each constraint is a function ``C(x) = 0`` of the positions. Given the applied f
 
 with ``J = ∂C/∂x``, ``W = M⁻¹`` and feedback terms ``k_s C + k_d Ċ`` that pull back the
 drift integration leaves. ``J W Jᵀ`` is symmetric positive definite for independent
-constraints, so λ comes from :func:`motes.ode.implicit.filtered_cg` (or, for a few
+constraints, so λ comes from :func:`motes.linalg.filtered_cg` (or, for a few
 dozen constraints, a dense direct solve).
 
 How to add a constraint
@@ -27,7 +27,7 @@ import numpy as np
 import scipy.sparse as sp
 from numpy.typing import ArrayLike, NDArray
 
-from motes.ode.implicit import CGResult, filtered_cg
+from motes.linalg import CGResult, filtered_cg
 
 __all__ = ["CircleWire", "ConstraintRows", "ConstraintSolver", "Distance", "Pin"]
 

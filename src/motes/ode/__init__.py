@@ -4,7 +4,7 @@ from motes.ode.adaptive import BogackiShampine23, DormandPrince45, EmbeddedRK, P
 from motes.ode.base import OdeSystem, StateSystem, StepInfo, Stepper
 from motes.ode.driver import NonFiniteStateError, StepSizeCollapseError, advance
 from motes.ode.explicit import Euler, ExplicitRK, Heun, Midpoint, RungeKutta4
-from motes.ode.implicit import BackwardEuler, CGResult, filtered_cg
+from motes.ode.implicit import BackwardEuler
 from motes.ode.integrate import FunctionSystem, OdeResult, integrate
 from motes.ode.registry import METHODS, get_stepper
 from motes.ode.symplectic import SymplecticEuler, VelocityVerlet
@@ -15,7 +15,6 @@ __all__ = [
     "BackwardEuler",
     "BogackiShampine23",
     "ButcherTableau",
-    "CGResult",
     "DormandPrince45",
     "EmbeddedRK",
     "Euler",
@@ -36,7 +35,6 @@ __all__ = [
     "TableauError",
     "VelocityVerlet",
     "advance",
-    "filtered_cg",
     "get_stepper",
     "integrate",
 ]

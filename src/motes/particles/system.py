@@ -4,31 +4,25 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any, cast
+from typing import Any
 
 import numpy as np
-import scipy.sparse as sp
 from numpy.typing import NDArray
 
 from motes.contact.colliders import Collider
 from motes.forces.base import ConservativeForce, Force, ForceContext, UniformAcceleration
 from motes.forces.constraints import ConstraintSolver
-from motes.forces.jacobians import DifferentiableForce
-from motes.forces.pointwise import PointwiseForce, chain_kernels, pack_parameters
+from motes.linalg import CGResult
 from motes.neighbors.grid import NeighborSearch
-from motes.ode.implicit import CGResult, filtered_cg
 from motes.ode.tableau import ButcherTableau
-from motes.particles._kernels import fused_rk_kernel
 from motes.particles.emit import Emitter
+from motes.particles.fused import PointwisePlan, explicit_rk_step, pointwise_plan
+from motes.particles.implicit import implicit_euler_step
 from motes.particles.life import Life
 from motes.particles.operators import Collisions, Operator, StepContext
 from motes.state import Particles
 
 __all__ = ["ParticleSystem"]
-
-PointwisePlan = tuple[tuple[Any, ...], NDArray[np.float64], NDArray[np.int64]]
-"""Kernels, packed parameters and offsets of a system whose forces are all pointwise."""
-
 
 @dataclass(kw_only=True)
 class ParticleSystem:
@@ -99,14 +93,7 @@ class ParticleSystem:
         for force in self.forces:
             if not isinstance(force, Force):
                 raise TypeError(f"{force!r} has no accumulate(ctx, out) method")
-        self._pointwise: PointwisePlan | None = None
-        if all(isinstance(force, PointwiseForce) for force in self.forces):
-            pointwise = cast(list[PointwiseForce], self.forces)
-            params, offsets = pack_parameters(pointwise)
-            # Read the kernel off the class: a Numba dispatcher read through an instance binds
-            # to it like a method, and a new object each time defeats the kernel cache.
-            kernels = tuple(type(f).pointwise_kernel for f in pointwise)
-            self._pointwise = (kernels, params, offsets)
+        self.fused_plan: PointwisePlan | None = pointwise_plan(self.forces)
 
     @property
     def dim(self) -> int:
@@ -166,116 +153,15 @@ class ParticleSystem:
     def implicit_euler_step(self, t: float, y: NDArray[np.float64], dt: float,
                             out: NDArray[np.float64], tolerance: float,
                             guess: NDArray[np.float64] | None = None) -> CGResult:
-        """Linearised backward Euler in Baraff & Witkin's reduced form (SIGGRAPH 1998, §3).
+        """Baraff & Witkin's linearised backward Euler
+        (:func:`motes.particles.implicit.implicit_euler_step`)."""
+        return implicit_euler_step(self, t, y, dt, out, tolerance, guess)
 
-        ``(M − h D − h² K) Δv = h (f₀ + h K v₀)``, ``v₁ = v₀ + Δv``, ``x₁ = x₀ + h v₁``, with
-        ``K = ∂f/∂x`` and ``D = ∂f/∂v``: analytic (and made definite) for forces that have
-        :meth:`jacobians`, finite-difference directional derivatives for the others. Solved
-        by :func:`motes.ode.implicit.filtered_cg` with a Jacobi preconditioner and the
-        pinned particles filtered out (their velocity does not change).
-        """
-        if self.constraints is not None:
-            raise ValueError("backward_euler does not handle hard constraints; use an "
-                             "explicit method (rk4) or pinned particles")
-        n, d = self.particles.n, self.particles.dim
-        size = n * d
-        x0, v0 = y[:size], y[size : 2 * size]
-        ctx = self.context(t, y)
-        f0 = np.zeros((n, d))
-        single = np.empty((n, d))
-        base = np.zeros((n, d))  # the Jacobian-less forces at y, for their differences
-        largest = 0.0  # the largest single force: the scale of the solve's residual
-        stiffness, damping = None, None
-        others = []
-        for force in self.forces:
-            single.fill(0.0)
-            force.accumulate(ctx, single)
-            f0 += single
-            largest = max(largest, float(np.linalg.norm(single)))
-            if isinstance(force, DifferentiableForce):
-                k, c = force.jacobians(ctx, definite=True)
-                stiffness = k if stiffness is None else stiffness + k
-                damping = c if damping is None else damping + c
-            else:
-                others.append(force)
-                base += single
-        f0_flat = f0.reshape(-1)
-        mass = np.repeat(self.particles.mass, d)
-        epsilon = np.sqrt(np.finfo(float).eps) * (1.0 + float(np.linalg.norm(x0)))
-
-        def other_derivative(dx: NDArray[np.float64], dv: NDArray[np.float64]
-                             ) -> NDArray[np.float64]:
-            """Directional derivative of the Jacobian-less forces along (dx, dv)."""
-            norm = float(np.sqrt(dx @ dx + dv @ dv))
-            if not others or norm == 0.0:
-                return np.zeros(size)
-            step = epsilon / norm
-            shifted = np.concatenate([x0 + step * dx, v0 + step * dv])
-            moved = self.context(t, shifted)
-            total = np.zeros((n, d))
-            for force in others:
-                force.accumulate(moved, total)
-            return np.asarray((total - base).reshape(-1) / step)
-
-        def apply(p: NDArray[np.float64]) -> NDArray[np.float64]:
-            result = mass * p
-            if damping is not None:
-                result -= dt * (damping @ p)
-            if stiffness is not None:
-                result -= dt * dt * (stiffness @ p)
-            if others:
-                result -= dt * other_derivative(dt * p, p)
-            return np.asarray(result)
-
-        rhs = dt * f0_flat
-        if stiffness is not None:
-            rhs += dt * dt * (stiffness @ v0)
-        if others:
-            rhs += dt * dt * other_derivative(v0, np.zeros(size))
-        diagonal = mass.copy()
-        if damping is not None:
-            diagonal -= dt * damping.diagonal()
-        if stiffness is not None:
-            diagonal -= dt * dt * stiffness.diagonal()
-        pinned = self.pinned
-        free = None if pinned is None else np.repeat(~pinned, d).astype(np.float64)
-        operator: Any = apply
-        if not others:
-            # Every force has a Jacobian: assemble A once and let the compiled CG run.
-            matrix = sp.diags(mass, format="csr")
-            if damping is not None:
-                matrix = matrix - dt * damping
-            if stiffness is not None:
-                matrix = matrix - (dt * dt) * stiffness
-            operator = matrix.tocsr()
-        solve = filtered_cg(operator, rhs, free=free, diagonal=diagonal, tolerance=tolerance,
-                            x0=guess, scale=dt * largest)
-        velocity = out[size : 2 * size]
-        np.add(v0, solve.x, out=velocity)
-        np.add(x0, dt * velocity, out=out[:size])
-        return solve
-
-    def explicit_rk_step(
-        self,
-        tableau: ButcherTableau,
-        t: float,
-        y: NDArray[np.float64],
-        dt: float,
-        out: NDArray[np.float64],
-    ) -> bool:
-        """Take a whole explicit Runge–Kutta step in one fused kernel, if possible.
-
-        Possible when every force is pointwise (:mod:`motes.forces.pointwise`): then
-        ``y + dt Σ b_i k_i`` is written into ``out`` and True returned; otherwise nothing
-        is done and False returned, and the stepper evaluates stage by stage.
-        """
-        if self._pointwise is None or self.pinned is not None or self.constraints is not None:
-            return False
-        kernels, params, offsets = self._pointwise
-        kernel = fused_rk_kernel(chain_kernels(kernels))
-        kernel(y, self.particles.n, self.particles.dim, t, dt, tableau.a, tableau.b, tableau.c,
-               self.particles.mass, params, offsets, out)
-        return True
+    def explicit_rk_step(self, tableau: ButcherTableau, t: float, y: NDArray[np.float64],
+                         dt: float, out: NDArray[np.float64]) -> bool:
+        """A whole explicit Runge–Kutta step in one fused kernel, if every force is
+        pointwise (:func:`motes.particles.fused.explicit_rk_step`)."""
+        return explicit_rk_step(self, tableau, t, y, dt, out)
 
     def post_step(self, t: float, dt: float) -> bool:
         """After a step: wrap periodic axes, then run every operator in order.

@@ -1,0 +1,118 @@
+"""Baraff & Witkin's implicit step for particle systems: the solver, apart from the model.
+
+The system (:class:`~motes.particles.ParticleSystem`) supplies forces, their Jacobians and
+the pinned particles; this module assembles and solves the linearised backward-Euler step
+(*Large Steps in Cloth Simulation*, SIGGRAPH 1998).
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+import scipy.sparse as sp
+from numpy.typing import NDArray
+
+from motes.forces.jacobians import DifferentiableForce
+from motes.linalg import CGResult, filtered_cg
+
+if TYPE_CHECKING:
+    from motes.particles.system import ParticleSystem
+
+__all__ = ["implicit_euler_step"]
+
+
+def implicit_euler_step(system: ParticleSystem, t: float, y: NDArray[np.float64], dt: float,
+                        out: NDArray[np.float64], tolerance: float,
+                        guess: NDArray[np.float64] | None = None) -> CGResult:
+    """Linearised backward Euler in Baraff & Witkin's reduced form (SIGGRAPH 1998, §3).
+
+    Writes ``[x₁, v₁]`` into ``out`` and returns the linear solve's record; ``guess`` warm
+    starts the solve (the last step's Δv).
+
+    ``(M − h D − h² K) Δv = h (f₀ + h K v₀)``, ``v₁ = v₀ + Δv``, ``x₁ = x₀ + h v₁``, with
+    ``K = ∂f/∂x`` and ``D = ∂f/∂v``: analytic (and made definite) for forces that are
+    :class:`~motes.forces.jacobians.DifferentiableForce`, finite-difference directional
+    derivatives for the others. Solved by :func:`motes.linalg.filtered_cg` with a Jacobi
+    preconditioner and the pinned particles filtered out (their velocity does not change).
+    """
+    if system.constraints is not None:
+        raise ValueError("backward_euler does not handle hard constraints; use an "
+                         "explicit method (rk4) or pinned particles")
+    n, d = system.particles.n, system.particles.dim
+    size = n * d
+    x0, v0 = y[:size], y[size : 2 * size]
+    ctx = system.context(t, y)
+    f0 = np.zeros((n, d))
+    single = np.empty((n, d))
+    base = np.zeros((n, d))  # the Jacobian-less forces at y, for their differences
+    largest = 0.0  # the largest single force: the scale of the solve's residual
+    stiffness, damping = None, None
+    others = []
+    for force in system.forces:
+        single.fill(0.0)
+        force.accumulate(ctx, single)
+        f0 += single
+        largest = max(largest, float(np.linalg.norm(single)))
+        if isinstance(force, DifferentiableForce):
+            k, c = force.jacobians(ctx, definite=True)
+            stiffness = k if stiffness is None else stiffness + k
+            damping = c if damping is None else damping + c
+        else:
+            others.append(force)
+            base += single
+    f0_flat = f0.reshape(-1)
+    mass = np.repeat(system.particles.mass, d)
+    epsilon = np.sqrt(np.finfo(float).eps) * (1.0 + float(np.linalg.norm(x0)))
+
+    def other_derivative(dx: NDArray[np.float64], dv: NDArray[np.float64]
+                         ) -> NDArray[np.float64]:
+        """Directional derivative of the Jacobian-less forces along (dx, dv)."""
+        norm = float(np.sqrt(dx @ dx + dv @ dv))
+        if not others or norm == 0.0:
+            return np.zeros(size)
+        step = epsilon / norm
+        shifted = np.concatenate([x0 + step * dx, v0 + step * dv])
+        moved = system.context(t, shifted)
+        total = np.zeros((n, d))
+        for force in others:
+            force.accumulate(moved, total)
+        return np.asarray((total - base).reshape(-1) / step)
+
+    def apply(p: NDArray[np.float64]) -> NDArray[np.float64]:
+        result = mass * p
+        if damping is not None:
+            result -= dt * (damping @ p)
+        if stiffness is not None:
+            result -= dt * dt * (stiffness @ p)
+        if others:
+            result -= dt * other_derivative(dt * p, p)
+        return np.asarray(result)
+
+    rhs = dt * f0_flat
+    if stiffness is not None:
+        rhs += dt * dt * (stiffness @ v0)
+    if others:
+        rhs += dt * dt * other_derivative(v0, np.zeros(size))
+    diagonal = mass.copy()
+    if damping is not None:
+        diagonal -= dt * damping.diagonal()
+    if stiffness is not None:
+        diagonal -= dt * dt * stiffness.diagonal()
+    pinned = system.pinned
+    free = None if pinned is None else np.repeat(~pinned, d).astype(np.float64)
+    operator: Any = apply
+    if not others:
+        # Every force has a Jacobian: assemble A once and let the compiled CG run.
+        matrix = sp.diags(mass, format="csr")
+        if damping is not None:
+            matrix = matrix - dt * damping
+        if stiffness is not None:
+            matrix = matrix - (dt * dt) * stiffness
+        operator = matrix.tocsr()
+    solve = filtered_cg(operator, rhs, free=free, diagonal=diagonal, tolerance=tolerance,
+                        x0=guess, scale=dt * largest)
+    velocity = out[size : 2 * size]
+    np.add(v0, solve.x, out=velocity)
+    np.add(x0, dt * velocity, out=out[:size])
+    return solve
