@@ -15,7 +15,7 @@ def _block(dim: int) -> SPHFluid:
     size = [0.05] * (dim - 1) + [0.06]
     walls = container_samples([0.0] * dim, [*size[:-1], 0.2], spacing)
     probe = SPHFluid(spacing=spacing, dim=dim)
-    fluid = SPHFluid(spacing=spacing, dim=dim, pressure=DFSPH(), boundary=walls,
+    fluid = SPHFluid(spacing=spacing, dim=dim, boundary=walls,
                      boundary_volume=np.full(len(walls), probe.lattice_volume))
     block = fluid_block([0.0] * dim, size, spacing)
     fluid.update(block, np.full(len(block), fluid.particle_mass))
@@ -24,11 +24,11 @@ def _block(dim: int) -> SPHFluid:
 
 def _response(fluid: SPHFluid) -> tuple[np.ndarray, np.ndarray]:
     """The matrix A of ``Δ(Δt div v) = −A k`` column by column, and α."""
-    solver = fluid.pressure
-    assert isinstance(solver, DFSPH)
+    hood = fluid.neighbourhood
+    assert hood is not None
     alpha, count = np.empty(fluid.n), np.empty(fluid.n, np.int64)
-    _, mass, volume, n, starts, indices, _, _, rest = fluid.kernel_arguments()
-    gradients = fluid.pair_gradients()
+    mass, volume, n, rest = hood.mass, hood.boundary_volume, hood.n, hood.rest_density
+    starts, indices, gradients = hood.starts, hood.indices, hood.gradients
     _kernels.dfsph_factors(mass, volume, n, starts, indices, gradients, rest, alpha, count)
     matrix = np.empty((fluid.n, fluid.n))
     divergence = np.empty(fluid.n)
@@ -37,7 +37,7 @@ def _response(fluid: SPHFluid) -> tuple[np.ndarray, np.ndarray]:
         unit[i] = 1.0
         _kernels.apply_pressure(mass, volume, n, starts, indices, gradients, rest, unit,
                                 1.0 / DT, velocity)
-        _kernels.velocity_divergence(velocity, fluid.boundary_velocities, mass, volume, n,
+        _kernels.velocity_divergence(velocity, hood.boundary_velocity, mass, volume, n,
                                      starts, indices, gradients, rest, divergence)
         matrix[:, i] = -DT * divergence
     return matrix, alpha
@@ -61,14 +61,16 @@ def test_chebyshev_spectrum_bounds_the_jacobi_matrix(dim):
 
 def test_density_solve_removes_the_compression_of_a_falling_step():
     fluid = _block(2)
-    solver = fluid.pressure
+    hood = fluid.neighbourhood
+    assert hood is not None
+    solver = DFSPH()
     velocity = np.zeros((fluid.n, 3))
     velocity[:, 1] = -9.81 * DT  # gravity's velocity after one step from rest
-    solver.density_solve(fluid, velocity, DT)
+    solver.density_solve(hood, velocity, DT)
     divergence = np.empty(fluid.n)
-    _, mass, volume, n, starts, indices, _, _, rest = fluid.kernel_arguments()
-    _kernels.velocity_divergence(velocity, fluid.boundary_velocities, mass, volume, n,
-                                 starts, indices, fluid.pair_gradients(), rest, divergence)
+    _kernels.velocity_divergence(velocity, hood.boundary_velocity, hood.mass,
+                                 hood.boundary_volume, hood.n, hood.starts, hood.indices,
+                                 hood.gradients, hood.rest_density, divergence)
     predicted = np.maximum(fluid.density / fluid.rest_density - 1 + DT * divergence, 0)
     assert predicted.mean() <= solver.density_tolerance
     assert solver.summary()["density_iterations"] >= solver.min_iterations

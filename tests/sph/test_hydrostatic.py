@@ -36,6 +36,7 @@ from motes.sph import (
     container_samples,
     fluid_block,
 )
+from motes.sph.neighbourhood import Neighbourhood
 from motes.state import Particles
 from motes.world.simulation import Simulation
 
@@ -47,14 +48,13 @@ SOLVERS: dict[str, PressureSolver] = {"wcsph": WCSPH(sound_speed=20.0), "dfsph":
 def _column(solver: PressureSolver) -> tuple[Simulation, SPHFluid]:
     walls = container_samples([0.0, 0.0], [WIDTH, 2 * HEIGHT], SPACING)
     probe = SPHFluid(spacing=SPACING, dim=2)
-    fluid = SPHFluid(spacing=SPACING, dim=2, rest_density=REST, pressure=solver,
-                     viscosity=5e-3, boundary=walls,
+    fluid = SPHFluid(spacing=SPACING, dim=2, rest_density=REST, viscosity=5e-3, boundary=walls,
                      boundary_volume=np.full(len(walls), probe.lattice_volume))
     block = fluid_block([0.0, 0.0], [WIDTH, HEIGHT], SPACING)
     particles = Particles(2, capacity=len(block))
     particles.add(block, None, fluid.particle_mass)
     system = ParticleSystem(particles=particles, forces=[Gravity(acceleration=(0.0, -G))])
-    stepper = SPHStepper(fluid, max_step=2e-3)
+    stepper = SPHStepper(fluid, solver, max_step=2e-3)
     return Simulation(system=system, method=stepper, dt=1e-4, fps=20), fluid
 
 
@@ -62,15 +62,15 @@ def test_every_solver_is_tested():
     assert set(SOLVERS) == set(PRESSURE_SOLVERS) == set(DENSITY_BOUND)
 
 
-def _bottom_pressures(fluid: SPHFluid, particles: Particles) -> list[float]:
+def _bottom_pressures(solver: PressureSolver, particles: Particles) -> list[float]:
     """Record the bottom row's mean pressure after every density solve."""
-    solver, record = fluid.pressure, []
+    record: list[float] = []
     solve = solver.density_solve
 
-    def recorded(fluid: SPHFluid, velocity: np.ndarray, dt: float) -> None:
-        solve(fluid, velocity, dt)
+    def recorded(hood: Neighbourhood, velocity: np.ndarray, dt: float) -> None:
+        solve(hood, velocity, dt)
         bottom = particles.position[:, 1] < SPACING
-        record.append(float(fluid.pressure.pressure[bottom].mean()))
+        record.append(float(solver.pressure[bottom].mean()))  # type: ignore[attr-defined]
 
     solver.density_solve = recorded  # type: ignore[method-assign]
     return record
@@ -80,7 +80,7 @@ def _bottom_pressures(fluid: SPHFluid, particles: Particles) -> list[float]:
 def test_column_at_rest_holds_density_pressure_and_walls(name):
     simulation, fluid = _column(SOLVERS[name])
     particles = simulation.system.particles
-    bottom_pressure = _bottom_pressures(fluid, particles)
+    bottom_pressure = _bottom_pressures(SOLVERS[name], particles)
     worst, first_late_step = 0.0, 0
     for frame in range(200):  # 10 s
         simulation.advance_frame()
@@ -100,8 +100,9 @@ def test_column_at_rest_holds_density_pressure_and_walls(name):
 
 
 def test_tight_dfsph_solve_holds_every_steps_pressure():
-    simulation, fluid = _column(DFSPH(density_tolerance=1e-6, max_iterations=200))
-    bottom_pressure = _bottom_pressures(fluid, simulation.system.particles)
+    solver = DFSPH(density_tolerance=1e-6, max_iterations=200)
+    simulation, _ = _column(solver)
+    bottom_pressure = _bottom_pressures(solver, simulation.system.particles)
     for _ in range(60):  # 3 s; the last 2 s checked
         simulation.advance_frame()
     late = np.array(bottom_pressure[-1000:]) / (REST * G * HEIGHT)

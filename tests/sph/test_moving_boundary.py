@@ -44,10 +44,13 @@ def test_a_wall_moving_with_the_fluid_neither_compresses_nor_drags_it(dim):
     velocity = np.tile(carried, (fluid.n, 1))
 
     def rates() -> tuple[np.ndarray, np.ndarray]:
-        _, mass_, volume, n, starts, indices, _, _, rest = fluid.kernel_arguments()
+        hood = fluid.neighbourhood
+        assert hood is not None
+        n = hood.n
         divergence = np.empty(n)
-        _kernels.velocity_divergence(velocity, fluid.boundary_velocities, mass_, volume, n,
-                                     starts, indices, fluid.pair_gradients(), rest, divergence)
+        _kernels.velocity_divergence(velocity, hood.boundary_velocity, hood.mass,
+                                     hood.boundary_volume, n, hood.starts, hood.indices,
+                                     hood.gradients, hood.rest_density, divergence)
         friction = np.zeros((n, 3))
         fluid.nonpressure_accelerations(velocity, friction)
         return divergence, friction

@@ -21,13 +21,13 @@ SIDE, SPACING = 0.04, 0.002
 
 def _drop(solver: str, gamma: float) -> tuple[Simulation, Particles]:
     pressure = DFSPH() if solver == "dfsph" else WCSPH(sound_speed=5.0)
-    fluid = SPHFluid(spacing=SPACING, dim=2, pressure=pressure, viscosity=0.0,
+    fluid = SPHFluid(spacing=SPACING, dim=2, viscosity=0.0,
                      surface_tension=gamma)
     block = fluid_block([0.0, 0.0], [SIDE, SIDE], SPACING)
     particles = Particles(2, capacity=len(block))
     particles.add(block, None, fluid.particle_mass)
     simulation = Simulation(system=ParticleSystem(particles=particles),
-                            method=SPHStepper(fluid, max_step=1e-3), dt=1e-4, fps=50)
+                            method=SPHStepper(fluid, pressure, max_step=1e-3), dt=1e-4, fps=50)
     return simulation, particles
 
 

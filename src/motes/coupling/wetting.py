@@ -134,7 +134,6 @@ class Wetting(Coupling):
         dead = np.zeros(particles.n, dtype=bool)
         dead[touching[drawn]] = True
         particles.remove(dead)
-        self.fluid.pressure.particles_changed(~dead, 0)
         self.absorbed += int(drawn.sum())
         return True
 
@@ -165,12 +164,10 @@ class Wetting(Coupling):
         if ready.size == 0:
             return False
         body.drip[ready] -= drop
-        before = particles.n
         colors = ({"color": np.full((ready.size, 3), (0.25, 0.55, 0.95))}
                   if "color" in particles.field_names else {})
         particles.add(body.position[ready] + self._outlets[k],
                       np.tile(body.velocity, (ready.size, 1)), drop, **colors)
-        self.fluid.pressure.particles_changed(np.ones(before, dtype=bool), ready.size)
         self.dripped += int(ready.size)
         return True
 

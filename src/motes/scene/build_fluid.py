@@ -198,8 +198,9 @@ def build_fluid_scene(scene: SceneBase) -> BuiltScene:
     bodies = porous_bodies(scene, gravity)
     lattices = [_block_lattice(scene, spec) for spec in scene.blocks]
     samples, volumes, movers = _boundary(scene, lattice, bodies)
+    pressure = _solver(scene, gravity, lattices)
     fluid = SPHFluid(spacing=settings.spacing, dim=dim, rest_density=settings.rest_density,
-                     pressure=_solver(scene, gravity, lattices), viscosity=settings.viscosity,
+                     viscosity=settings.viscosity,
                      boundary_viscosity=settings.boundary_viscosity, xsph=settings.xsph,
                      surface_tension=settings.surface_tension,
                      boundary=samples, boundary_volume=volumes)
@@ -230,11 +231,11 @@ def build_fluid_scene(scene: SceneBase) -> BuiltScene:
     system = ParticleSystem(particles=particles, forces=[Gravity(acceleration=tuple(gravity))],
                             colliders=colliders, projections=[*inflows, *outflows])
     run = scene.simulation
-    stepper = SPHStepper(fluid, courant=run.courant, min_step=run.min_step,
+    stepper = SPHStepper(fluid, pressure, courant=run.courant, min_step=run.min_step,
                          max_step=run.max_step)
     # Start a tenth of the largest step (unless told) and let the stepper's growth limit
     # ramp it up.
-    largest = min(run.max_step, fluid.pressure.max_step(fluid))
+    largest = min(run.max_step, pressure.max_step(settings.spacing))
     first = (min(run.first_step, largest) if run.first_step is not None
              else max(run.min_step, 0.1 * largest))
     water = FluidModel(system, stepper, first, fps=run.fps)

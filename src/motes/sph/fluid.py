@@ -1,9 +1,11 @@
 """The SPH fluid model: particles, boundary samples, kernel sums and non-pressure forces.
 
-:class:`SPHFluid` holds what every pressure solver shares — the neighbour lists over
-fluid and boundary samples, the densities, the Akinci boundary volumes — and the
-non-pressure accelerations of the fluid (viscosity, XSPH). Time stepping is
-:class:`motes.sph.stepper.SPHStepper`; pressure is a :class:`motes.sph.pressure.PressureSolver`.
+:class:`SPHFluid` holds the fluid's data — its boundary samples and their Akinci
+volumes, the neighbour search — and computes, at each update, the
+:class:`~motes.sph.neighbourhood.Neighbourhood` record every pressure solver reads (lists,
+densities, kernel gradients), and the non-pressure accelerations of the fluid
+(viscosity, surface tension, XSPH). Time stepping is :class:`motes.sph.stepper.SPHStepper`,
+which owns the pressure solver (:class:`motes.sph.pressure.PressureSolver`).
 The fluid particles are all the particles of the :class:`motes.particles.system.ParticleSystem`
 being stepped, each of mass ``ρ0 · spacing^d``; the system's own forces (gravity, wind,
 any motes force) are the external forces.
@@ -23,7 +25,7 @@ from motes.neighbors.grid import NeighborList, NeighborSearch
 from motes.sph import _kernels, _surface_kernels
 from motes.sph.boundary import boundary_volumes
 from motes.sph.kernels import KERNELS
-from motes.sph.pressure import WCSPH, PressureSolver
+from motes.sph.neighbourhood import Neighbourhood
 
 __all__ = ["SPHFluid"]
 
@@ -41,8 +43,6 @@ class SPHFluid:
         2 or 3.
     rest_density : float
         ρ0, kg/m^d.
-    pressure : PressureSolver
-        :class:`~motes.sph.pressure.WCSPH` or :class:`~motes.sph.pressure.DFSPH`.
     viscosity : float
         Kinematic viscosity ν among fluid particles, m²/s (Monaghan 2005's Laplacian;
         also the artificial viscosity that keeps WCSPH quiet).
@@ -72,12 +72,13 @@ class SPHFluid:
         ρ_i at the start of the last step, kg/m^d.
     lists : NeighborList
         Neighbours of the fluid particles (indices ≥ n are boundary samples).
+    neighbourhood : Neighbourhood or None
+        The record of the last :meth:`update`.
     """
 
     spacing: float
     dim: int = 3
     rest_density: float = 1000.0
-    pressure: PressureSolver = field(default_factory=WCSPH)
     viscosity: float = 1e-3
     boundary_viscosity: float = 0.0
     xsph: float = 0.0
@@ -91,6 +92,7 @@ class SPHFluid:
     mass: NDArray[np.float64] = field(init=False, repr=False,
                                       default_factory=lambda: np.zeros(0))
     lists: NeighborList | None = field(init=False, repr=False, default=None)
+    neighbourhood: Neighbourhood | None = field(init=False, repr=False, default=None)
     _volume: NDArray[np.float64] = field(init=False, repr=False)
     _gradients: NDArray[np.float64] | None = field(init=False, repr=False, default=None)
     _grid_lower: NDArray[np.float64] = field(init=False, repr=False)
@@ -216,8 +218,10 @@ class SPHFluid:
         """The boundary samples, shape (m, d)."""
         return np.asarray(self._boundary[:, : self.dim])
 
-    def update(self, position: NDArray[np.float64], mass: NDArray[np.float64]) -> None:
-        """Neighbour lists and densities for fluid positions (n, d) and masses (n,)."""
+    def update(self, position: NDArray[np.float64], mass: NDArray[np.float64],
+               ids: NDArray[np.int64] | None = None) -> Neighbourhood:
+        """Neighbour lists and densities for fluid positions (n, d) and masses (n,): the
+        :class:`Neighbourhood` of the step (``ids``: the particles' stable ids)."""
         n = position.shape[0]
         if self._boundary_moved:
             self._bin_boundary()
@@ -239,18 +243,19 @@ class SPHFluid:
         _kernels.densities_and_gradients(self.position, mass, self._volume, n, starts, indices,
                                          self.support, self.sigma, self.rest_density,
                                          self.density, self._gradients)
+        self.neighbourhood = Neighbourhood(
+            position=self.position, mass=mass, density=self.density,
+            ids=np.arange(n) if ids is None else ids, boundary_volume=self._volume,
+            boundary_velocity=self._boundary_velocity, starts=starts, indices=indices,
+            gradients=self._gradients, support=self.support, sigma=self.sigma,
+            rest_density=self.rest_density, spacing=self.spacing, dim=self.dim)
+        return self.neighbourhood
 
     def pair_gradients(self) -> NDArray[np.float64]:
         """``∇W_ij`` of every listed pair at the last update, shape (pairs, 3) (computed with
         the densities in :meth:`update`)."""
         assert self._gradients is not None, "call update() first"
         return self._gradients
-
-    def kernel_arguments(self) -> tuple[Any, ...]:
-        """``(position, mass, boundary_volume, n, starts, indices, h, σ, ρ0)`` for the kernels."""
-        assert self.lists is not None, "call update() first"
-        return (self.position, self.mass, self._volume, self.n, self.lists.starts,
-                self.lists.indices, self.support, self.sigma, self.rest_density)
 
     def nonpressure_accelerations(self, velocity: NDArray[np.float64],
                                   out: NDArray[np.float64]) -> None:
@@ -291,8 +296,8 @@ class SPHFluid:
         return float(np.sum(self.mass / self.density)) if self.n else 0.0
 
     def state_summary(self) -> dict[str, Any]:
-        """Mean and max relative compression ``max(ρ/ρ0 − 1, 0)``, volume and solver record."""
+        """Mean and max relative compression ``max(ρ/ρ0 − 1, 0)`` and the volume."""
         error = np.maximum(self.density / self.rest_density - 1.0, 0.0)
         return {"mean_density_error": float(error.mean()) if error.size else 0.0,
                 "max_density_error": float(error.max()) if error.size else 0.0,
-                "volume": self.volume(), **self.pressure.summary()}
+                "volume": self.volume()}

@@ -102,11 +102,10 @@ class Inflow(Operator):
         if not layers:
             return False
         born = np.concatenate(layers)
-        before, count = particles.n, len(born)
+        count = len(born)
         colors = {"color": np.array(self.color)} if "color" in particles.field_names else {}
         particles.add(born, np.tile(self.speed * self.direction, (count, 1)),
                       self.fluid.particle_mass, **colors)
-        self.fluid.pressure.particles_changed(np.ones(before, dtype=bool), count)
         self.emitted += count
         return True
 

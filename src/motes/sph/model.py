@@ -30,6 +30,7 @@ class FluidModel(ParticleModel):
                  fps: float = 30.0, name: str = "fluid") -> None:
         super().__init__(system, stepper, dt, fps=fps, name=name)
         self.fluid: SPHFluid = stepper.fluid
+        self.pressure = stepper.pressure
 
     def diagnostics(self, t: float) -> dict[str, float | int]:
         """Density errors, fluid volume and the pressure solver's last iterations."""
@@ -37,4 +38,4 @@ class FluidModel(ParticleModel):
         return {"mean_density_error": summary["mean_density_error"],
                 "max_density_error": summary["max_density_error"],
                 "volume": summary["volume"],
-                "iterations": summary.get("density_iterations", 0)}
+                "iterations": self.pressure.summary().get("density_iterations", 0)}

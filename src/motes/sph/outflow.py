@@ -53,7 +53,6 @@ class Outflow(Operator):
         self.drained += int(gone.sum())
         self.drained_mass += float(particles.mass[gone].sum())
         particles.remove(gone)
-        self.fluid.pressure.particles_changed(~gone, 0)
         return True
 
     def get_state(self) -> dict[str, Any]:

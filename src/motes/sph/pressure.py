@@ -3,13 +3,14 @@
 How to add a pressure solver
 ----------------------------
 Subclass :class:`PressureSolver`, set ``name``, and implement :meth:`~PressureSolver.
-density_solve`: given the fluid (neighbour lists and densities at the step's start
-positions, see :class:`motes.sph.fluid.SPHFluid`) and the velocities after the
-non-pressure forces, change the velocities in place so that moving by them keeps the
-density at ρ0. Override :meth:`~PressureSolver.divergence_solve` if the solver also
+density_solve`: given the fluid's :class:`~motes.sph.neighbourhood.Neighbourhood` (neighbour
+lists, densities and kernel gradients at the step's start positions) and the velocities
+after the non-pressure forces, change the velocities in place so that moving by them keeps
+the density at ρ0. Override :meth:`~PressureSolver.divergence_solve` if the solver also
 corrects the velocity field at the start of the step, :meth:`~PressureSolver.max_step`
 if it limits the step (an acoustic CFL), and :meth:`get_state` / :meth:`set_state` for
-what it carries between steps (a warm start). Then add it to :data:`PRESSURE_SOLVERS`;
+what it carries between steps (a warm start: key it by the neighbourhood's particle ids,
+which survive births and deaths). Then add it to :data:`PRESSURE_SOLVERS`;
 the generic tests in ``tests/sph`` run every registered solver on the hydrostatic column.
 
 All arrays are (n, 3), z = 0 in 2-D.
@@ -28,27 +29,27 @@ from numpy.typing import NDArray
 from motes.sph import _kernels
 
 if TYPE_CHECKING:
-    from motes.sph.fluid import SPHFluid
+    from motes.sph.neighbourhood import Neighbourhood
 
 __all__ = ["DFSPH", "PRESSURE_SOLVERS", "WCSPH", "PressureSolver"]
 
 
 class PressureSolver(ABC):
-    """Makes the velocity field of an :class:`~motes.sph.fluid.SPHFluid` incompressible."""
+    """Makes the velocity field of an SPH fluid incompressible."""
 
     name: ClassVar[str]
 
     def divergence_solve(  # noqa: B027 - an optional stage, none by default
-            self, fluid: SPHFluid, velocity: NDArray[np.float64], dt: float) -> None:
+            self, hood: Neighbourhood, velocity: NDArray[np.float64], dt: float) -> None:
         """Correct ``velocity`` at the start of the step (before non-pressure forces)."""
 
     @abstractmethod
-    def density_solve(self, fluid: SPHFluid, velocity: NDArray[np.float64],
+    def density_solve(self, hood: Neighbourhood, velocity: NDArray[np.float64],
                       dt: float) -> None:
         """Correct the predicted ``velocity`` so that ``x + dt v`` has density ρ0."""
 
-    def max_step(self, fluid: SPHFluid) -> float:
-        """A step limit of the solver's own, s (none by default)."""
+    def max_step(self, spacing: float) -> float:
+        """A step limit of the solver's own for a fluid of this spacing, s (none by default)."""
         return math.inf
 
     def summary(self) -> dict[str, Any]:
@@ -63,15 +64,7 @@ class PressureSolver(ABC):
         """Restore :meth:`get_state`."""
 
     def reset(self) -> None:  # noqa: B027 - nothing by default
-        """Forget per-particle memory (particles were reordered)."""
-
-    def particles_changed(  # noqa: B027 - nothing by default
-            self, kept: NDArray[np.bool_], added: int) -> None:
-        """Keep per-particle memory in step with births and deaths.
-
-        ``kept`` marks the survivors among the particles before the change (in order);
-        ``added`` new particles follow them.
-        """
+        """Forget per-particle memory."""
 
 
 @dataclass(kw_only=True)
@@ -109,20 +102,21 @@ class WCSPH(PressureSolver):
         """Tait's B = ρ0 c_s² / γ, Pa."""
         return rest_density * self.sound_speed**2 / self.exponent
 
-    def density_solve(self, fluid: SPHFluid, velocity: NDArray[np.float64],
+    def density_solve(self, hood: Neighbourhood, velocity: NDArray[np.float64],
                       dt: float) -> None:
-        if self.pressure.shape != fluid.density.shape:
-            self.pressure = np.empty_like(fluid.density)
-        _kernels.tait_pressure(fluid.density, fluid.rest_density,
-                               self.stiffness(fluid.rest_density), self.exponent, self.pressure)
-        _, mass, volume, n, starts, indices, _, _, rest = fluid.kernel_arguments()
-        acceleration = np.empty((n, 3))
-        _kernels.pressure_accelerations(mass, fluid.density, self.pressure, volume, n, starts,
-                                        indices, fluid.pair_gradients(), rest, acceleration)
+        if self.pressure.shape != hood.density.shape:
+            self.pressure = np.empty_like(hood.density)
+        _kernels.tait_pressure(hood.density, hood.rest_density,
+                               self.stiffness(hood.rest_density), self.exponent, self.pressure)
+        acceleration = np.empty((hood.n, 3))
+        _kernels.pressure_accelerations(hood.mass, hood.density, self.pressure,
+                                        hood.boundary_volume, hood.n, hood.starts,
+                                        hood.indices, hood.gradients, hood.rest_density,
+                                        acceleration)
         velocity += dt * acceleration
 
-    def max_step(self, fluid: SPHFluid) -> float:
-        return self.courant * fluid.spacing / self.sound_speed
+    def max_step(self, spacing: float) -> float:
+        return self.courant * spacing / self.sound_speed
 
 
 @dataclass(kw_only=True)
@@ -196,6 +190,8 @@ class DFSPH(PressureSolver):
                                                    default_factory=lambda: np.zeros(0))
     _divergence_pressure: NDArray[np.float64] = field(init=False, repr=False,
                                                       default_factory=lambda: np.zeros(0))
+    _ids: NDArray[np.int64] = field(init=False, repr=False,
+                                    default_factory=lambda: np.zeros(0, np.int64))
 
     def __post_init__(self) -> None:
         if not (self.density_tolerance > 0 and self.divergence_tolerance > 0):
@@ -211,16 +207,32 @@ class DFSPH(PressureSolver):
         if not 1 <= self.min_iterations <= self.max_iterations:
             raise ValueError("need 1 ≤ min_iterations ≤ max_iterations")
 
-    def _factors(self, fluid: SPHFluid) -> None:
-        _, mass, volume, n, starts, indices, _, _, rest = fluid.kernel_arguments()
+    def _factors(self, hood: Neighbourhood) -> None:
+        n = hood.n
         self._alpha, self._count = np.empty(n), np.empty(n, np.int64)
-        _kernels.dfsph_factors(mass, volume, n, starts, indices, fluid.pair_gradients(), rest,
-                               self._alpha, self._count)
-        for name in ("_density_pressure", "_divergence_pressure"):
-            if getattr(self, name).shape[0] != n:
-                setattr(self, name, np.zeros(n))
+        _kernels.dfsph_factors(hood.mass, hood.boundary_volume, n, hood.starts, hood.indices,
+                               hood.gradients, hood.rest_density, self._alpha, self._count)
+        self._follow(hood.ids)
 
-    def _solve(self, fluid: SPHFluid, velocity: NDArray[np.float64], dt: float,
+    def _follow(self, ids: NDArray[np.int64]) -> None:
+        """Keep the warm start with its particles: survivors of births and deaths keep
+        their pressure, newcomers start from none."""
+        if self._ids.shape == ids.shape and np.array_equal(self._ids, ids):
+            return
+        for name in ("_density_pressure", "_divergence_pressure"):
+            memory = getattr(self, name)
+            carried = np.zeros(ids.shape[0])
+            if memory.shape[0] == self._ids.shape[0] and memory.shape[0]:
+                # Ids only grow and removal keeps order: both lists are sorted by birth.
+                order = np.argsort(self._ids, kind="stable")
+                place = np.searchsorted(self._ids[order], ids)
+                place = np.minimum(place, len(order) - 1)
+                found = self._ids[order][place] == ids
+                carried[found] = memory[order[place[found]]]
+            setattr(self, name, carried)
+        self._ids = ids.copy()
+
+    def _solve(self, hood: Neighbourhood, velocity: NDArray[np.float64], dt: float,
                memory: NDArray[np.float64], warm_start: float,
                source: NDArray[np.float64] | None, tolerance: float,
                active: NDArray[np.bool_] | None, min_iterations: int) -> tuple[int, float]:
@@ -241,9 +253,9 @@ class DFSPH(PressureSolver):
         fluid still never pulls (no tension at the free surface). The error is the mean
         complementarity residual: compression anywhere, expansion where k > 0.
         """
-        _, mass, volume, n, starts, indices, _, _, rest = fluid.kernel_arguments()
-        gradients = fluid.pair_gradients()
-        moving = fluid.boundary_velocities
+        mass, volume, n = hood.mass, hood.boundary_volume, hood.n
+        starts, indices, gradients = hood.starts, hood.indices, hood.gradients
+        rest, moving = hood.rest_density, hood.boundary_velocity
         divergence = np.empty(n)
 
         def push(change: NDArray[np.float64]) -> None:
@@ -307,30 +319,30 @@ class DFSPH(PressureSolver):
         memory[:] = pressure / dt**2
         return iterations, error
 
-    def divergence_solve(self, fluid: SPHFluid, velocity: NDArray[np.float64],
+    def divergence_solve(self, hood: Neighbourhood, velocity: NDArray[np.float64],
                          dt: float) -> None:
-        self._factors(fluid)
-        if not self.divergence or fluid.n == 0:
+        self._factors(hood)
+        if not self.divergence or hood.n == 0:
             self.divergence_iterations = 0
             return
         # Particles near the free surface lack neighbours; their divergence is not physical.
-        active = self._count >= (20 if fluid.dim == 3 else 7)
+        active = self._count >= (20 if hood.dim == 3 else 7)
         self.divergence_iterations, _ = self._solve(
-            fluid, velocity, dt, self._divergence_pressure, 0.5 * self.warm_start, None,
+            hood, velocity, dt, self._divergence_pressure, 0.5 * self.warm_start, None,
             self.divergence_tolerance, active, min_iterations=1)
 
-    def density_solve(self, fluid: SPHFluid, velocity: NDArray[np.float64],
+    def density_solve(self, hood: Neighbourhood, velocity: NDArray[np.float64],
                       dt: float) -> None:
-        if self._alpha.shape[0] != fluid.n:
-            self._factors(fluid)
-        if fluid.n == 0:
+        if self._alpha.shape[0] != hood.n:
+            self._factors(hood)
+        if hood.n == 0:
             return
-        source = fluid.density / fluid.rest_density - 1.0
+        source = hood.density / hood.rest_density - 1.0
         self.density_iterations, self.density_residual = self._solve(
-            fluid, velocity, dt, self._density_pressure, self.warm_start, source,
+            hood, velocity, dt, self._density_pressure, self.warm_start, source,
             self.density_tolerance, None, self.min_iterations)
         # Δv = −Δt Σ m_j/ρ0 (κ̂_i + κ̂_j) ∇W matches −Δt Σ m_j (p_i/ρ_i² + p_j/ρ_j²) ∇W.
-        self.pressure = self._density_pressure * fluid.density**2 / fluid.rest_density
+        self.pressure = self._density_pressure * hood.density**2 / hood.rest_density
 
     def summary(self) -> dict[str, Any]:
         return {"density_iterations": self.density_iterations,
@@ -339,22 +351,18 @@ class DFSPH(PressureSolver):
 
     def get_state(self) -> dict[str, Any]:
         return {"density_pressure": self._density_pressure.copy(),
-                "divergence_pressure": self._divergence_pressure.copy()}
+                "divergence_pressure": self._divergence_pressure.copy(),
+                "ids": self._ids.copy()}
 
     def set_state(self, state: dict[str, Any]) -> None:
         self._density_pressure = np.array(state["density_pressure"], dtype=np.float64)
         self._divergence_pressure = np.array(state["divergence_pressure"], dtype=np.float64)
+        self._ids = np.array(state.get("ids", np.zeros(0)), dtype=np.int64)
 
     def reset(self) -> None:
         self._density_pressure = np.zeros(0)
         self._divergence_pressure = np.zeros(0)
-
-    def particles_changed(self, kept: NDArray[np.bool_], added: int) -> None:
-        # The survivors keep their warm start; newcomers start from no pressure.
-        for name in ("_density_pressure", "_divergence_pressure"):
-            memory = getattr(self, name)
-            if memory.shape[0] == kept.shape[0]:
-                setattr(self, name, np.concatenate([memory[kept], np.zeros(added)]))
+        self._ids = np.zeros(0, np.int64)
 
 
 PRESSURE_SOLVERS: dict[str, type[PressureSolver]] = {"wcsph": WCSPH, "dfsph": DFSPH}

@@ -30,6 +30,7 @@ from motes.ode.base import OdeSystem, StepInfo, Stepper
 from motes.particles.system import ParticleSystem
 from motes.sph import _kernels
 from motes.sph.fluid import SPHFluid
+from motes.sph.pressure import WCSPH, PressureSolver
 
 __all__ = ["SPHStepper"]
 
@@ -37,9 +38,14 @@ __all__ = ["SPHStepper"]
 class SPHStepper(Stepper):
     """Advance a :class:`~motes.particles.system.ParticleSystem` of fluid particles by SPH steps.
 
+    The stepper owns the pressure solver; the fluid holds the data and hands the solver
+    its :class:`~motes.sph.neighbourhood.Neighbourhood` each step.
+
     Parameters
     ----------
     fluid : SPHFluid
+    pressure : PressureSolver
+        :class:`~motes.sph.pressure.WCSPH` (default) or :class:`~motes.sph.pressure.DFSPH`.
     courant : float
         λ of the CFL rule.
     min_step, max_step : float
@@ -54,10 +60,12 @@ class SPHStepper(Stepper):
     order: ClassVar[int] = 1
     adaptive: ClassVar[bool] = True
 
-    def __init__(self, fluid: SPHFluid, courant: float = 0.4, min_step: float = 1e-6,
-                 max_step: float = 5e-3, growth: float = 1.25) -> None:
+    def __init__(self, fluid: SPHFluid, pressure: PressureSolver | None = None,
+                 courant: float = 0.4, min_step: float = 1e-6, max_step: float = 5e-3,
+                 growth: float = 1.25) -> None:
         if not (courant > 0 and 0 < min_step <= max_step and growth >= 1):
             raise ValueError("need courant > 0, 0 < min_step ≤ max_step and growth ≥ 1")
+        self.pressure = pressure if pressure is not None else WCSPH()
         self.fluid, self.courant, self.growth = fluid, courant, growth
         self.min_step, self.max_step = min_step, max_step
         self._out: NDArray[np.float64] | None = None
@@ -75,10 +83,10 @@ class SPHStepper(Stepper):
         out, derivative = self._out, self._derivative
         assert derivative is not None
         position = y[:size].reshape(n, dim)
-        fluid.update(position, particles.mass)
+        hood = fluid.update(position, particles.mass, particles.id)
         velocity = np.zeros((n, 3))
         velocity[:, :dim] = y[size:].reshape(n, dim)
-        fluid.pressure.divergence_solve(fluid, velocity, dt)
+        self.pressure.divergence_solve(hood, velocity, dt)
         # The system's forces see the divergence-free velocities, as the fluid's own do.
         out[:size] = y[:size]
         out[size:] = velocity[:, :dim].reshape(-1)
@@ -87,7 +95,7 @@ class SPHStepper(Stepper):
         acceleration[:, :dim] = derivative[size:].reshape(n, dim)
         fluid.nonpressure_accelerations(velocity, acceleration)
         velocity += dt * acceleration
-        fluid.pressure.density_solve(fluid, velocity, dt)
+        self.pressure.density_solve(hood, velocity, dt)
         moving = fluid.smoothed(velocity)
         out[:size] = (position + dt * moving[:, :dim]).reshape(-1)
         out[size:] = velocity[:, :dim].reshape(-1)
@@ -97,7 +105,7 @@ class SPHStepper(Stepper):
     def next_step(self, max_speed: float, last: float = math.inf) -> float:
         """The CFL step for the fastest particle speed, within the bounds, s."""
         limit = self.courant * self.fluid.spacing / max_speed if max_speed > 0 else math.inf
-        limit = min(limit, self.fluid.pressure.max_step(self.fluid), self.max_step,
+        limit = min(limit, self.pressure.max_step(self.fluid.spacing), self.max_step,
                     self.growth * last)
         return max(self.min_step, limit)
 
@@ -107,7 +115,7 @@ class SPHStepper(Stepper):
         pass
 
     def get_state(self) -> dict[str, Any]:
-        return {"pressure": self.fluid.pressure.get_state()}
+        return {"pressure": self.pressure.get_state()}
 
     def set_state(self, state: dict[str, Any]) -> None:
-        self.fluid.pressure.set_state(state.get("pressure", {}))
+        self.pressure.set_state(state.get("pressure", {}))
