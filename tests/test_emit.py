@@ -272,7 +272,7 @@ def test_mesh_emitter_ejects_along_the_normals(tmp_path):
 
 def test_genesis_rings_place_children_on_the_sphere_staggered_by_distance():
     from motes.scene import load_scene
-    from motes.scene.build import ring_emitters
+    from motes.scene.particles.emitters import ring_emitters
 
     rings = load_scene("genesis").scene.rings[0]
     children = ring_emitters(rings)

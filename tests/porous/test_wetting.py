@@ -12,7 +12,7 @@ from plyfile import PlyData
 from motes.app.runner import run_scene
 from motes.io.export import export_run
 from motes.porous import MATERIALS, PorousBody
-from motes.scene.build_porous import porous_models
+from motes.scene.fluid.porous import porous_models
 from motes.scene.load import load_scene
 
 POROUS_SCENES = {"sponge": ("simulation.frames=24",),

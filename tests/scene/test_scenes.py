@@ -1,6 +1,7 @@
 """Scene files: round trip, every built-in validates and runs, overrides, the schema."""
 
 import json
+import re
 
 import numpy as np
 import pytest
@@ -8,8 +9,9 @@ import pytest
 from motes.coupling import Wetting
 from motes.rigid import KinematicObstacles
 from motes.scene import builtin_scenes, load_scene, parse_scene
-from motes.scene.build import build_scene, lattice_pairs
+from motes.scene.build import build_scene
 from motes.scene.load import SceneError
+from motes.scene.particles.groups import lattice_pairs
 
 BUILTINS = sorted(builtin_scenes())
 
@@ -136,7 +138,7 @@ def test_lattice_pairs_are_axis_neighbours_and_face_diagonals():
 
 
 def test_schema_is_json_schema_with_descriptions():
-    from motes.scene.schema import ParticleScene
+    from motes.scene.particles import ParticleScene
 
     schema = ParticleScene.model_json_schema()
     json.dumps(schema)
@@ -172,3 +174,29 @@ def test_a_folder_named_like_a_builtin_does_not_shadow_it(tmp_path, monkeypatch)
     (tmp_path / "notascene").mkdir()
     with pytest.raises(SceneError, match="is a folder, not a scene file"):
         load_scene("notascene")
+
+
+@pytest.mark.parametrize(("scene", "override", "expected"), [
+    ("dreams", "forces[1].direction=[0.0, 0.0, 0.0]", ":54: forces[1] (wind): direction must not"),
+    ("rope", "particles[0].direction=[0.0, 0.0]", ":11: particles[0] (chain): direction must not"),
+    ("bead-on-wire", "constraints[0].particle=5",
+     ":23: constraints[0] (circle): particle index out of range for 1 particles"),
+    ("cloth", "particles[0].counts=[0, 3]", ":14: particles[0].counts[0] (cloth): Input should"),
+    ("bounce", "particles[0].lower=[0.0, 0.0]",
+     ":15: particles[0].lower (box): must have 3 components"),
+])
+def test_errors_name_the_line_the_key_path_and_the_items_tag(scene, override, expected):
+    with pytest.raises(SceneError, match=re.escape(expected)):
+        load_scene(scene, (override,))
+
+
+@pytest.mark.parametrize("name", BUILTINS)
+def test_every_scene_kind_counts_its_starting_particles(name):
+    """``motes validate`` reports the particles a run starts with (a Vicsek scene said 0);
+    a fluid's count is its blocks' lattices before the cells at solids are cut away."""
+    scene = load_scene(name).scene
+    started = build_scene(scene).world.primary.count()
+    if scene.model == "fluid":
+        assert started <= scene.particle_count() <= 1.1 * started
+    else:
+        assert scene.particle_count() == started

@@ -6,7 +6,7 @@ import json
 import sys
 from typing import Any
 
-from motes.scene.models import SCENE_MODELS
+from motes.scene.kinds import SCENE_KINDS
 
 __all__ = ["scene_reference"]
 
@@ -59,7 +59,7 @@ def scene_reference() -> str:
              "variant with `kind` or `type`. Any value can be overridden from the command "
              "line with `--set key.path=value` (list items by index: `colliders.0.friction`).",
              ""]
-    for model_name, model in SCENE_MODELS.items():
+    for model_name, model in SCENE_KINDS.items():
         schema = model.model_json_schema()
         defs = schema.get("$defs", {})
         lines += [f"## `model = \"{model_name}\"`", ""]

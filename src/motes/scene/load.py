@@ -10,8 +10,8 @@ from typing import Any
 
 from pydantic import ValidationError
 
-from motes.scene.models import SCENE_MODELS
-from motes.scene.schema import SceneBase
+from motes.scene.common import ItemError, SceneBase
+from motes.scene.kinds import SCENE_KINDS
 from motes.scene.toml_text import dumps, locate
 
 __all__ = ["LoadedScene", "SceneError", "apply_override", "builtin_scenes", "load_scene",
@@ -144,19 +144,54 @@ def _allowed_keys(model: type[SceneBase], path: tuple[str | int, ...]) -> list[s
     return sorted(getattr(current, "model_fields", {}))
 
 
-_TAGS = {"box", "lattice", "points", "gravity", "drag", "springs", "plane", "sphere",
-         "lennard_jones", "soft_repulsion", "buoyancy", "curl_noise", "vortex", "attractor"}
-"""Variant names pydantic puts into error locations of tagged unions."""
+def _item_at(data: Any, loc: tuple[str | int, ...]) -> Any:
+    """The raw TOML value at ``loc``, or None."""
+    for part in loc:
+        if isinstance(data, dict) and isinstance(part, str):
+            data = data.get(part)
+        elif isinstance(data, list) and isinstance(part, int) and 0 <= part < len(data):
+            data = data[part]
+        else:
+            return None
+    return data
 
 
-def _strip_tags(loc: tuple[str | int, ...]) -> tuple[str | int, ...]:
-    """Drop the union tag that follows a list index: (particles, 0, box, count) → (…, 0, count)."""
+def _tag_of(data: Any, loc: tuple[str | int, ...]) -> str | None:
+    """The tag (``kind`` or ``type``) of the list item at ``loc``, if it has one."""
+    item = _item_at(data, loc)
+    if isinstance(item, dict):
+        tag = item.get("kind", item.get("type"))
+        return tag if isinstance(tag, str) else None
+    return None
+
+
+def _key_path(data: dict[str, Any], loc: tuple[str | int, ...]
+              ) -> tuple[tuple[str | int, ...], str]:
+    """The TOML key path of an error location and its text.
+
+    Pydantic puts the variant of a tagged union after the list index ((particles, 0, box,
+    count)); it is not a key of the file, so it leaves the path (which stays what
+    ``--set`` takes) and is named after it: ``particles[0].count (box)``.
+    """
     kept: list[str | int] = []
+    tags: list[str] = []
     for index, part in enumerate(loc):
-        if index and isinstance(loc[index - 1], int) and part in _TAGS:
+        if index and isinstance(loc[index - 1], int) and isinstance(part, str) \
+                and part == _tag_of(data, tuple(kept)):
+            tags.append(part)
             continue
         kept.append(part)
-    return tuple(kept)
+    path = "".join(f"[{p}]" if isinstance(p, int) else f".{p}" for p in kept).lstrip(".")
+    if not tags and kept and isinstance(kept[-1], int):
+        tag = _tag_of(data, tuple(kept))
+        tags = [tag] if tag else []
+    elif not tags:
+        for end in range(len(kept), 0, -1):
+            if isinstance(kept[end - 1], int):
+                tag = _tag_of(data, tuple(kept[:end]))
+                tags = [tag] if tag else []
+                break
+    return tuple(kept), path + (f" ({tags[-1]})" if tags and path else "")
 
 
 _FILE_KEYS = (("meshes", "path"), ("porous", "mesh"), ("blocks", "mesh"))
@@ -192,21 +227,24 @@ def parse_scene(text: str, origin: str, overrides: tuple[str, ...] = (),
     if base is not None:
         _resolve_files(data, base)
     model_name = data.get("model", "particles")
-    if model_name not in SCENE_MODELS:
+    if model_name not in SCENE_KINDS:
         line = locate(text, ("model",))
         where = f"{origin}:{line}" if line else origin
         raise SceneError(f"{where}: model: unknown model {model_name!r}; allowed: "
-                         f"{', '.join(SCENE_MODELS)}")
-    model = SCENE_MODELS[model_name]
+                         f"{', '.join(SCENE_KINDS)}")
+    model = SCENE_KINDS[model_name]
     try:
         scene = model.model_validate(data)
     except ValidationError as error:
         first = error.errors()[0]
-        loc = _strip_tags(tuple(first["loc"]))
+        raw_loc = tuple(first["loc"])
+        cause = first.get("ctx", {}).get("error")
+        if isinstance(cause, ItemError):  # a scene-level check that names its item
+            raw_loc = raw_loc + cause.loc
+        loc, path = _key_path(data, raw_loc)
         line = locate(text, loc)
         where = f"{origin}:{line}" if line else origin
-        path = "".join(f"[{p}]" if isinstance(p, int) else f".{p}" for p in loc).lstrip(".")
-        detail = _describe(dict(first))
+        detail = str(cause) if isinstance(cause, ItemError) else _describe(dict(first))
         if first["type"] == "extra_forbidden":
             allowed = _allowed_keys(model, loc)
             if allowed:

@@ -29,7 +29,7 @@ def validate(
     """Check a scene file; print 'ok' or one line naming the problem."""
     with user_errors():
         loaded = load(scene, overrides)
-        count = getattr(loaded.scene, "particle_count", lambda: 0)()
+        count = loaded.scene.particle_count()
         typer.echo(f"ok: {loaded.origin}: {loaded.scene.name}, {count} particles")
 
 
@@ -46,9 +46,9 @@ def show(
 @app.command("schema")
 def schema() -> None:
     """Print the JSON Schema of scene files."""
-    from motes.scene.models import SCENE_MODELS
+    from motes.scene.kinds import SCENE_KINDS
 
-    schemas = {name: model.model_json_schema() for name, model in SCENE_MODELS.items()}
+    schemas = {name: model.model_json_schema() for name, model in SCENE_KINDS.items()}
     print_json(schemas if len(schemas) > 1 else next(iter(schemas.values())))
 
 

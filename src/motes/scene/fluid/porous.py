@@ -11,7 +11,7 @@ from motes.geometry.keyframes import Keyframes
 from motes.geometry.mesh import lattice_inside, load_mesh
 from motes.porous import MATERIALS, PorousBody
 from motes.porous.model import sample_arrays
-from motes.scene.fluid_schema import FluidScene, PorousSpec
+from motes.scene.fluid.schema import FluidScene, PorousSpec
 from motes.sph import fluid_block
 
 __all__ = ["porous_bodies", "porous_columns", "porous_models"]

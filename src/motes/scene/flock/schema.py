@@ -3,11 +3,15 @@
 from __future__ import annotations
 
 import math
-from typing import Annotated, ClassVar, Literal
+from typing import TYPE_CHECKING, Annotated, ClassVar, Literal, Union
 
+import numpy as np
+from numpy.typing import NDArray
 from pydantic import Field, model_validator
 
-from motes.scene.schema import (
+from motes.contact.colliders import Box, Plane, Sphere
+from motes.scene.built import box_edges
+from motes.scene.common import (
     Color,
     NonNegative,
     Positive,
@@ -17,6 +21,9 @@ from motes.scene.schema import (
     Unit,
     Vector,
 )
+
+if TYPE_CHECKING:
+    from motes.scene.built import BuiltScene
 
 __all__ = ["BoxObstacle", "FlockScene", "FlockSettings", "GoalSpec", "PlaneObstacle",
            "SphereObstacle", "VicsekScene", "WorldBox"]
@@ -59,6 +66,15 @@ class VicsekScene(SceneBase):
             raise ValueError(f"box ({self.box}) must be at least twice the radius "
                              f"({self.radius})")
         return self
+
+    def particle_count(self) -> int:
+        """Particles N."""
+        return self.count
+
+    def build(self) -> BuiltScene:
+        from motes.scene.flock.build import build_vicsek_scene
+
+        return build_vicsek_scene(self)
 
 
 class FlockSettings(Strict):
@@ -122,7 +138,25 @@ class GoalSpec(Strict):
     """Starting angle on the circle, degrees."""
 
 
-class SphereObstacle(Strict):
+class ObstacleBase(Strict):
+    """Base of every ``[[obstacles]]`` entry: it builds its shape and says what to draw."""
+
+    vector_fields: ClassVar[tuple[str, ...]] = ()
+
+    def build(self) -> Sphere | Plane | Box:
+        """The shape the boids steer around."""
+        raise NotImplementedError
+
+    def spheres(self, dim: int) -> list[list[float]]:
+        """Solid spheres to draw, rows (x, y, z, r)."""
+        return []
+
+    def segments(self, dim: int) -> NDArray[np.float64]:
+        """Edges to draw, (m, 2, 3)."""
+        return np.zeros((0, 2, 3))
+
+
+class SphereObstacle(ObstacleBase):
     """A solid sphere the boids steer around."""
 
     vector_fields: ClassVar[tuple[str, ...]] = ("center",)
@@ -130,8 +164,14 @@ class SphereObstacle(Strict):
     center: Vector
     radius: Positive
 
+    def build(self) -> Sphere | Plane | Box:
+        return Sphere(center=self.center, radius=self.radius, inside=False)
 
-class BoxObstacle(Strict):
+    def spheres(self, dim: int) -> list[list[float]]:
+        return [[*self.center, *([0.0] * (3 - dim)), self.radius]]
+
+
+class BoxObstacle(ObstacleBase):
     """A solid axis-aligned box the boids steer around."""
 
     vector_fields: ClassVar[tuple[str, ...]] = ("lower", "upper")
@@ -139,8 +179,22 @@ class BoxObstacle(Strict):
     lower: Vector
     upper: Vector
 
+    @model_validator(mode="after")
+    def _box(self) -> BoxObstacle:
+        if any(lo >= hi for lo, hi in zip(self.lower, self.upper, strict=False)):
+            raise ValueError("lower must be below upper on every axis")
+        return self
 
-class PlaneObstacle(Strict):
+    def build(self) -> Sphere | Plane | Box:
+        return Box(lower=self.lower, upper=self.upper, inside=False)
+
+    def segments(self, dim: int) -> NDArray[np.float64]:
+        corners = np.zeros((2, 3))
+        corners[0, :dim], corners[1, :dim] = self.lower, self.upper
+        return box_edges(corners)
+
+
+class PlaneObstacle(ObstacleBase):
     """A plane, solid behind its normal."""
 
     vector_fields: ClassVar[tuple[str, ...]] = ("point", "normal")
@@ -149,6 +203,15 @@ class PlaneObstacle(Strict):
     normal: Vector
     """Towards the side the boids fly on."""
 
+    @model_validator(mode="after")
+    def _normal(self) -> PlaneObstacle:
+        if not any(self.normal):
+            raise ValueError("normal must not be zero")
+        return self
+
+    def build(self) -> Sphere | Plane | Box:
+        return Plane(point=self.point, normal=self.normal)
+
 
 class WorldBox(Strict):
     """``[world]``: the box the flock lives in."""
@@ -156,9 +219,20 @@ class WorldBox(Strict):
     lower: Vector
     upper: Vector
 
+    @model_validator(mode="after")
+    def _box(self) -> WorldBox:
+        if any(lo >= hi for lo, hi in zip(self.lower, self.upper, strict=False)):
+            raise ValueError("lower must be below upper on every axis")
+        return self
 
-ObstacleSpec = Annotated[SphereObstacle | BoxObstacle | PlaneObstacle,
-                         Field(discriminator="type")]
+
+OBSTACLES = (SphereObstacle, BoxObstacle, PlaneObstacle)
+"""Every obstacle type; the ``type`` union below is derived from it."""
+
+if TYPE_CHECKING:
+    ObstacleSpec = ObstacleBase
+else:
+    ObstacleSpec = Annotated[Union[OBSTACLES], Field(discriminator="type")]  # noqa: UP007
 
 
 class FlockScene(SceneBase):
@@ -220,19 +294,13 @@ class FlockScene(SceneBase):
             raise ValueError("flock.min_speed exceeds flock.max_speed")
         if self.periodic and self.world is None:
             raise ValueError("periodic needs a world box")
-        boxes: list[tuple[str, BoxObstacle | WorldBox]] = [
-            (f"obstacles[{k}]", b) for k, b in enumerate(self.obstacles)
-            if isinstance(b, BoxObstacle)]
-        if self.world is not None:
-            boxes.append(("world", self.world))
-        for path, box in boxes:
-            if any(lo >= hi for lo, hi in zip(box.lower, box.upper, strict=True)):
-                raise ValueError(f"{path}: lower must be below upper on every axis")
-        for index, shape in enumerate(self.obstacles):
-            if isinstance(shape, PlaneObstacle) and not any(shape.normal):
-                raise ValueError(f"obstacles[{index}].normal must not be zero")
         return self
 
     def particle_count(self) -> int:
         """Boids in the scene."""
         return self.count
+
+    def build(self) -> BuiltScene:
+        from motes.scene.flock.build import build_flock_scene
+
+        return build_flock_scene(self)

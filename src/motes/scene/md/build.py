@@ -11,8 +11,7 @@ from motes.md.velocity import thermal_velocities
 from motes.neighbors.grid import Domain, NeighborSearch
 from motes.particles.system import ParticleSystem
 from motes.scene.built import BuiltScene
-from motes.scene.md_schema import MDScene
-from motes.scene.schema import SceneBase
+from motes.scene.md.schema import MDScene
 from motes.state import FieldSpec, Particles
 from motes.world import World
 from motes.world.simulation import Simulation
@@ -20,9 +19,8 @@ from motes.world.simulation import Simulation
 __all__ = ["build_md_scene"]
 
 
-def build_md_scene(scene: SceneBase) -> BuiltScene:
+def build_md_scene(scene: MDScene) -> BuiltScene:
     """Atoms on ``scene.lattice`` at ``scene.temperature`` (velocities from ``scene.seed``)."""
-    assert isinstance(scene, MDScene)
     position, upper = lattice(scene.lattice.kind, scene.lattice.density, scene.lattice.cells)
     n, dim = position.shape
     rng = np.random.default_rng(scene.seed)

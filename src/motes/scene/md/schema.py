@@ -2,11 +2,14 @@
 
 from __future__ import annotations
 
-from typing import Annotated, Literal
+from typing import TYPE_CHECKING, Annotated, Literal
 
 from pydantic import Field, model_validator
 
-from motes.scene.schema import NonNegative, Positive, SceneBase, Strict
+from motes.scene.common import NonNegative, Positive, SceneBase, Strict
+
+if TYPE_CHECKING:
+    from motes.scene.built import BuiltScene
 
 __all__ = ["LatticeSettings", "MDScene", "PairPotential"]
 
@@ -75,6 +78,11 @@ class MDScene(SceneBase):
             raise ValueError(f"steps ({self.steps}) must be a multiple of thermo_every "
                              f"({self.thermo_every})")
         return self
+
+    def build(self) -> BuiltScene:
+        from motes.scene.md.build import build_md_scene
+
+        return build_md_scene(self)
 
     def particle_count(self) -> int:
         """Atoms in the lattice."""

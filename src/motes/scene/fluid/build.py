@@ -21,10 +21,9 @@ from motes.particles.system import ParticleSystem
 from motes.porous import PorousBody
 from motes.porous.model import PorousModel
 from motes.rigid import KinematicObstacles
-from motes.scene.build_porous import porous_bodies, porous_columns
 from motes.scene.built import BuiltScene, box_edges
-from motes.scene.fluid_schema import FluidBlockSpec, FluidScene
-from motes.scene.schema import SceneBase
+from motes.scene.fluid.porous import porous_bodies, porous_columns
+from motes.scene.fluid.schema import FluidBlockSpec, FluidScene
 from motes.sph import (
     DFSPH,
     WCSPH,
@@ -189,9 +188,8 @@ def _tank_edges(scene: FluidScene) -> NDArray[np.float64]:
     return edges
 
 
-def build_fluid_scene(scene: SceneBase) -> BuiltScene:
+def build_fluid_scene(scene: FluidScene) -> BuiltScene:
     """Fluid blocks at rest (or moving) in the tank; gravity; the chosen pressure solver."""
-    assert isinstance(scene, FluidScene)
     dim, settings = scene.dim, scene.fluid
     gravity = _gravity(scene)
     lattice = SPHFluid(spacing=settings.spacing, dim=dim).lattice_volume

@@ -4,12 +4,15 @@ from __future__ import annotations
 
 import itertools
 import math
-from typing import Annotated, ClassVar, Literal
+from typing import TYPE_CHECKING, Annotated, ClassVar, Literal
 
 import numpy as np
 from pydantic import Field, model_validator
 
-from motes.scene.schema import Color, NonNegative, Positive, SceneBase, Strict, Unit, Vector
+from motes.scene.common import Color, NonNegative, Positive, SceneBase, Strict, Unit, Vector
+
+if TYPE_CHECKING:
+    from motes.scene.built import BuiltScene
 
 __all__ = ["ContainerSpec", "FluidBlockSpec", "FluidScene", "FluidSettings", "FluidStepping",
            "MeshBoundarySpec", "SphereBoundarySpec"]
@@ -225,8 +228,15 @@ class FluidScene(SceneBase):
     color: Color = Field(default_factory=lambda: [0.25, 0.55, 0.95])
     """Particle colour (when not coloured by a field)."""
 
+    def build(self) -> BuiltScene:
+        from motes.scene.fluid.build import build_fluid_scene
+
+        return build_fluid_scene(self)
+
     def particle_count(self) -> int:
-        """Fluid particles at the start (the blocks' lattices; inflows add more).
+        """Fluid particles at the start (the blocks' lattices; inflows add more), before
+        the cells within a spacing of a solid are cut away (so at most what a run starts
+        with).
 
         Counts the lattice of :func:`motes.sph.fluid_block` without importing the SPH
         kernels (validating a scene stays light).

@@ -12,14 +12,10 @@ from motes.neighbors.grid import Domain, NeighborSearch
 from motes.particles.projections import SpatialSort, SpeedLimit
 from motes.particles.system import ParticleSystem
 from motes.scene.built import BuiltScene, box_edges
-from motes.scene.flock_schema import (
-    BoxObstacle,
+from motes.scene.flock.schema import (
     FlockScene,
-    PlaneObstacle,
-    SphereObstacle,
     VicsekScene,
 )
-from motes.scene.schema import SceneBase
 from motes.state import FieldSpec, Particles
 from motes.world import World
 from motes.world.simulation import Simulation
@@ -46,9 +42,8 @@ def _flock_row(world: World, radius: float, domain: Domain | None
             "clusters": cluster_count(position, radius, domain)}
 
 
-def build_vicsek_scene(scene: SceneBase) -> BuiltScene:
+def build_vicsek_scene(scene: VicsekScene) -> BuiltScene:
     """N particles at random positions and headings (from ``scene.seed``) in the box."""
-    assert isinstance(scene, VicsekScene)
     rng = np.random.default_rng(scene.seed)
     particles = Particles(2, capacity=scene.count, fields={
         "color": FieldSpec(shape=(3,), default=0.8),
@@ -70,17 +65,8 @@ def build_vicsek_scene(scene: SceneBase) -> BuiltScene:
                       observables=lambda sim: _flock_row(sim, scene.radius, domain))
 
 
-def _obstacle(spec: SphereObstacle | BoxObstacle | PlaneObstacle) -> Sphere | Plane | Box:
-    if isinstance(spec, SphereObstacle):
-        return Sphere(center=spec.center, radius=spec.radius, inside=False)
-    if isinstance(spec, PlaneObstacle):
-        return Plane(point=spec.point, normal=spec.normal)
-    return Box(lower=spec.lower, upper=spec.upper, inside=False)
-
-
-def build_flock_scene(scene: SceneBase) -> BuiltScene:
+def build_flock_scene(scene: FlockScene) -> BuiltScene:
     """Boids with random headings in the start box, steering by ``[flock]``."""
-    assert isinstance(scene, FlockScene)
     dim, settings = scene.dim, scene.flock
     rng = np.random.default_rng(scene.seed)
     particles = Particles(dim, capacity=scene.count, fields={
@@ -91,7 +77,7 @@ def build_flock_scene(scene: SceneBase) -> BuiltScene:
     leader = (np.arange(scene.count) < scene.leaders).astype(np.float64)
     color = np.where(leader[:, None] > 0, scene.leader_color, scene.color)
     particles.add(position, velocity, 1.0, color=color, leader=leader)
-    obstacles: list[Sphere | Plane | Box] = [_obstacle(o) for o in scene.obstacles]
+    obstacles: list[Sphere | Plane | Box] = [o.build() for o in scene.obstacles]
     domain = None
     if scene.world is not None and scene.periodic:
         domain = Domain(lower=scene.world.lower, upper=scene.world.upper, periodic=[True] * dim)
@@ -115,14 +101,9 @@ def build_flock_scene(scene: SceneBase) -> BuiltScene:
         bounds[0, :dim], bounds[1, :dim] = scene.world.lower, scene.world.upper
     else:
         bounds[0, :dim], bounds[1, :dim] = scene.lower, scene.upper
-    spheres = np.array([[*s.center, *([0.0] * (3 - dim)), s.radius] for s in scene.obstacles
-                        if isinstance(s, SphereObstacle)], dtype=np.float64).reshape(-1, 4)
-    segments = [np.zeros((0, 2, 3))]
-    for shape in scene.obstacles:
-        if isinstance(shape, BoxObstacle):
-            corners = np.zeros((2, 3))
-            corners[0, :dim], corners[1, :dim] = shape.lower, shape.upper
-            segments.append(box_edges(corners))
+    spheres = np.array([row for s in scene.obstacles for row in s.spheres(dim)],
+                       dtype=np.float64).reshape(-1, 4)
+    segments = [np.zeros((0, 2, 3)), *(shape.segments(dim) for shape in scene.obstacles)]
     return BuiltScene(world=simulation, bounds=bounds, spheres=spheres,
                       segments=np.concatenate(segments), frames=run.frames,
                       checkpoint_every=run.checkpoint_every,

@@ -1,0 +1,1 @@
+"""The ``flock`` scene kind."""

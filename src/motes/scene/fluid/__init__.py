@@ -1,0 +1,1 @@
+"""The ``fluid`` scene kind."""

@@ -1,0 +1,1 @@
+"""The ``md`` scene kind."""
