@@ -4,12 +4,13 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 
 from motes.lab.methods import fixed_step_stepper, lab_methods
 from motes.lab.problems import PROBLEMS, HarmonicOscillator, KeplerOrbit
+from motes.lab.study import StudyTable
 from motes.ode.integrate import integrate
 
 __all__ = ["ConvergenceStudy", "MethodConvergence", "fit_order", "run_convergence"]
@@ -49,6 +50,25 @@ class ConvergenceStudy:
     t_end: float
     methods: dict[str, MethodConvergence]
     adaptive: dict[str, AdaptiveRun] = field(default_factory=dict)
+
+    has_plot: ClassVar[bool] = True
+
+    def tables(self) -> list[StudyTable]:
+        """Error at each step size and the fitted order, per method; adaptive runs below."""
+        steps = next(iter(self.methods.values())).h
+        rows = [[name, str(result.expected_order), f"{result.order:.3f}",
+                 *(f"{e:.3e}" for e in result.error)] for name, result in self.methods.items()]
+        notes = [f"adaptive {name}: " + ", ".join(
+            f"rtol={r:g}: error {e:.2e} in {n} evaluations"
+            for r, e, n in zip(run.rtol, run.error, run.nfev, strict=True))
+            for name, run in self.adaptive.items()]
+        return [StudyTable(title=f"Convergence on the {self.system} (t = {self.t_end:.4g})",
+                           columns=["method", "expected", "fitted order",
+                                    *(f"error h={h:.3g}" for h in steps)],
+                           rows=rows, notes=notes)]
+
+    def plot(self, path: Path) -> None:
+        plot_convergence(self, path)
 
     def to_json(self) -> dict[str, Any]:
         """The study as plain data (``{"methods": {"rk4": {"order": …}}}``)."""

@@ -14,13 +14,15 @@ import time
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["MARTIN_MOYCE", "FrontCurve", "front_curve", "martin_moyce", "plot_study",
-           "refinement_study", "study_json"]
+from motes.lab.study import StudyTable
+
+__all__ = ["MARTIN_MOYCE", "DamBreakStudy", "FrontCurve", "front_curve", "martin_moyce",
+           "plot_study", "refinement_study", "run_dam_break", "study_json"]
 
 MARTIN_MOYCE: dict[str, tuple[tuple[float, ...], tuple[float, ...]]] = {
     "a = 2.25 in": ((0.832, 1.219, 1.997, 2.547, 3.345, 4.034),
@@ -105,6 +107,41 @@ def refinement_study(resolutions: Sequence[int] = (20, 40, 80), solver: str = "d
                      until: float = 3.0) -> list[FrontCurve]:
     """One :func:`front_curve` per resolution (a / spacing)."""
     return [front_curve(r, solver, until) for r in resolutions]
+
+
+@dataclass(frozen=True)
+class DamBreakStudy:
+    """Front curves under refinement against Martin & Moyce."""
+
+    curves: list[FrontCurve]
+    solver: str
+    until: float
+    has_plot: ClassVar[bool] = True
+
+    def to_json(self) -> dict[str, Any]:
+        return study_json(self.curves, self.until)
+
+    def tables(self) -> list[StudyTable]:
+        """Deviation from the measured front at each measured time, per resolution."""
+        T, Z = martin_moyce(self.until)
+        runs = self.to_json()["runs"]
+        return [StudyTable(
+            title=f"dam-break-2d ({self.solver}): Z_motes / Z_measured − 1, a = {WIDTH} m",
+            columns=["a / spacing", "particles",
+                     *(f"T={t:.2f}\nZ={z:.2f}" for t, z in zip(T, Z, strict=True)), "wall s"],
+            rows=[[str(run["resolution"]), str(run["particles"]),
+                   *(f"{d:+.1%}" for d in run["deviation"]), f"{run['seconds']:.1f}"]
+                  for run in runs])]
+
+    def plot(self, path: Path) -> None:
+        plot_study(self.curves, path)
+
+
+def run_dam_break(resolutions: Sequence[int] = (20, 40), solver: str = "dfsph",
+                  until: float = 3.0) -> DamBreakStudy:
+    """The refinement study as a lab study."""
+    return DamBreakStudy(curves=refinement_study(resolutions, solver, until), solver=solver,
+                         until=until)
 
 
 def study_json(curves: Sequence[FrontCurve], until: float = 3.0) -> dict[str, Any]:

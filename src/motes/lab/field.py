@@ -10,12 +10,13 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 from numpy.typing import NDArray
 
 from motes.lab.methods import fixed_step_stepper, lab_methods
+from motes.lab.study import StudyTable
 from motes.ode.integrate import integrate
 
 __all__ = ["FieldStudy", "rotation_field", "run_field"]
@@ -48,6 +49,21 @@ class FieldStudy:
             name: float(np.max(np.abs(np.hypot(path[:, 0], path[:, 1]) - 1.0)))
             for name, path in self.trajectories.items()
         }
+
+    has_plot: ClassVar[bool] = True
+
+    def tables(self) -> list[StudyTable]:
+        """Final radius and the worst radius error per method (exact: 1)."""
+        final, worst = self.final_radius(), self.max_radius_error()
+        turns = self.t_end / (2.0 * np.pi)
+        return [StudyTable(
+            title=f"Rotation field, h = {self.dt:g}, {turns:g} turns (exact radius 1)",
+            columns=["method", "final radius", "max |r - 1|"],
+            rows=[[name, f"{final[name]:.6f}", f"{worst[name]:.3e}"]
+                  for name in self.trajectories])]
+
+    def plot(self, path: Path) -> None:
+        plot_field(self, path)
 
     def to_json(self) -> dict[str, Any]:
         return {

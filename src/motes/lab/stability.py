@@ -13,11 +13,12 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 
 from motes.lab.methods import fixed_step_stepper, lab_methods
+from motes.lab.study import StudyTable
 from motes.ode.base import Stepper
 from motes.ode.integrate import FunctionSystem
 
@@ -56,8 +57,34 @@ class StabilityStudy:
     k: float
     methods: dict[str, MethodStability]
 
+    has_plot: ClassVar[bool] = True
+
     def to_json(self) -> dict[str, Any]:
         return {"k": self.k, "methods": {name: vars(m) for name, m in self.methods.items()}}
+
+    def tables(self) -> list[StudyTable]:
+        """The limits per method, and how the runs at each step behaved."""
+        k = self.k
+
+        def limit(value: float | None) -> str:
+            return "never" if value is None else f"{value:.5g} = {value * k:.4g}/k"
+
+        limits = StudyTable(
+            title=f"Stability on x' = -kx, k = {k:g} (1/k = {1 / k:.4g}, 2/k = {2 / k:.4g})",
+            columns=["method", "test equation", "oscillates above h", "diverges above h"],
+            rows=[[name, m.equation, limit(m.oscillates_above), limit(m.diverges_above)]
+                  for name, m in self.methods.items()])
+        short = {"monotone": "mono", "oscillates": "osc", "diverges": "DIV"}
+        steps = next(iter(self.methods.values())).runs
+        runs = StudyTable(
+            title="Behaviour of runs at h (mono: decays monotonically, osc: oscillates)",
+            columns=["method", *(f"{run['h'] * k:.2g}/k" for run in steps)],
+            rows=[[name, *(short[r["behaviour"]] for r in m.runs)]
+                  for name, m in self.methods.items()])
+        return [limits, runs]
+
+    def plot(self, path: Path) -> None:
+        plot_stability(self, path)
 
 
 def _amplification(stepper: Stepper, k: float, h: float) -> float:

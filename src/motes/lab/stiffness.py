@@ -12,12 +12,14 @@ import math
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from pathlib import Path
+from typing import Any, ClassVar
 
 import numpy as np
 
 from motes.cloth import cloth_grid
 from motes.forces import DampedSprings, Gravity
+from motes.lab.study import StudyTable
 from motes.particles.system import ParticleSystem
 from motes.state import FieldSpec, Particles
 from motes.world.simulation import Simulation, SimulationError
@@ -71,6 +73,27 @@ class StiffnessStudy:
     counts: int
     duration: float
     methods: dict[str, MethodStiffness]
+
+    has_plot: ClassVar[bool] = False
+
+    def tables(self) -> list[StudyTable]:
+        """Stable or not at every step, the largest stable step and its cost, per method."""
+        steps = [r["dt"] for r in max(self.methods.values(), key=lambda m: len(m.runs)).runs]
+        rows = []
+        for name, result in self.methods.items():
+            marks = {r["dt"]: ("ok" if r["stable"] else "BLOWS UP") for r in result.runs}
+            best, cost = result.largest_stable, result.cost_at_largest
+            rows.append([name, *(marks.get(dt, "-") for dt in steps),
+                         "none" if best is None else f"{best:.3g} s",
+                         "-" if cost is None else f"{cost:.3g}"])
+        return [StudyTable(
+            title=f"{self.counts}×{self.counts} cloth, k_s = {self.stiffness:g} N/m, 0.5 g "
+                  f"nodes, {self.duration:g} s per run",
+            columns=["method", *(f"1/{1 / dt:.0f} s" for dt in steps), "largest stable dt",
+                     "wall s per simulated s"], rows=rows)]
+
+    def plot(self, path: Path) -> None:
+        raise ValueError("the stiffness study has no figure")
 
     def to_json(self) -> dict[str, Any]:
         return {"stiffness": self.stiffness, "counts": self.counts, "duration": self.duration,
