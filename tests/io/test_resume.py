@@ -90,6 +90,7 @@ def test_fused_path_is_thread_count_independent(tmp_path):
         np.testing.assert_array_equal(a.arrays["position"], b.arrays["position"])
 
 
+@pytest.mark.slow
 def test_sigkill_leaves_every_finished_frame_readable(tmp_path):
     out = tmp_path / "killed"
     process = subprocess.Popen(

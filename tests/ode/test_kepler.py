@@ -33,6 +33,7 @@ def test_symplectic_energy_error_stays_bounded_over_1000_orbits(method):
     assert per_orbit[899:].max() <= 1.1 * per_orbit[0]
 
 
+@pytest.mark.slow
 def test_rk4_energy_drifts_linearly():
     per_orbit = _energy_error_by_orbit("rk4", 1000)
     # Drift ∝ t: ten times the orbits, about ten times the error.

@@ -77,6 +77,7 @@ def _stall_height(material: PorousMaterial, seconds: float) -> tuple[float, floa
     return half_time, _wetted_length(body)
 
 
+@pytest.mark.slow
 def test_capillary_rise_stalls_where_suction_balances_gravity():
     fine = MATERIALS["sponge"]
     coarse = fine.with_(permeability=4 * fine.permeability)

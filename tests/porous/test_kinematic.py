@@ -17,6 +17,7 @@ COARSE = ("fluid.spacing=0.01", "simulation.checkpoint_every=1000")
 """The dunk scene at 1 cm (its pool 50 × 11 cm, its sponge 20 × 6 cm)."""
 
 
+@pytest.mark.slow
 def test_a_sunk_block_raises_the_pool_by_its_volume_over_the_width(tmp_path):
     # The sponge made non-absorbent and lowered 16 cm into the 11 cm pool, wholly under:
     # the water around it rises by its area over the tank's width, 0.2 × 0.06 / 0.5 m.
@@ -40,6 +41,7 @@ def _rows(out):
         return list(csv.DictReader(handle))
 
 
+@pytest.mark.slow
 def test_a_dunked_sponge_keeps_the_books_carries_water_out_and_drips(tmp_path):
     run_scene(load_scene("dunk", (*COARSE, "simulation.frames=100")), tmp_path)
     rows = _rows(tmp_path)

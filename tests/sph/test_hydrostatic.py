@@ -76,6 +76,7 @@ def _bottom_pressures(solver: PressureSolver, particles: Particles) -> list[floa
     return record
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", sorted(PRESSURE_SOLVERS))
 def test_column_at_rest_holds_density_pressure_and_walls(name):
     simulation, fluid = _column(SOLVERS[name])
@@ -99,6 +100,7 @@ def test_column_at_rest_holds_density_pressure_and_walls(name):
     assert abs(fluid.volume() / (WIDTH * HEIGHT) - 1.0) < 0.01
 
 
+@pytest.mark.slow
 def test_tight_dfsph_solve_holds_every_steps_pressure():
     solver = DFSPH(density_tolerance=1e-6, max_iterations=200)
     simulation, _ = _column(solver)

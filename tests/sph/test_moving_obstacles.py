@@ -17,6 +17,7 @@ from motes.scene.load import load_scene
 COARSE = ("fluid.spacing=0.01", "simulation.checkpoint_every=1000")
 
 
+@pytest.mark.slow
 def test_a_sunk_cylinder_raises_the_pool_by_its_area_over_the_width(tmp_path):
     # A 0.5 m tank, a 14 cm pool, a cylinder of radius 5 cm lowered from above until its
     # centre is 7 cm up (5 mm spacing). The samples are the cylinder's surface and the

@@ -37,6 +37,7 @@ def _rows(path: Path) -> list[dict[str, str]]:
         return list(csv.DictReader(file))
 
 
+@pytest.mark.slow
 def test_twelve_runs_on_two_workers_equal_serial_runs_bit_for_bit(tmp_path):
     from distributed import Client, LocalCluster
 
@@ -95,6 +96,7 @@ def _finished(out: Path) -> list[Path]:
     return sorted(p for p in out.glob("r*") if (p / "result.json").is_file())
 
 
+@pytest.mark.slow
 def test_interrupt_and_rerun_skips_finished_runs(tmp_path):
     out = tmp_path / "sweep"
     command = _motes("sweep", "vicsek", "--param", "noise=0:3:6", "--workers", "1",
@@ -128,6 +130,7 @@ def _free_port() -> int:
         return int(probe.getsockname()[1])
 
 
+@pytest.mark.slow
 def test_real_scheduler_survives_a_killed_worker(tmp_path):
     """``dask scheduler`` + two ``dask worker`` processes; one is SIGKILLed mid-sweep."""
     port = _free_port()

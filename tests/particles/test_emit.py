@@ -104,6 +104,7 @@ def test_lifetimes_are_honoured_and_the_steady_state_is_rate_times_lifetime():
     assert steady.mean() == pytest.approx(2000.0 * 0.5, rel=0.03)
 
 
+@pytest.mark.slow
 def test_memory_stays_flat_in_a_steady_state():
     system = _fountain()
     simulation = Simulation(system=system, method="symplectic_euler", dt=0.002, fps=50)

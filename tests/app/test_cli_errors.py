@@ -149,4 +149,4 @@ def test_help_is_quick_to_import():
 
 
 def test_module_entry_point_exists():
-    assert (Path(__file__).parents[1] / "src" / "motes" / "__main__.py").exists()
+    assert (Path(__file__).parents[2] / "src" / "motes" / "__main__.py").exists()

@@ -53,6 +53,7 @@ def _chain(links=20, length=0.1):
     return system, solver
 
 
+@pytest.mark.slow
 def test_bead_on_wire_drift_stays_below_1e_minus_6_over_ten_thousand_steps():
     simulation, solver = _bead(1e-3)
     worst = 0.0
@@ -65,6 +66,7 @@ def test_bead_on_wire_drift_stays_below_1e_minus_6_over_ten_thousand_steps():
     assert solver.last_solve is not None and solver.last_solve.converged
 
 
+@pytest.mark.slow
 def test_twenty_link_rod_chain_drift_stays_below_1e_minus_6_over_ten_thousand_steps():
     system, _ = _chain()
     simulation = Simulation(system=system, method="rk4", dt=5e-4, fps=2000.0)
