@@ -10,7 +10,7 @@ import math
 import numba as nb
 import numpy as np
 
-from motes.neighbors._kernels import _nearest_image, minimum_image
+from motes.neighbors.images import minimum_image, nearest_image
 
 # Slots of the packed steering parameters (see motes.boids.flock.Flock._parameters).
 RADIUS, COS_HALF_FOV, SEPARATION_RADIUS, MAX_SPEED, MAX_ACCEL = 0, 1, 2, 3, 4
@@ -399,9 +399,9 @@ def vicsek_headings(position, velocity, ids, starts, indices, periodic, box, rad
             d0 = position[j, 0] - position[i, 0]
             d1 = position[j, 1] - position[i, 1]
             if periodic[0]:
-                d0 = _nearest_image(d0, box[0])
+                d0 = nearest_image(d0, box[0])
             if periodic[1]:
-                d1 = _nearest_image(d1, box[1])
+                d1 = nearest_image(d1, box[1])
             if d0 * d0 + d1 * d1 < radius_sq:
                 sx += velocity[j, 0]
                 sy += velocity[j, 1]

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
-from motes.neighbors._kernels import image_lengths, nearest
+from motes.neighbors.images import image_lengths, nearest
 
 
 @nb.njit(parallel=True, fastmath=True, cache=True)

@@ -11,7 +11,8 @@ from motes.ode import _kernels
 from motes.ode.adaptive import EmbeddedRK, initial_step
 from motes.ode.base import StateSystem, Stepper
 
-__all__ = ["AdvanceStats", "NonFiniteStateError", "StepSizeCollapseError", "advance"]
+__all__ = ["AdvanceStats", "NonFiniteStateError", "StepSizeCollapseError", "advance",
+           "all_finite"]
 
 PostStep = Callable[[float, float], bool]
 """Called after each accepted step with ``(t, dt)``; returns True if it changed the state."""
@@ -44,6 +45,11 @@ class AdvanceStats:
     accepted: int = 0
     rejected: int = 0
     nfev: int = 0
+
+
+def all_finite(y: np.ndarray) -> bool:
+    """Whether every entry of a state vector is finite (a compiled early-exit scan)."""
+    return bool(_kernels.all_finite(y))
 
 
 def _close(a: float, b: float) -> bool:

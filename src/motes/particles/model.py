@@ -8,9 +8,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from motes.ode import _kernels as ode_kernels
 from motes.ode.base import Stepper
-from motes.ode.driver import NonFiniteStateError, advance
+from motes.ode.driver import NonFiniteStateError, advance, all_finite
 from motes.ode.registry import get_stepper
 from motes.particles.system import ParticleSystem
 from motes.world.model import Model
@@ -131,7 +130,7 @@ class ParticleModel(Model):
 
     def _accept(self, y_new: NDArray[np.float64], t: float, h: float,
                 dt_next: float | None) -> None:
-        if not ode_kernels.all_finite(y_new):
+        if not all_finite(y_new):
             raise NonFiniteStateError(f"state became non-finite in the step from t={t:.6g}")
         self.system.set_state(y_new)
         self.steps += 1
