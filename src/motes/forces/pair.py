@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from motes.forces import _pair_kernels
+from motes.forces import _kernels
 from motes.forces.base import ForceContext
 
 __all__ = ["LennardJones", "RadialPairForce", "SoftRepulsion", "periodic_box", "three_columns"]
@@ -52,7 +52,7 @@ class RadialPairForce:
 
     How to add a pair force: subclass, give ``range`` (the cutoff passed to
     ``ctx.neighbors``) and ``_kernel(position, starts, indices, periodic, box, forces,
-    energy, virial)`` calling a Numba kernel in ``_pair_kernels`` that adds forces for (n, 3)
+    energy, virial)`` calling a Numba kernel in ``_kernels`` that adds forces for (n, 3)
     positions and writes each particle's share of pair energy and virial.
     """
 
@@ -129,7 +129,7 @@ class LennardJones(RadialPairForce):
 
     def _kernel(self, *arrays: NDArray[Any]) -> None:
         position, starts, indices, periodic, box, forces, energy, virial = arrays
-        _pair_kernels.lennard_jones(position, starts, indices, periodic, box,
+        _kernels.lennard_jones(position, starts, indices, periodic, box,
                                     float(self.epsilon), float(self.sigma), float(self.cutoff),
                                     self.energy_shift, forces, energy, virial)
 
@@ -159,6 +159,6 @@ class SoftRepulsion(RadialPairForce):
 
     def _kernel(self, *arrays: NDArray[Any]) -> None:
         position, starts, indices, periodic, box, forces, energy, virial = arrays
-        _pair_kernels.soft_repulsion(position, starts, indices, periodic, box,
+        _kernels.soft_repulsion(position, starts, indices, periodic, box,
                                      float(self.stiffness), float(self.radius), forces, energy,
                                      virial)
