@@ -1,5 +1,7 @@
-"""Solid bodies as world models: today kinematic (keyframed) obstacles."""
+"""Solid bodies as world models: dynamic rigid bodies and kinematic (keyframed) obstacles."""
 
+from motes.rigid.bodies import RigidBodies
 from motes.rigid.kinematic import KinematicObstacles
+from motes.rigid.mass import MassProperties
 
-__all__ = ["KinematicObstacles"]
+__all__ = ["KinematicObstacles", "MassProperties", "RigidBodies"]

@@ -1,0 +1,234 @@
+"""RigidBodies: dynamic rigid bodies as a world model (Baraff, *Physically Based Modeling:
+Rigid Body Simulation*, SIGGRAPH course notes).
+
+State per body: centre of mass x, orientation (a unit quaternion q = (w, x, y, z) in 3-D,
+an angle θ in 2-D), linear velocity v and angular velocity ω (world frame). Loads come from
+gravity and from couplings (:meth:`RigidBodies.add_loads`: forces at points, e.g. a fluid's
+pressure on boundary samples), summed into a force and a torque about the centre of mass
+and cleared after each step.
+
+One step of symplectic Euler: ``v ← v + h (g + F/m)``, then ω from the body-frame Euler
+equation ``I ω̇ + ω × I ω = τ`` taken implicitly with one Newton step (the gyroscopic term
+explicit gains energy and blows up a fast-spinning asymmetric body; Catto 2015, *Numerical
+methods*, GDC), then ``x ← x + h v`` and ``q ← exp(h ω/2) ⊗ q`` (renormalised).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from motes.rigid.mass import MassProperties
+from motes.world.model import Model
+
+__all__ = ["RigidBodies", "quaternion_matrix"]
+
+
+def quaternion_matrix(q: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Rotation matrix of a unit quaternion (w, x, y, z), shape (3, 3)."""
+    w, x, y, z = q
+    return np.array([
+        [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+        [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+        [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
+
+
+def _rotation_quaternion(rotation: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``exp(r/2)``: the unit quaternion of a rotation vector r (axis × angle)."""
+    angle = float(np.linalg.norm(rotation))
+    if angle < 1e-300:
+        return np.array([1.0, 0.0, 0.0, 0.0])
+    axis = rotation / angle
+    return np.concatenate([[np.cos(0.5 * angle)], np.sin(0.5 * angle) * axis])
+
+
+def _multiply(a: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Hamilton product a ⊗ b."""
+    w1, x1, y1, z1 = a
+    w2, x2, y2, z2 = b
+    return np.array([w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2,
+                     w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
+                     w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2,
+                     w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2])
+
+
+def _skew(a: NDArray[np.float64]) -> NDArray[np.float64]:
+    return np.array([[0.0, -a[2], a[1]], [a[2], 0.0, -a[0]], [-a[1], a[0], 0.0]])
+
+
+class RigidBodies(Model):
+    """Rigid bodies in 2-D or 3-D.
+
+    Parameters
+    ----------
+    properties : sequence of MassProperties
+        Each body's mass and inertia (:mod:`motes.rigid.mass`).
+    position : array_like, shape (k, d)
+        Centres of mass, m.
+    orientation : array_like, optional
+        3-D: unit quaternions (k, 4) as (w, x, y, z); 2-D: angles (k,), rad. Default: none.
+    velocity : array_like, shape (k, d), optional
+        m/s.
+    angular_velocity : array_like, optional
+        3-D: (k, 3) in the world frame, rad/s; 2-D: (k,).
+    gravity : array_like, shape (d,)
+        m/s².
+    max_step : float
+        The largest step the bodies take (their :meth:`stable_dt`), s.
+    name : str
+    """
+
+    def __init__(self, properties: Sequence[MassProperties], position: ArrayLike, *,
+                 orientation: ArrayLike | None = None, velocity: ArrayLike | None = None,
+                 angular_velocity: ArrayLike | None = None, gravity: ArrayLike | None = None,
+                 max_step: float = 1e-3, name: str = "bodies") -> None:
+        self.name, self.properties = name, list(properties)
+        self.position = np.array(position, dtype=np.float64, ndmin=2)
+        count, self.dim = self.position.shape
+        if self.dim not in (2, 3) or count != len(self.properties) or count == 0:
+            raise ValueError("rigid bodies need positions (k, 2) or (k, 3), one per body")
+        if not max_step > 0:
+            raise ValueError(f"max_step must be > 0, got {max_step}")
+        self.max_step = max_step
+        self.mass_of = np.array([p.mass for p in self.properties])
+        self.velocity = (np.zeros_like(self.position) if velocity is None
+                         else np.array(velocity, dtype=np.float64).reshape(count, self.dim))
+        spin_shape: tuple[int, ...] = (count, 3) if self.dim == 3 else (count,)
+        self.angular_velocity = (np.zeros(spin_shape) if angular_velocity is None else
+                                 np.array(angular_velocity, dtype=np.float64).reshape(spin_shape))
+        if self.dim == 3:
+            self.orientation = (np.tile([1.0, 0.0, 0.0, 0.0], (count, 1)) if orientation is None
+                                else np.array(orientation, dtype=np.float64).reshape(count, 4))
+            self.orientation /= np.linalg.norm(self.orientation, axis=1, keepdims=True)
+        else:
+            self.orientation = (np.zeros(count) if orientation is None
+                                else np.array(orientation, dtype=np.float64).reshape(count))
+        self.gravity = (np.zeros(self.dim) if gravity is None
+                        else np.asarray(gravity, dtype=np.float64).reshape(self.dim))
+        self.force = np.zeros_like(self.position)
+        self.torque = np.zeros(spin_shape)
+        self.t = 0.0
+
+    @property
+    def count_of_bodies(self) -> int:
+        """Bodies."""
+        return len(self.properties)
+
+    def rotation(self, body: int) -> NDArray[np.float64]:
+        """Body-to-world rotation of one body, (d, d)."""
+        if self.dim == 2:
+            c, s = np.cos(self.orientation[body]), np.sin(self.orientation[body])
+            return np.array([[c, -s], [s, c]])
+        return quaternion_matrix(self.orientation[body])
+
+    def world_inertia(self, body: int) -> NDArray[np.float64] | float:
+        """``R I_body Rᵀ`` (3-D) or the polar moment (2-D)."""
+        inertia = self.properties[body].inertia
+        if self.dim == 2:
+            return float(inertia)
+        rotation = self.rotation(body)
+        return np.asarray(rotation @ inertia @ rotation.T)
+
+    def add_loads(self, body: NDArray[np.int64], force: NDArray[np.float64],
+                  point: NDArray[np.float64]) -> None:
+        """Add forces (n, d), N, acting at world points (n, d) on bodies ``body`` (n,)."""
+        np.add.at(self.force, body, force)
+        arm = point - self.position[body]
+        if self.dim == 2:
+            np.add.at(self.torque, body, arm[:, 0] * force[:, 1] - arm[:, 1] * force[:, 0])
+        else:
+            np.add.at(self.torque, body, np.cross(arm, force))
+
+    def stable_dt(self) -> float:
+        return self.max_step
+
+    def step(self, t: float, dt: float) -> None:
+        self.velocity += dt * (self.gravity + self.force / self.mass_of[:, None])
+        for k, props in enumerate(self.properties):
+            if self.dim == 2:
+                self.angular_velocity[k] += dt * self.torque[k] / float(props.inertia)
+                continue
+            rotation = quaternion_matrix(self.orientation[k])
+            inertia = np.asarray(props.inertia)
+            omega = rotation.T @ self.angular_velocity[k]  # body frame
+            torque = rotation.T @ self.torque[k]
+            # One Newton step on I (ω₁ − ω₀) + h ω₁ × I ω₁ = h τ from ω₀ (Catto 2015).
+            residual = dt * (np.cross(omega, inertia @ omega) - torque)
+            jacobian = inertia + dt * (_skew(omega) @ inertia - _skew(inertia @ omega))
+            omega = omega - np.linalg.solve(jacobian, residual)
+            self.angular_velocity[k] = rotation @ omega
+        self.position += dt * self.velocity
+        if self.dim == 2:
+            self.orientation += dt * self.angular_velocity
+        else:
+            for k in range(self.count_of_bodies):
+                turned = _multiply(_rotation_quaternion(dt * self.angular_velocity[k]),
+                                   self.orientation[k])
+                self.orientation[k] = turned / np.linalg.norm(turned)
+        self.force.fill(0.0)
+        self.torque.fill(0.0)
+        self.t = t + dt
+        self.steps += 1
+
+    def state_dict(self) -> dict[str, Any]:
+        return {"time": self.t, "steps": self.steps, "position": self.position.copy(),
+                "orientation": self.orientation.copy(), "velocity": self.velocity.copy(),
+                "angular_velocity": self.angular_velocity.copy()}
+
+    def load_state_dict(self, state: dict[str, Any]) -> None:
+        self.t, self.steps = float(state["time"]), int(state["steps"])
+        for key in ("position", "orientation", "velocity", "angular_velocity"):
+            getattr(self, key)[...] = np.asarray(state[key], dtype=np.float64)
+
+    def count(self) -> int:
+        return self.count_of_bodies
+
+    def frame_arrays(self) -> dict[str, NDArray[Any]]:
+        """``pose`` (2-D: x, y, θ; 3-D: x, y, z, qw, qx, qy, qz), ``velocity`` (linear then
+        angular) and the centres of mass as ``position``."""
+        spin = self.angular_velocity.reshape(self.count_of_bodies, -1)
+        return {"position": self.position.copy(),
+                "pose": np.hstack([self.position,
+                                   self.orientation.reshape(self.count_of_bodies, -1)]),
+                "velocity": np.hstack([self.velocity, spin])}
+
+    def mass(self) -> float:
+        return float(self.mass_of.sum())
+
+    def momentum(self) -> NDArray[np.float64]:
+        return np.asarray(self.mass_of @ self.velocity)
+
+    def angular_momentum(self) -> NDArray[np.float64] | float:
+        """``Σ x × m v + I ω`` about the origin, kg m²/s (a scalar in 2-D)."""
+        total: Any = 0.0 if self.dim == 2 else np.zeros(3)
+        for k in range(self.count_of_bodies):
+            x, p = self.position[k], self.mass_of[k] * self.velocity[k]
+            spin = self.world_inertia(k) @ self.angular_velocity[k] if self.dim == 3 else (
+                self.world_inertia(k) * self.angular_velocity[k])
+            orbital = np.cross(x, p) if self.dim == 3 else x[0] * p[1] - x[1] * p[0]
+            total = total + orbital + spin
+        return total
+
+    def kinetic_energy(self) -> float:
+        energy = 0.5 * float(np.sum(self.mass_of * np.einsum("ij,ij->i", self.velocity,
+                                                               self.velocity)))
+        for k in range(self.count_of_bodies):
+            omega = self.angular_velocity[k]
+            inertia = self.world_inertia(k)
+            energy += 0.5 * float(omega @ inertia @ omega if self.dim == 3
+                                  else inertia * omega * omega)
+        return energy
+
+    def potential_energy(self, t: float = 0.0) -> float:
+        return -float(np.sum(self.mass_of * (self.position @ self.gravity)))
+
+    def diagnostics(self, t: float) -> dict[str, float | int]:
+        """Each body's mass and height (``body<k>_mass``, ``body<k>_height``)."""
+        row: dict[str, float | int] = {}
+        for k in range(self.count_of_bodies):
+            row[f"body{k}_mass"] = float(self.mass_of[k])
+            row[f"body{k}_height"] = float(self.position[k, -1])
+        return row
