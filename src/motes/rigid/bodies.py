@@ -21,6 +21,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from motes.geometry.samples import BoundarySamples
 from motes.rigid.mass import MassProperties
 from motes.world.model import Model
 
@@ -78,13 +79,23 @@ class RigidBodies(Model):
         m/s².
     max_step : float
         The largest step the bodies take (their :meth:`stable_dt`), s.
+    samples : sequence of array_like, shape (m_k, d), optional
+        Boundary samples of each body in its own frame (about its centre of mass), m: what
+        a fluid sees of it (:meth:`boundary_samples`).
+    sample_volume : sequence of array_like, shape (m_k,), optional
+        Their Akinci volumes Ψ, m^d (constant: the body is rigid; samples of other solids
+        within reach are not counted).
+    sample_spacing : float, optional
+        The samples' spacing, m: :meth:`stable_dt` keeps them within 0.4 of it a step.
     name : str
     """
 
     def __init__(self, properties: Sequence[MassProperties], position: ArrayLike, *,
                  orientation: ArrayLike | None = None, velocity: ArrayLike | None = None,
                  angular_velocity: ArrayLike | None = None, gravity: ArrayLike | None = None,
-                 max_step: float = 1e-3, name: str = "bodies") -> None:
+                 max_step: float = 1e-3, samples: Sequence[ArrayLike] | None = None,
+                 sample_volume: Sequence[ArrayLike] | None = None,
+                 sample_spacing: float | None = None, name: str = "bodies") -> None:
         self.name, self.properties = name, list(properties)
         self.position = np.array(position, dtype=np.float64, ndmin=2)
         count, self.dim = self.position.shape
@@ -111,6 +122,17 @@ class RigidBodies(Model):
         self.force = np.zeros_like(self.position)
         self.torque = np.zeros(spin_shape)
         self.t = 0.0
+        self.samples = [np.asarray(s, dtype=np.float64).reshape(-1, self.dim)
+                        for s in (samples or [])]
+        if self.samples and len(self.samples) != count:
+            raise ValueError("give boundary samples for every body or for none")
+        volumes = sample_volume if sample_volume is not None else [
+            np.zeros(len(s)) for s in self.samples]
+        self.sample_volume = np.concatenate(
+            [np.asarray(v, dtype=np.float64).reshape(-1) for v in volumes] or [np.zeros(0)])
+        self.owner = np.concatenate([np.full(len(s), k) for k, s in enumerate(self.samples)]
+                                    or [np.zeros(0, dtype=np.int64)])
+        self.sample_spacing = sample_spacing
 
     @property
     def count_of_bodies(self) -> int:
@@ -142,8 +164,31 @@ class RigidBodies(Model):
         else:
             np.add.at(self.torque, body, np.cross(arm, force))
 
+    def boundary_samples(self) -> BoundarySamples:
+        """Every body's samples at its current pose: ``x + R s`` moving at ``v + ω × R s``."""
+        positions, velocities = [], []
+        for k, rest in enumerate(self.samples):
+            arm = rest @ self.rotation(k).T
+            positions.append(self.position[k] + arm)
+            if self.dim == 2:
+                spin = self.angular_velocity[k] * np.column_stack([-arm[:, 1], arm[:, 0]])
+            else:
+                spin = np.cross(self.angular_velocity[k], arm)
+            velocities.append(self.velocity[k] + spin)
+        empty = np.zeros((0, self.dim))
+        return BoundarySamples(position=np.concatenate(positions or [empty]),
+                               velocity=np.concatenate(velocities or [empty]),
+                               volume=self.sample_volume, owner=self.owner)
+
     def stable_dt(self) -> float:
-        return self.max_step
+        """``max_step``, and with samples the step that moves none of them more than 0.4 of
+        their spacing (the fluid's CFL rule, applied to the solid)."""
+        if not self.samples or self.sample_spacing is None:
+            return self.max_step
+        speed = float(np.abs(self.boundary_samples().velocity).max(initial=0.0)) * np.sqrt(
+            self.dim)
+        return min(self.max_step, 0.4 * self.sample_spacing / speed) if speed > 0 else (
+            self.max_step)
 
     def step(self, t: float, dt: float) -> None:
         self.velocity += dt * (self.gravity + self.force / self.mass_of[:, None])

@@ -356,3 +356,25 @@ def max_speed(velocity):
         if square > largest:
             largest = square
     return math.sqrt(largest)
+
+
+@nb.njit(parallel=True, fastmath=True, cache=True)
+def boundary_pair_forces(mass, coefficient, boundary_volume, n_fluid, starts, indices,
+                         gradients, out):
+    """Force on each boundary sample b from each fluid neighbour i, per listed pair:
+    ``f_ib = m_i c_i V_b ∇W_ib`` — minus the force the sample's pressure put on the
+    particle (Akinci et al. 2012: equal and opposite). ``c_i`` is the solver's pressure
+    coefficient of the particle; fluid–fluid pairs get zero. ``out`` is (pairs, 3)."""
+    for i in nb.prange(n_fluid):
+        scale = mass[i] * coefficient[i]
+        for q in range(starts[i], starts[i + 1]):
+            j = indices[q]
+            if j < n_fluid:
+                out[q, 0] = 0.0
+                out[q, 1] = 0.0
+                out[q, 2] = 0.0
+            else:
+                weight = scale * boundary_volume[j - n_fluid]
+                out[q, 0] = weight * gradients[q, 0]
+                out[q, 1] = weight * gradients[q, 1]
+                out[q, 2] = weight * gradients[q, 2]

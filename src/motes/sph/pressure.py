@@ -56,6 +56,11 @@ class PressureSolver(ABC):
         """Numbers worth logging about the last step (iterations, residuals)."""
         return {}
 
+    def boundary_forces(self, hood: Neighbourhood) -> NDArray[np.float64]:
+        """The pressure force the fluid put on each boundary sample in the last step,
+        (m, 3), N: minus what the samples' pressure did to the fluid, pair by pair."""
+        raise NotImplementedError(f"{self.name} does not report forces on boundaries")
+
     def get_state(self) -> dict[str, Any]:
         """What the solver carries between steps, for checkpoints."""
         return {}
@@ -117,6 +122,12 @@ class WCSPH(PressureSolver):
 
     def max_step(self, spacing: float) -> float:
         return self.courant * spacing / self.sound_speed
+
+    def boundary_forces(self, hood: Neighbourhood) -> NDArray[np.float64]:
+        # a_i from sample b is −ρ0 V_b (p_i/ρ_i² + p_i/ρ0²) ∇W_ib (mirrored pressure).
+        rest = hood.rest_density
+        coefficient = rest * (self.pressure / hood.density**2 + self.pressure / rest**2)
+        return _sample_forces(hood, coefficient)
 
 
 @dataclass(kw_only=True)
@@ -344,6 +355,17 @@ class DFSPH(PressureSolver):
         # Δv = −Δt Σ m_j/ρ0 (κ̂_i + κ̂_j) ∇W matches −Δt Σ m_j (p_i/ρ_i² + p_j/ρ_j²) ∇W.
         self.pressure = self._density_pressure * hood.density**2 / hood.rest_density
 
+    def boundary_forces(self, hood: Neighbourhood) -> NDArray[np.float64]:
+        # Both solves moved particle i by −(1/Δt) V_b 2 k_i ∇W_ib with k = κ̂ Δt² in all
+        # (warm start and every iteration's change add up to the final k): a force
+        # −m_i V_b 2 κ̂_i ∇W_ib.
+        if hood.n == 0 or self._density_pressure.shape[0] != hood.n:
+            return np.zeros((len(hood.boundary_volume), 3))
+        memory = self._density_pressure.copy()
+        if self._divergence_pressure.shape[0] == hood.n:
+            memory += self._divergence_pressure
+        return _sample_forces(hood, 2.0 * memory)
+
     def summary(self) -> dict[str, Any]:
         return {"density_iterations": self.density_iterations,
                 "divergence_iterations": self.divergence_iterations,
@@ -363,6 +385,19 @@ class DFSPH(PressureSolver):
         self._density_pressure = np.zeros(0)
         self._divergence_pressure = np.zeros(0)
         self._ids = np.zeros(0, np.int64)
+
+
+def _sample_forces(hood: Neighbourhood, coefficient: NDArray[np.float64]
+                   ) -> NDArray[np.float64]:
+    """Sum the per-pair reactions ``m_i c_i V_b ∇W_ib`` onto the samples, (m, 3)."""
+    pairs = np.empty((hood.indices.shape[0], 3))
+    _kernels.boundary_pair_forces(hood.mass, np.ascontiguousarray(coefficient),
+                                  hood.boundary_volume, hood.n, hood.starts, hood.indices,
+                                  hood.gradients, pairs)
+    forces = np.zeros((len(hood.boundary_volume), 3))
+    touching = hood.indices >= hood.n
+    np.add.at(forces, hood.indices[touching] - hood.n, pairs[touching])
+    return forces
 
 
 PRESSURE_SOLVERS: dict[str, type[PressureSolver]] = {"wcsph": WCSPH, "dfsph": DFSPH}

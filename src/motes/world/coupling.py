@@ -9,7 +9,9 @@ runs (:meth:`motes.world.World.step`):
 1. :meth:`Coupling.publish` of every coupling at ``t`` — solids hand their boundary
    samples (:class:`motes.geometry.BoundarySamples`) to the fluid;
 2. every model's :meth:`~motes.world.Model.step`, in the world's order (fluid first, then
-   solids, which read the reaction forces the fluid left on their samples);
+   solids), each followed by :meth:`Coupling.after` of every coupling — where a coupling
+   hands what the model just produced to the models after it (the reaction forces the
+   fluid left on the samples, to the solids about to step);
 3. :meth:`Coupling.exchange` of every coupling at ``t + dt`` — mass and its momentum
    (absorption into porous bodies, transport inside them, drops leaving them).
 
@@ -33,6 +35,9 @@ class Coupling:
 
     def publish(self, t: float) -> None:
         """Phase 1, before the models step from ``t``: hand over what they read."""
+
+    def after(self, model: Any, t: float, dt: float) -> None:
+        """Phase 2b, right after ``model`` stepped from ``t`` by ``dt``."""
 
     def exchange(self, t: float, dt: float) -> bool:
         """Phase 3, after the models stepped to ``t`` by ``dt``: move mass between them.

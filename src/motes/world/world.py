@@ -10,7 +10,8 @@ A frame from ``t`` to ``t_end``:
   1. every coupling publishes at ``t`` (solids' boundary samples to the fluid);
   2. every model steps by ``dt``, in the world's order (the fluid first; each model runs
      its own between-step operators — colliders, emitters, drains — at the end of its
-     step);
+     step), and after each, every coupling may hand on what it produced (the fluid's
+     reaction forces on the samples, to the solids that step next);
   3. every coupling exchanges at ``t + dt`` (absorption, transport, dripping).
 
   The last steps of a frame are evened out as the ODE driver does
@@ -123,11 +124,14 @@ class World:
         return min(model.stable_dt() for model in self.models.values())
 
     def step(self, t: float, dt: float) -> None:
-        """One coupled step from ``t`` by ``dt``: publish, step every model, exchange."""
+        """One coupled step from ``t`` by ``dt``: publish, step every model (each followed by
+        the couplings' hand-over), exchange."""
         for coupling in self.couplings:
             coupling.publish(t)
         for model in self.models.values():
             model.step(t, dt)
+            for coupling in self.couplings:
+                coupling.after(model, t, dt)
         for coupling in self.couplings:
             coupling.exchange(t + dt, dt)
         self.coupled_steps += 1

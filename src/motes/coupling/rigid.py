@@ -1,0 +1,74 @@
+"""Two-way coupling of rigid bodies and an SPH fluid (Akinci et al. 2012, *Versatile
+rigid-fluid coupling for incompressible SPH*).
+
+The bodies' boundary samples are moved with them before every fluid step (by the
+:class:`~motes.coupling.SolidBoundary` coupling), so the fluid is pushed by them and its
+density and divergence terms see their velocities; right after the fluid step this
+coupling hands the bodies the pressure force the fluid put on each of their samples — pair
+by pair minus what the samples did to the fluid, so the two are equal and opposite and
+fluid plus bodies keep their momentum — as loads at the samples (force and torque) for the
+step the bodies take next.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from motes.rigid.bodies import RigidBodies
+from motes.sph.model import FluidModel
+from motes.world.coupling import Coupling
+
+__all__ = ["RigidFluid"]
+
+
+class RigidFluid(Coupling):
+    """Pressure forces of an SPH fluid on rigid bodies.
+
+    Parameters
+    ----------
+    fluid : FluidModel
+    bodies : RigidBodies
+    starts : sequence of int
+        Index of each body's first sample among the fluid's boundary samples.
+    """
+
+    name = "rigid-fluid"
+
+    def __init__(self, fluid: FluidModel, bodies: RigidBodies, starts: Sequence[int]) -> None:
+        if len(starts) != bodies.count_of_bodies or not bodies.samples:
+            raise ValueError("every body needs boundary samples and a start among the "
+                             "fluid's")
+        self.fluid, self.bodies = fluid, bodies
+        self.runs = [(int(start), len(rest)) for start, rest in zip(starts, bodies.samples,
+                                                                    strict=True)]
+        self.impulse = np.zeros(bodies.dim)
+
+    def after(self, model: Any, t: float, dt: float) -> None:
+        if model is not self.fluid:
+            return
+        hood = self.fluid.fluid.neighbourhood
+        if hood is None:
+            return
+        forces = self.fluid.pressure.boundary_forces(hood)
+        dim, n = self.bodies.dim, hood.n
+        owner, force, point = [], [], []
+        for body, (start, size) in enumerate(self.runs):
+            owner.append(np.full(size, body))
+            force.append(forces[start:start + size, :dim])
+            point.append(hood.position[n + start:n + start + size, :dim])
+        total = np.concatenate(force)
+        self.bodies.add_loads(np.concatenate(owner), total, np.concatenate(point))
+        self.impulse += dt * total.sum(axis=0)
+
+    def books(self) -> dict[str, float]:
+        """Momentum handed from the fluid to the bodies so far, per axis, kg m/s."""
+        return {f"impulse_{'xyz'[k]}": float(v) for k, v in enumerate(self.impulse)}
+
+    def state_dict(self) -> dict[str, Any]:
+        return {"impulse": self.impulse.copy()}
+
+    def load_state_dict(self, state: dict[str, Any]) -> None:
+        self.impulse = np.asarray(state["impulse"], dtype=np.float64).copy()
