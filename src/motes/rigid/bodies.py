@@ -22,6 +22,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from motes.geometry.samples import BoundarySamples
+from motes.rigid.contact import Wall, resolve_contacts, separate
 from motes.rigid.mass import MassProperties
 from motes.world.model import Model
 
@@ -87,6 +88,11 @@ class RigidBodies(Model):
         within reach are not counted).
     sample_spacing : float, optional
         The samples' spacing, m: :meth:`stable_dt` keeps them within 0.4 of it a step.
+    walls : sequence of Wall
+        Fixed half-spaces the bodies stay in (floor, tank walls), with restitution and
+        friction (:mod:`motes.rigid.contact`).
+    hulls : sequence of array_like, shape (h_k, d), optional
+        Each body's contact points in its own frame (a box's corners); needed with walls.
     name : str
     """
 
@@ -95,7 +101,8 @@ class RigidBodies(Model):
                  angular_velocity: ArrayLike | None = None, gravity: ArrayLike | None = None,
                  max_step: float = 1e-3, samples: Sequence[ArrayLike] | None = None,
                  sample_volume: Sequence[ArrayLike] | None = None,
-                 sample_spacing: float | None = None, name: str = "bodies") -> None:
+                 sample_spacing: float | None = None, walls: Sequence[Wall] = (),
+                 hulls: Sequence[ArrayLike] | None = None, name: str = "bodies") -> None:
         self.name, self.properties = name, list(properties)
         self.position = np.array(position, dtype=np.float64, ndmin=2)
         count, self.dim = self.position.shape
@@ -133,6 +140,11 @@ class RigidBodies(Model):
         self.owner = np.concatenate([np.full(len(s), k) for k, s in enumerate(self.samples)]
                                     or [np.zeros(0, dtype=np.int64)])
         self.sample_spacing = sample_spacing
+        self.walls = list(walls)
+        self.hulls = [np.asarray(h, dtype=np.float64).reshape(-1, self.dim)
+                      for h in (hulls or [])]
+        if self.walls and len(self.hulls) != count:
+            raise ValueError("bodies with walls need contact hulls, one per body")
 
     @property
     def count_of_bodies(self) -> int:
@@ -205,6 +217,8 @@ class RigidBodies(Model):
             jacobian = inertia + dt * (_skew(omega) @ inertia - _skew(inertia @ omega))
             omega = omega - np.linalg.solve(jacobian, residual)
             self.angular_velocity[k] = rotation @ omega
+        if self.walls:
+            self._contacts(dt)
         self.position += dt * self.velocity
         if self.dim == 2:
             self.orientation += dt * self.angular_velocity
@@ -213,10 +227,27 @@ class RigidBodies(Model):
                 turned = _multiply(_rotation_quaternion(dt * self.angular_velocity[k]),
                                    self.orientation[k])
                 self.orientation[k] = turned / np.linalg.norm(turned)
+        for k, hull in enumerate(self.hulls if self.walls else []):
+            self.position[k] = separate(self.position[k], self.rotation(k), hull, self.walls)
         self.force.fill(0.0)
         self.torque.fill(0.0)
         self.t = t + dt
         self.steps += 1
+
+    def _contacts(self, dt: float) -> None:
+        """Impulses at the walls, after the velocity update (resting below |g| dt)."""
+        resting = float(np.linalg.norm(self.gravity)) * dt
+        for k, hull in enumerate(self.hulls):
+            rotation = self.rotation(k)
+            inertia = self.properties[k].inertia
+            inverse: NDArray[np.float64] | float = (
+                1.0 / float(inertia) if self.dim == 2
+                else rotation @ np.linalg.inv(np.asarray(inertia)) @ rotation.T)
+            v, w = resolve_contacts(self.position[k], self.velocity[k],
+                                    self.angular_velocity[k], rotation, hull,
+                                    1.0 / self.mass_of[k], inverse, self.walls, resting)
+            self.velocity[k] = v
+            self.angular_velocity[k] = w
 
     def state_dict(self) -> dict[str, Any]:
         return {"time": self.t, "steps": self.steps, "position": self.position.copy(),

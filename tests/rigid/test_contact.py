@@ -1,0 +1,74 @@
+"""Rigid bodies against walls: a box set on the floor stays put (no jitter, no sinking);
+a dropped ball rebounds to e² of its height; a box slides down an incline with Coulomb
+friction at g (sin α − μ cos α) and stays put where μ ≥ tan α."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from motes.rigid import RigidBodies
+from motes.rigid import mass as shapes
+from motes.rigid.contact import Wall
+from motes.world import World
+
+G = 9.81
+
+
+def _corners(w: float, h: float) -> np.ndarray:
+    return np.array([[-w / 2, -h / 2], [w / 2, -h / 2], [w / 2, h / 2], [-w / 2, h / 2]])
+
+
+def test_a_box_set_on_the_floor_stays_at_rest():
+    box = RigidBodies([shapes.box([0.2, 0.1], 500.0)], [[0.0, 0.05]], gravity=[0.0, -G],
+                      walls=[Wall.make([0.0, 0.0], [0.0, 1.0])], hulls=[_corners(0.2, 0.1)],
+                      max_step=1e-3)
+    world = World([box], fps=10.0)
+    heights = []
+    for _ in range(20):  # 2 s
+        world.advance_frame()
+        heights.append(float(box.position[0, 1]))
+    assert np.ptp(heights) < 1e-9 and abs(heights[-1] - 0.05) < 1e-9  # no sinking
+    assert np.abs(box.velocity).max() < 1e-9 and abs(box.angular_velocity[0]) < 1e-9
+
+
+@pytest.mark.parametrize("restitution", [0.5, 0.8])
+def test_a_dropped_ball_rebounds_to_restitution_squared(restitution):
+    radius, drop = 0.05, 1.0
+    angles = np.linspace(0.0, 2 * math.pi, 64, endpoint=False)
+    hull = radius * np.column_stack([np.cos(angles), np.sin(angles)])
+    ball = RigidBodies([shapes.sphere(radius, 1000.0, dim=2)], [[0.0, radius + drop]],
+                       gravity=[0.0, -G], max_step=1e-4, hulls=[hull],
+                       walls=[Wall.make([0.0, 0.0], [0.0, 1.0], restitution=restitution)])
+    world = World([ball], fps=200.0)
+    bounced, top = False, 0.0
+    for _ in range(300):  # 1.5 s: down, up and over the top
+        world.advance_frame()
+        if ball.velocity[0, 1] > 0:
+            bounced = True
+        if bounced:
+            top = max(top, float(ball.position[0, 1]) - radius)
+    # Tolerance: a step of 1e-4 s at 4.4 m/s moves 0.44 mm, 0.1 % of the drop.
+    assert top == pytest.approx(restitution**2 * drop, rel=0.01)
+
+
+@pytest.mark.parametrize(("angle", "mu"), [(30.0, 0.2), (30.0, 0.4), (20.0, 0.5)])
+def test_a_box_on_an_incline_slides_at_the_coulomb_acceleration(angle, mu):
+    alpha = math.radians(angle)
+    normal = np.array([-math.sin(alpha), math.cos(alpha)])  # the slope rises to +x
+    w, h = 0.2, 0.1
+    start = normal * h / 2  # resting on the slope, its bottom face along it
+    box = RigidBodies([shapes.box([w, h], 500.0)], [start], orientation=[alpha],
+                      gravity=[0.0, -G], walls=[Wall.make([0.0, 0.0], normal, friction=mu)],
+                      hulls=[_corners(w, h)], max_step=1e-3)
+    World([box], fps=10.0).run(frames=10)  # 1 s
+    along = -np.array([math.cos(alpha), math.sin(alpha)])  # downhill
+    speed = float(box.velocity[0] @ along)
+    expected = max(G * (math.sin(alpha) - mu * math.cos(alpha)), 0.0)
+    if expected == 0.0:
+        assert abs(speed) < 1e-9  # static friction holds it (tan 20° = 0.36 < 0.5)
+    else:
+        assert speed == pytest.approx(expected, rel=0.02)
+    assert abs(float(box.orientation[0]) - alpha) < 1e-6  # it slides, it does not tip
