@@ -72,3 +72,21 @@ def test_a_box_on_an_incline_slides_at_the_coulomb_acceleration(angle, mu):
     else:
         assert speed == pytest.approx(expected, rel=0.02)
     assert abs(float(box.orientation[0]) - alpha) < 1e-6  # it slides, it does not tip
+
+
+def test_a_3d_box_dropped_flat_comes_to_rest_on_the_floor():
+    size = np.array([0.3, 0.2, 0.1])
+    corners = np.array([[x, y, z] for x in (-0.5, 0.5) for y in (-0.5, 0.5)
+                        for z in (-0.5, 0.5)]) * size
+    box = RigidBodies([shapes.box(size, 500.0)], [[0.0, 0.0, 0.15]], gravity=[0.0, 0.0, -G],
+                      walls=[Wall.make([0.0, 0.0, 0.0], [0.0, 0.0, 1.0], restitution=0.3,
+                                       friction=0.5)],
+                      hulls=[corners], max_step=1e-3)
+    world = World([box], fps=10.0)
+    world.run(frames=10)  # 1 s: falls 0.1 m, bounces, settles
+    heights = []
+    for _ in range(10):
+        world.advance_frame()
+        heights.append(float(box.position[0, 2]))
+    assert np.ptp(heights) < 1e-9 and abs(heights[-1] - 0.05) < 1e-9
+    assert np.abs(box.velocity).max() < 1e-9 and np.abs(box.angular_velocity).max() < 1e-9

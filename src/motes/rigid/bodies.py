@@ -245,7 +245,7 @@ class RigidBodies(Model):
                 else rotation @ np.linalg.inv(np.asarray(inertia)) @ rotation.T)
             v, w = resolve_contacts(self.position[k], self.velocity[k],
                                     self.angular_velocity[k], rotation, hull,
-                                    1.0 / self.mass_of[k], inverse, self.walls, resting)
+                                    1.0 / self.mass_of[k], inverse, self.walls, resting, dt)
             self.velocity[k] = v
             self.angular_velocity[k] = w
 

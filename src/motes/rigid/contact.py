@@ -6,8 +6,8 @@ temporal coherence*).
 Each body is represented against walls by hull points in its own frame (a box's
 corners, a sphere's surface samples). After the step's velocity update, every hull point
 on or behind a wall that moves into it receives a normal impulse that stops it, or
-reverses it with restitution ``e`` when it comes in faster than gravity adds in one step
-(slower contacts are resting: ``e = 0``, so a body at rest stays at rest), and a
+reverses it with restitution ``e`` when it would leave faster than gravity adds in one
+step (slower contacts are resting: ``e = 0``, so a body at rest stays at rest), and a
 tangential impulse up to ``μ`` times the normal one. The iterations sweep all contacts a
 few times. After the positions move, a body still behind a wall is put back onto it
 (no sinking).
@@ -75,12 +75,15 @@ def resolve_contacts(position: NDArray[np.float64], velocity: NDArray[np.float64
                      omega: NDArray[np.float64] | float, rotation: NDArray[np.float64],
                      hull: NDArray[np.float64], inverse_mass: float,
                      inverse_inertia: NDArray[np.float64] | float, walls: list[Wall],
-                     resting_speed: float, iterations: int = 32
+                     resting_speed: float, dt: float, iterations: int = 32
                      ) -> tuple[NDArray[np.float64], NDArray[np.float64] | float]:
     """Velocities of one body after the impulses of its contacts, ``(v, ω)``.
 
     ``hull`` (h, d) in the body frame; ``inverse_inertia`` in the world frame (3, 3), or a
-    scalar in 2-D. Points within ``slop`` of a wall count as touching it.
+    scalar in 2-D. A point counts as in contact when it would reach the wall within the
+    step (a speculative contact, Catto): a resting one may then close the gap exactly,
+    ``v_n ≥ −depth/dt``, and never passes through the wall, so no separation afterwards
+    has to lift it (which would feed it energy: a box would hop on the floor forever).
     """
     v = velocity.copy()
     w: NDArray[np.float64] | float = (omega.copy() if isinstance(omega, np.ndarray)
@@ -88,22 +91,30 @@ def resolve_contacts(position: NDArray[np.float64], velocity: NDArray[np.float64
     arms = hull @ rotation.T
     points = position + arms
     for wall in walls:
-        depth = (points - wall.point) @ wall.normal
-        touching = np.flatnonzero(depth <= 1e-9)
+        n = wall.normal
+        depth = (points - wall.point) @ n
+        approach_all = np.array([float((v + _spin_velocity(w, arm)) @ n) for arm in arms])
+        touching = np.flatnonzero((depth <= 1e-12) | (depth + dt * approach_all < 0))
         if touching.size == 0:
             continue
-        n = wall.normal
-        # Restitution from the approach speed before any impulse (a resting contact
-        # approaches no faster than gravity adds in one step).
-        approach = [float((v + _spin_velocity(w, arms[c])) @ n) for c in touching]
-        bounce = [wall.restitution if -a > resting_speed else 0.0 for a in approach]
+        # Restitution from the approach speed before any impulse; a bounce that would
+        # leave slower than gravity adds in one step is a resting contact (else e
+        # applied to a speed that includes this step's gravity hops for ever at
+        # e g dt / (1 − e)).
+        approach = approach_all[touching]
+        bounce = [wall.restitution if -wall.restitution * a > resting_speed else 0.0
+                  for a in approach]
+        gap = np.maximum(depth[touching], 0.0) / dt
         normal_total = np.zeros(touching.size)
         tangent_total = np.zeros((touching.size, n.shape[0]))
         for _ in range(iterations):
             for index, c in enumerate(touching):
                 r = arms[c]
                 relative = v + _spin_velocity(w, r)
-                target = -bounce[index] * min(approach[index], 0.0)
+                # A bounce leaves at e times the approach; a resting contact may close the
+                # gap to the wall within the step, no more.
+                target = (-bounce[index] * float(approach[index]) if bounce[index] > 0
+                          else -float(gap[index]))
                 vn = float(relative @ n)
                 rn = _cross(r, n)
                 effective = inverse_mass + float(np.dot(rn, inverse_inertia @ rn)
