@@ -132,6 +132,14 @@ class Particles:
         self._specs[name] = spec
         self._fields[name] = np.full((self.capacity, *spec.shape), spec.default, spec.dtype)
 
+    def arrays(self) -> dict[str, NDArray[Any]]:
+        """The live arrays by name, views: ``position``, ``velocity``, ``mass``, ``id``, then
+        every field (what a frame of a run stores)."""
+        arrays: dict[str, NDArray[Any]] = {"position": self.position, "velocity": self.velocity,
+                                           "mass": self.mass, "id": self.id}
+        arrays.update({name: self.field(name) for name in self.field_names})
+        return arrays
+
     def state(self) -> NDArray[np.float64]:
         """The phase-space block ``[positions, velocities]``, shape (2·n·d,); a view."""
         return self._block[: 2 * self.n * self.dim]

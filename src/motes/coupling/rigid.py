@@ -38,7 +38,7 @@ class RigidFluid(Coupling):
     name = "rigid-fluid"
 
     def __init__(self, fluid: FluidModel, bodies: RigidBodies, starts: Sequence[int]) -> None:
-        if len(starts) != bodies.count_of_bodies or not bodies.samples:
+        if len(starts) != bodies.count() or not bodies.samples:
             raise ValueError("every body needs boundary samples and a start among the "
                              "fluid's")
         self.fluid, self.bodies = fluid, bodies

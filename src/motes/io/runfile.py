@@ -71,10 +71,7 @@ class RunFileWriter:
         ``models`` holds the arrays of further models by name (a porous body's samples),
         stored as ``models/<name>/<field>`` in the frame.
         """
-        arrays = {"position": particles.position, "velocity": particles.velocity,
-                  "mass": particles.mass, "id": particles.id}
-        arrays.update({name: particles.field(name) for name in particles.field_names})
-        self.write_arrays(index, time, step, arrays, models)
+        self.write_arrays(index, time, step, particles.arrays(), models)
 
     def write_arrays(self, index: int, time: float, step: int, arrays: dict[str, NDArray[Any]],
                      models: dict[str, dict[str, NDArray[Any]]] | None = None) -> None:

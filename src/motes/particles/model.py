@@ -160,12 +160,7 @@ class ParticleModel(Model):
         return int(self.system.particles.n)
 
     def frame_arrays(self) -> dict[str, NDArray[Any]]:
-        particles = self.system.particles
-        arrays: dict[str, NDArray[Any]] = {
-            "position": particles.position, "velocity": particles.velocity,
-            "mass": particles.mass, "id": particles.id}
-        arrays.update({name: particles.field(name) for name in particles.field_names})
-        return arrays
+        return self.system.particles.arrays()
 
     def mass(self) -> float:
         return float(self.system.particles.mass.sum())

@@ -146,11 +146,6 @@ class RigidBodies(Model):
         if self.walls and len(self.hulls) != count:
             raise ValueError("bodies with walls need contact hulls, one per body")
 
-    @property
-    def count_of_bodies(self) -> int:
-        """Bodies."""
-        return len(self.properties)
-
     def rotation(self, body: int) -> NDArray[np.float64]:
         """Body-to-world rotation of one body, (d, d)."""
         if self.dim == 2:
@@ -223,7 +218,7 @@ class RigidBodies(Model):
         if self.dim == 2:
             self.orientation += dt * self.angular_velocity
         else:
-            for k in range(self.count_of_bodies):
+            for k in range(self.count()):
                 turned = _multiply(_rotation_quaternion(dt * self.angular_velocity[k]),
                                    self.orientation[k])
                 self.orientation[k] = turned / np.linalg.norm(turned)
@@ -260,15 +255,15 @@ class RigidBodies(Model):
             getattr(self, key)[...] = np.asarray(state[key], dtype=np.float64)
 
     def count(self) -> int:
-        return self.count_of_bodies
+        return len(self.properties)
 
     def frame_arrays(self) -> dict[str, NDArray[Any]]:
         """``pose`` (2-D: x, y, θ; 3-D: x, y, z, qw, qx, qy, qz), ``velocity`` (linear then
         angular) and the centres of mass as ``position``."""
-        spin = self.angular_velocity.reshape(self.count_of_bodies, -1)
+        spin = self.angular_velocity.reshape(self.count(), -1)
         return {"position": self.position.copy(),
                 "pose": np.hstack([self.position,
-                                   self.orientation.reshape(self.count_of_bodies, -1)]),
+                                   self.orientation.reshape(self.count(), -1)]),
                 "velocity": np.hstack([self.velocity, spin])}
 
     def mass(self) -> float:
@@ -280,7 +275,7 @@ class RigidBodies(Model):
     def angular_momentum(self) -> NDArray[np.float64] | float:
         """``Σ x × m v + I ω`` about the origin, kg m²/s (a scalar in 2-D)."""
         total: Any = 0.0 if self.dim == 2 else np.zeros(3)
-        for k in range(self.count_of_bodies):
+        for k in range(self.count()):
             x, p = self.position[k], self.mass_of[k] * self.velocity[k]
             spin = self.world_inertia(k) @ self.angular_velocity[k] if self.dim == 3 else (
                 self.world_inertia(k) * self.angular_velocity[k])
@@ -291,7 +286,7 @@ class RigidBodies(Model):
     def kinetic_energy(self) -> float:
         energy = 0.5 * float(np.sum(self.mass_of * np.einsum("ij,ij->i", self.velocity,
                                                                self.velocity)))
-        for k in range(self.count_of_bodies):
+        for k in range(self.count()):
             omega = self.angular_velocity[k]
             inertia = self.world_inertia(k)
             energy += 0.5 * float(omega @ inertia @ omega if self.dim == 3
@@ -304,7 +299,7 @@ class RigidBodies(Model):
     def diagnostics(self, t: float) -> dict[str, float | int]:
         """Each body's mass and height (``body<k>_mass``, ``body<k>_height``)."""
         row: dict[str, float | int] = {}
-        for k in range(self.count_of_bodies):
+        for k in range(self.count()):
             row[f"body{k}_mass"] = float(self.mass_of[k])
             row[f"body{k}_height"] = float(self.position[k, -1])
         return row

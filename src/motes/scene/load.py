@@ -182,10 +182,7 @@ def _key_path(data: dict[str, Any], loc: tuple[str | int, ...]
             continue
         kept.append(part)
     path = "".join(f"[{p}]" if isinstance(p, int) else f".{p}" for p in kept).lstrip(".")
-    if not tags and kept and isinstance(kept[-1], int):
-        tag = _tag_of(data, tuple(kept))
-        tags = [tag] if tag else []
-    elif not tags:
+    if not tags:  # a check of the whole item: name the tag of the innermost list item
         for end in range(len(kept), 0, -1):
             if isinstance(kept[end - 1], int):
                 tag = _tag_of(data, tuple(kept[:end]))
