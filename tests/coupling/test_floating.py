@@ -22,7 +22,7 @@ from motes.contact.colliders import Box
 from motes.coupling import RigidFluid, SolidBoundary
 from motes.forces import Gravity
 from motes.particles.system import ParticleSystem
-from motes.rigid import RigidBodies
+from motes.rigid import Body, RigidBodies
 from motes.rigid import mass as shapes
 from motes.sph import DFSPH, FluidModel, SPHFluid, SPHStepper, container_samples, fluid_block
 from motes.sph.boundary import boundary_volumes
@@ -67,7 +67,8 @@ def _pool(ratio: float | None):
     couplings: list[Coupling] = []
     slab = None
     if ratio is not None:
-        slab = RigidBodies([shapes.box([WIDTH, HEIGHT], ratio * fluid.rest_density)], [start],
+        density = ratio * fluid.rest_density
+        slab = RigidBodies([Body(properties=shapes.box([WIDTH, HEIGHT], density))], [start],
                            gravity=[0.0, -9.81], samples=[rest], sample_volume=[volume],
                            sample_spacing=S, max_step=2e-3)
         models.append(slab)

@@ -9,11 +9,12 @@ import numpy as np
 import pytest
 
 from motes.coupling import RigidFluid, SolidBoundary
+from motes.geometry.surface import sphere_samples
 from motes.particles.system import ParticleSystem
-from motes.rigid import RigidBodies
+from motes.rigid import Body, RigidBodies
 from motes.rigid import mass as shapes
 from motes.sph import DFSPH, WCSPH, FluidModel, SPHFluid, SPHStepper, fluid_block
-from motes.sph.boundary import boundary_volumes, sphere_samples
+from motes.sph.boundary import boundary_volumes
 from motes.state import Particles
 from motes.world import World
 
@@ -31,7 +32,8 @@ def _world(solver):
     particles.add(block, None, fluid.particle_mass)
     water = FluidModel(ParticleSystem(particles=particles),
                        SPHStepper(fluid, solver, max_step=1e-3), 1e-4, fps=50.0)
-    disc = RigidBodies([shapes.sphere(RADIUS, 1000.0, dim=2)], [start], velocity=[[1.0, 0.1]],
+    disc = RigidBodies([Body(properties=shapes.sphere(RADIUS, 1000.0, dim=2))], [start],
+                       velocity=[[1.0, 0.1]],
                        angular_velocity=[0.0], samples=[rest], sample_volume=[volume],
                        sample_spacing=SPACING)
     couplings = [SolidBoundary(fluid, [(disc.boundary_samples, [0])]),

@@ -11,9 +11,9 @@ import numpy as np
 import pytest
 
 from motes.geometry.mesh import TriangleMesh
-from motes.rigid import RigidBodies
+from motes.rigid import Body, RigidBodies
 from motes.rigid import mass as shapes
-from motes.rigid.bodies import quaternion_matrix
+from motes.rigid.rotation import quaternion_matrix
 from motes.world import World
 
 
@@ -51,7 +51,7 @@ def test_an_inside_out_mesh_is_refused():
 
 
 def _fall(dt):
-    bodies = RigidBodies([shapes.sphere(0.1, 1000.0)], [[0.0, 0.0, 1.0]],
+    bodies = RigidBodies([Body(properties=shapes.sphere(0.1, 1000.0))], [[0.0, 0.0, 1.0]],
                          velocity=[[1.0, 0.0, 2.0]], gravity=[0.0, 0.0, -9.81], max_step=dt)
     World([bodies], fps=10.0).run(frames=5)  # 0.5 s
     exact = np.array([0.5, 0.0, 1.0 + 2.0 * 0.5 - 0.5 * 9.81 * 0.25])
@@ -71,7 +71,7 @@ INERTIA = np.diag([1.0, 2.0, 3.0])
 def _top(omega, dt, seconds):
     properties = shapes.MassProperties(mass=1.0, center=np.zeros(3), inertia=INERTIA,
                                        volume=1.0)
-    bodies = RigidBodies([properties], [[0.0, 0.0, 0.0]], angular_velocity=[omega],
+    bodies = RigidBodies([Body(properties=properties)], [[0.0, 0.0, 0.0]], angular_velocity=[omega],
                          max_step=dt)
     return bodies, World([bodies], fps=1.0 / seconds)
 
@@ -112,7 +112,7 @@ def test_only_the_intermediate_axis_is_unstable(axis, flips):
 
 def test_a_force_at_a_point_pushes_and_turns_a_disc_as_newton_says():
     disc = shapes.sphere(0.5, 2.0, dim=2)  # m = π/2, I = m r²/2
-    bodies = RigidBodies([disc], [[0.0, 0.0]], max_step=1e-3)
+    bodies = RigidBodies([Body(properties=disc)], [[0.0, 0.0]], max_step=1e-3)
     bodies.add_loads(np.array([0]), np.array([[0.0, 3.0]]), np.array([[0.5, 0.0]]))
     bodies.step(0.0, 1e-3)
     np.testing.assert_allclose(bodies.velocity[0], [0.0, 3.0 / disc.mass * 1e-3], rtol=1e-12)
@@ -123,7 +123,8 @@ def test_a_force_at_a_point_pushes_and_turns_a_disc_as_newton_says():
 
 def test_the_state_round_trips_bit_for_bit():
     def world():
-        bodies = RigidBodies([shapes.box([0.3, 0.2, 0.1], 500.0), shapes.cylinder(0.1, 0.4, 800)],
+        bodies = RigidBodies([Body(properties=shapes.box([0.3, 0.2, 0.1], 500.0)),
+                              Body(properties=shapes.cylinder(0.1, 0.4, 800))],
                              [[0.0, 0.0, 1.0], [1.0, 0.0, 1.0]],
                              angular_velocity=[[1.0, 2.0, 0.5], [0.0, 3.0, 0.1]],
                              gravity=[0.0, 0.0, -9.81], max_step=2e-3)
@@ -144,9 +145,11 @@ def test_the_state_round_trips_bit_for_bit():
     (lambda: shapes.box([1.0, -1.0], 1.0), "positive lengths"),
     (lambda: shapes.sphere(1.0, 0.0), "density must be > 0"),
     (lambda: shapes.cylinder(0.0, 1.0, 1.0), "radius and height must be > 0"),
-    (lambda: RigidBodies([shapes.sphere(1.0, 1.0)], [[0.0, 0.0, 0.0]], max_step=0.0),
+    (lambda: RigidBodies([Body(properties=shapes.sphere(1.0, 1.0))], [[0.0, 0.0, 0.0]],
+                         max_step=0.0),
      "max_step must be > 0"),
-    (lambda: RigidBodies([shapes.sphere(1.0, 1.0)], [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0]]),
+    (lambda: RigidBodies([Body(properties=shapes.sphere(1.0, 1.0))],
+                         [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0]]),
      "one per body"),
 ])
 def test_bad_bodies_are_refused(make, message):

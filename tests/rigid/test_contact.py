@@ -9,21 +9,15 @@ import math
 import numpy as np
 import pytest
 
-from motes.rigid import RigidBodies
-from motes.rigid import mass as shapes
-from motes.rigid.contact import Wall
+from motes.rigid import Ball, Body, Box, RigidBodies, Wall
 from motes.world import World
 
 G = 9.81
 
 
-def _corners(w: float, h: float) -> np.ndarray:
-    return np.array([[-w / 2, -h / 2], [w / 2, -h / 2], [w / 2, h / 2], [-w / 2, h / 2]])
-
-
 def test_a_box_set_on_the_floor_stays_at_rest():
-    box = RigidBodies([shapes.box([0.2, 0.1], 500.0)], [[0.0, 0.05]], gravity=[0.0, -G],
-                      walls=[Wall.make([0.0, 0.0], [0.0, 1.0])], hulls=[_corners(0.2, 0.1)],
+    box = RigidBodies([Body.of(Box((0.2, 0.1)), density=500.0)], [[0.0, 0.05]],
+                      gravity=[0.0, -G], walls=[Wall.make([0.0, 0.0], [0.0, 1.0])],
                       max_step=1e-3)
     world = World([box], fps=10.0)
     heights = []
@@ -37,10 +31,8 @@ def test_a_box_set_on_the_floor_stays_at_rest():
 @pytest.mark.parametrize("restitution", [0.5, 0.8])
 def test_a_dropped_ball_rebounds_to_restitution_squared(restitution):
     radius, drop = 0.05, 1.0
-    angles = np.linspace(0.0, 2 * math.pi, 64, endpoint=False)
-    hull = radius * np.column_stack([np.cos(angles), np.sin(angles)])
-    ball = RigidBodies([shapes.sphere(radius, 1000.0, dim=2)], [[0.0, radius + drop]],
-                       gravity=[0.0, -G], max_step=1e-4, hulls=[hull],
+    ball = RigidBodies([Body.of(Ball(radius, dim=2), density=1000.0)], [[0.0, radius + drop]],
+                       gravity=[0.0, -G], max_step=1e-4,
                        walls=[Wall.make([0.0, 0.0], [0.0, 1.0], restitution=restitution)])
     world = World([ball], fps=200.0)
     bounced, top = False, 0.0
@@ -60,9 +52,9 @@ def test_a_box_on_an_incline_slides_at_the_coulomb_acceleration(angle, mu):
     normal = np.array([-math.sin(alpha), math.cos(alpha)])  # the slope rises to +x
     w, h = 0.2, 0.1
     start = normal * h / 2  # resting on the slope, its bottom face along it
-    box = RigidBodies([shapes.box([w, h], 500.0)], [start], orientation=[alpha],
+    box = RigidBodies([Body.of(Box((w, h)), density=500.0)], [start], orientation=[alpha],
                       gravity=[0.0, -G], walls=[Wall.make([0.0, 0.0], normal, friction=mu)],
-                      hulls=[_corners(w, h)], max_step=1e-3)
+                      max_step=1e-3)
     World([box], fps=10.0).run(frames=10)  # 1 s
     along = -np.array([math.cos(alpha), math.sin(alpha)])  # downhill
     speed = float(box.velocity[0] @ along)
@@ -76,12 +68,11 @@ def test_a_box_on_an_incline_slides_at_the_coulomb_acceleration(angle, mu):
 
 def test_a_3d_box_dropped_flat_comes_to_rest_on_the_floor():
     size = np.array([0.3, 0.2, 0.1])
-    corners = np.array([[x, y, z] for x in (-0.5, 0.5) for y in (-0.5, 0.5)
-                        for z in (-0.5, 0.5)]) * size
-    box = RigidBodies([shapes.box(size, 500.0)], [[0.0, 0.0, 0.15]], gravity=[0.0, 0.0, -G],
+    box = RigidBodies([Body.of(Box(tuple(size)), density=500.0)], [[0.0, 0.0, 0.15]],
+                      gravity=[0.0, 0.0, -G],
                       walls=[Wall.make([0.0, 0.0, 0.0], [0.0, 0.0, 1.0], restitution=0.3,
                                        friction=0.5)],
-                      hulls=[corners], max_step=1e-3)
+                      max_step=1e-3)
     world = World([box], fps=10.0)
     world.run(frames=10)  # 1 s: falls 0.1 m, bounces, settles
     heights = []

@@ -6,8 +6,7 @@ import numpy as np
 import pytest
 from scipy.spatial import cKDTree
 
-from motes.geometry.mesh import TriangleMesh
-from motes.sph import SPHFluid, container_samples, fluid_block, mesh_samples, sphere_samples
+from motes.sph import SPHFluid, container_samples, fluid_block
 from motes.sph.boundary import boundary_volumes
 
 
@@ -24,17 +23,6 @@ def test_container_walls_leave_the_inside_and_the_top_open():
     inside = np.all((walls > [0, 0]) & (walls < [0.1, 0.2]), axis=1)
     assert not inside.any() and walls[:, 1].max() < 0.2
     assert walls[:, 1].min() == pytest.approx(-0.015)
-
-
-def test_sphere_and_mesh_samples_are_about_one_spacing_apart():
-    spacing = 0.01
-    sphere = sphere_samples([0, 0, 0], 0.1, spacing)
-    np.testing.assert_allclose(np.linalg.norm(sphere, axis=1), 0.1)
-    square = TriangleMesh(vertices=np.array([[0, 0, 0], [0.1, 0, 0], [0.1, 0.1, 0], [0, 0.1, 0.]]),
-                          triangles=np.array([[0, 1, 2], [0, 2, 3]]))
-    for samples in (sphere, mesh_samples(square, spacing)):
-        nearest, _ = cKDTree(samples).query(samples, k=2)
-        assert 0.5 * spacing <= nearest[:, 1].min() and nearest[:, 1].max() <= 1.2 * spacing
 
 
 def test_akinci_volumes_of_a_full_lattice_are_the_lattice_volume():

@@ -71,12 +71,10 @@ def _stop_on_interrupt() -> Iterator[Callable[[], bool]]:
 
 
 def frame_models(world: World) -> dict[str, dict[str, Any]]:
-    """The arrays of every model but the primary, by name (those with any)."""
-    models = {}
-    for name, model in list(world.models.items())[1:]:
-        arrays = model.frame_arrays()
-        if arrays:
-            models[name] = arrays
+    """The arrays of every model but the primary, by group name (those with any)."""
+    models: dict[str, dict[str, Any]] = {}
+    for model in list(world.models.values())[1:]:
+        models.update(model.frame_groups())
     return models
 
 

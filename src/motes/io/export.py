@@ -29,10 +29,14 @@ def _frames(out: Path, count: int, model: str | None = None) -> Iterator[FrameDa
 def _model_frame(frame: FrameData, model: str) -> FrameData:
     """A further model's arrays (a porous body's samples) as a frame of its own.
 
-    Its samples are static and have no ids of their own: velocity 0, id = sample index.
+    Only per-sample arrays are kept (a rigid body's ``pose`` and ``velocity`` are the
+    body's, not its samples'). Samples without ids of their own get id = sample index, and
+    velocity 0 where the model stores none.
     """
-    arrays = dict(frame.models[model])
-    n = arrays["position"].shape[0]
+    n = frame.models[model]["position"].shape[0]
+    arrays = {key: values for key, values in frame.models[model].items()
+              if values.ndim >= 1 and values.shape[0] == n
+              and not (key in ("pose", "velocity") and values.ndim == 1)}
     arrays.setdefault("velocity", np.zeros_like(arrays["position"]))
     arrays.setdefault("id", np.arange(n, dtype=np.int64))
     return FrameData(index=frame.index, time=frame.time, arrays=arrays)

@@ -22,52 +22,21 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from motes.geometry.samples import BoundarySamples
-from motes.rigid.contact import Wall, resolve_contacts, separate
-from motes.rigid.mass import MassProperties
+from motes.rigid.body import Body
+from motes.rigid.contact import BodyFrames, ContactCache, Wall, resolve_contacts, separate
+from motes.rigid.rotation import multiply, quaternion_matrix, rotation_quaternion, skew
 from motes.world.model import Model
 
-__all__ = ["RigidBodies", "quaternion_matrix"]
-
-
-def quaternion_matrix(q: NDArray[np.float64]) -> NDArray[np.float64]:
-    """Rotation matrix of a unit quaternion (w, x, y, z), shape (3, 3)."""
-    w, x, y, z = q
-    return np.array([
-        [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-        [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-        [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
-
-
-def _rotation_quaternion(rotation: NDArray[np.float64]) -> NDArray[np.float64]:
-    """``exp(r/2)``: the unit quaternion of a rotation vector r (axis × angle)."""
-    angle = float(np.linalg.norm(rotation))
-    if angle < 1e-300:
-        return np.array([1.0, 0.0, 0.0, 0.0])
-    axis = rotation / angle
-    return np.concatenate([[np.cos(0.5 * angle)], np.sin(0.5 * angle) * axis])
-
-
-def _multiply(a: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.float64]:
-    """Hamilton product a ⊗ b."""
-    w1, x1, y1, z1 = a
-    w2, x2, y2, z2 = b
-    return np.array([w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2,
-                     w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
-                     w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2,
-                     w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2])
-
-
-def _skew(a: NDArray[np.float64]) -> NDArray[np.float64]:
-    return np.array([[0.0, -a[2], a[1]], [a[2], 0.0, -a[0]], [-a[1], a[0], 0.0]])
+__all__ = ["RigidBodies"]
 
 
 class RigidBodies(Model):
-    """Rigid bodies in 2-D or 3-D.
+    """Rigid bodies in 2-D or 3-D, with contacts among them and with walls.
 
     Parameters
     ----------
-    properties : sequence of MassProperties
-        Each body's mass and inertia (:mod:`motes.rigid.mass`).
+    bodies : sequence of Body
+        What each body is (:class:`motes.rigid.Body`).
     position : array_like, shape (k, d)
         Centres of mass, m.
     orientation : array_like, optional
@@ -89,29 +58,35 @@ class RigidBodies(Model):
     sample_spacing : float, optional
         The samples' spacing, m: :meth:`stable_dt` keeps them within 0.4 of it a step.
     walls : sequence of Wall
-        Fixed half-spaces the bodies stay in (floor, tank walls), with restitution and
-        friction (:mod:`motes.rigid.contact`).
-    hulls : sequence of array_like, shape (h_k, d), optional
-        Each body's contact points in its own frame (a box's corners); needed with walls.
+        Fixed half-spaces the bodies stay in (floor, tank walls; :mod:`motes.rigid.contact`).
     name : str
     """
 
-    def __init__(self, properties: Sequence[MassProperties], position: ArrayLike, *,
+    def __init__(self, bodies: Sequence[Body], position: ArrayLike, *,
                  orientation: ArrayLike | None = None, velocity: ArrayLike | None = None,
                  angular_velocity: ArrayLike | None = None, gravity: ArrayLike | None = None,
                  max_step: float = 1e-3, samples: Sequence[ArrayLike] | None = None,
                  sample_volume: Sequence[ArrayLike] | None = None,
                  sample_spacing: float | None = None, walls: Sequence[Wall] = (),
-                 hulls: Sequence[ArrayLike] | None = None, name: str = "bodies") -> None:
-        self.name, self.properties = name, list(properties)
+                 name: str = "bodies") -> None:
+        self.name, self.bodies = name, list(bodies)
+        self.properties = [body.properties for body in self.bodies]
         self.position = np.array(position, dtype=np.float64, ndmin=2)
         count, self.dim = self.position.shape
-        if self.dim not in (2, 3) or count != len(self.properties) or count == 0:
+        if self.dim not in (2, 3) or count != len(self.bodies) or count == 0:
             raise ValueError("rigid bodies need positions (k, 2) or (k, 3), one per body")
         if not max_step > 0:
             raise ValueError(f"max_step must be > 0, got {max_step}")
+        self.names = [body.name or f"body{k}" for k, body in enumerate(self.bodies)]
+        if len(set(self.names)) != count:
+            raise ValueError(f"rigid bodies need distinct names, got {self.names}")
+        for body in self.bodies:
+            if body.shape is not None and body.shape.dim != self.dim:
+                raise ValueError(f"body {body.name}: a {body.shape.dim}-D shape in a "
+                                 f"{self.dim}-D world")
         self.max_step = max_step
         self.mass_of = np.array([p.mass for p in self.properties])
+        self.dynamic = np.array([body.dynamic for body in self.bodies])
         self.velocity = (np.zeros_like(self.position) if velocity is None
                          else np.array(velocity, dtype=np.float64).reshape(count, self.dim))
         spin_shape: tuple[int, ...] = (count, 3) if self.dim == 3 else (count,)
@@ -124,6 +99,12 @@ class RigidBodies(Model):
         else:
             self.orientation = (np.zeros(count) if orientation is None
                                 else np.array(orientation, dtype=np.float64).reshape(count))
+        # Keyframed bodies: their paths are offsets from where they are placed.
+        self.placed = self.position.copy()
+        for k, body in enumerate(self.bodies):
+            if body.path is not None:
+                self.position[k] = self.placed[k] + body.path.at(0.0)
+                self.velocity[k] = body.path.velocity(0.0)
         self.gravity = (np.zeros(self.dim) if gravity is None
                         else np.asarray(gravity, dtype=np.float64).reshape(self.dim))
         self.force = np.zeros_like(self.position)
@@ -141,10 +122,8 @@ class RigidBodies(Model):
                                     or [np.zeros(0, dtype=np.int64)])
         self.sample_spacing = sample_spacing
         self.walls = list(walls)
-        self.hulls = [np.asarray(h, dtype=np.float64).reshape(-1, self.dim)
-                      for h in (hulls or [])]
-        if self.walls and len(self.hulls) != count:
-            raise ValueError("bodies with walls need contact hulls, one per body")
+        self.shapes = [body.shape for body in self.bodies]
+        self.contacts = ContactCache.empty()
 
     def rotation(self, body: int) -> NDArray[np.float64]:
         """Body-to-world rotation of one body, (d, d)."""
@@ -198,8 +177,16 @@ class RigidBodies(Model):
             self.max_step)
 
     def step(self, t: float, dt: float) -> None:
-        self.velocity += dt * (self.gravity + self.force / self.mass_of[:, None])
+        moving = self.dynamic
+        self.velocity[moving] += dt * (self.gravity + self.force[moving]
+                                       / self.mass_of[moving, None])
+        for k, body in enumerate(self.bodies):
+            if body.path is not None:  # the velocity that carries it along its path
+                self.velocity[k] = (self.placed[k] + body.path.at(t + dt)
+                                    - self.position[k]) / dt
         for k, props in enumerate(self.properties):
+            if not moving[k]:
+                continue
             if self.dim == 2:
                 self.angular_velocity[k] += dt * self.torque[k] / float(props.inertia)
                 continue
@@ -209,62 +196,113 @@ class RigidBodies(Model):
             torque = rotation.T @ self.torque[k]
             # One Newton step on I (ω₁ − ω₀) + h ω₁ × I ω₁ = h τ from ω₀ (Catto 2015).
             residual = dt * (np.cross(omega, inertia @ omega) - torque)
-            jacobian = inertia + dt * (_skew(omega) @ inertia - _skew(inertia @ omega))
+            jacobian = inertia + dt * (skew(omega) @ inertia - skew(inertia @ omega))
             omega = omega - np.linalg.solve(jacobian, residual)
             self.angular_velocity[k] = rotation @ omega
-        if self.walls:
-            self._contacts(dt)
+        contacts = any(shape is not None for shape in self.shapes) and (
+            self.walls or self.count() > 1)
+        if contacts:
+            frames = self._frames()
+            self.contacts = resolve_contacts(frames, self.shapes, self.walls,
+                                             float(np.linalg.norm(self.gravity)) * dt, dt,
+                                             self.contacts)
+            self._take(frames)
         self.position += dt * self.velocity
         if self.dim == 2:
             self.orientation += dt * self.angular_velocity
         else:
             for k in range(self.count()):
-                turned = _multiply(_rotation_quaternion(dt * self.angular_velocity[k]),
-                                   self.orientation[k])
+                turned = multiply(rotation_quaternion(dt * self.angular_velocity[k]),
+                                  self.orientation[k])
                 self.orientation[k] = turned / np.linalg.norm(turned)
-        for k, hull in enumerate(self.hulls if self.walls else []):
-            self.position[k] = separate(self.position[k], self.rotation(k), hull, self.walls)
+        for k, body in enumerate(self.bodies):
+            if body.path is not None:  # exactly on its path, moving as the path does now
+                self.position[k] = self.placed[k] + body.path.at(t + dt)
+                self.velocity[k] = body.path.velocity(t + dt)
+        if contacts:
+            frames = self._frames()
+            separate(frames, self.shapes, self.walls)
+            self.position[...] = frames.position[:, :self.dim]
         self.force.fill(0.0)
         self.torque.fill(0.0)
         self.t = t + dt
         self.steps += 1
 
-    def _contacts(self, dt: float) -> None:
-        """Impulses at the walls, after the velocity update (resting below |g| dt)."""
-        resting = float(np.linalg.norm(self.gravity)) * dt
-        for k, hull in enumerate(self.hulls):
-            rotation = self.rotation(k)
-            inertia = self.properties[k].inertia
-            inverse: NDArray[np.float64] | float = (
-                1.0 / float(inertia) if self.dim == 2
-                else rotation @ np.linalg.inv(np.asarray(inertia)) @ rotation.T)
-            v, w = resolve_contacts(self.position[k], self.velocity[k],
-                                    self.angular_velocity[k], rotation, hull,
-                                    1.0 / self.mass_of[k], inverse, self.walls, resting, dt)
-            self.velocity[k] = v
-            self.angular_velocity[k] = w
+    def _frames(self) -> BodyFrames:
+        """The bodies embedded in 3-D for the contact solver."""
+        count, pad = self.count(), 3 - self.dim
+        position = np.pad(self.position, ((0, 0), (0, pad)))
+        velocity = np.pad(self.velocity, ((0, 0), (0, pad)))
+        rotation = np.tile(np.eye(3), (count, 1, 1))
+        inverse_inertia = np.zeros((count, 3, 3))
+        omega = np.zeros((count, 3))
+        for k in range(count):
+            rotation[k, :self.dim, :self.dim] = self.rotation(k)
+            if self.dim == 2:
+                omega[k, 2] = self.angular_velocity[k]
+                inverse_inertia[k, 2, 2] = 1.0 / float(self.properties[k].inertia)
+            else:
+                omega[k] = self.angular_velocity[k]
+                inverse_inertia[k] = (rotation[k] @ np.linalg.inv(self.properties[k].inertia)
+                                      @ rotation[k].T)
+        inverse_inertia[~self.dynamic] = 0.0
+        return BodyFrames(position=position, rotation=rotation, velocity=velocity, omega=omega,
+                          inverse_mass=np.where(self.dynamic, 1.0 / self.mass_of, 0.0),
+                          inverse_inertia=inverse_inertia,
+                          restitution=np.array([b.restitution for b in self.bodies]),
+                          friction=np.array([b.friction for b in self.bodies]))
+
+    def _take(self, frames: BodyFrames) -> None:
+        """The velocities the contact solver left in ``frames``."""
+        self.velocity[...] = frames.velocity[:, :self.dim]
+        self.angular_velocity[...] = (frames.omega[:, 2] if self.dim == 2 else frames.omega)
 
     def state_dict(self) -> dict[str, Any]:
         return {"time": self.t, "steps": self.steps, "position": self.position.copy(),
                 "orientation": self.orientation.copy(), "velocity": self.velocity.copy(),
-                "angular_velocity": self.angular_velocity.copy()}
+                "angular_velocity": self.angular_velocity.copy(),
+                "contacts": {"keys": self.contacts.keys.copy(),
+                             "normal": self.contacts.normal.copy(),
+                             "tangent": self.contacts.tangent.copy()}}
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
         self.t, self.steps = float(state["time"]), int(state["steps"])
         for key in ("position", "orientation", "velocity", "angular_velocity"):
             getattr(self, key)[...] = np.asarray(state[key], dtype=np.float64)
+        cache = state["contacts"]
+        self.contacts = ContactCache(
+            keys=np.asarray(cache["keys"], dtype=np.int64).reshape(-1, 3),
+            normal=np.asarray(cache["normal"], dtype=np.float64).reshape(-1),
+            tangent=np.asarray(cache["tangent"], dtype=np.float64).reshape(-1, 3))
 
     def count(self) -> int:
         return len(self.properties)
 
     def frame_arrays(self) -> dict[str, NDArray[Any]]:
-        """``pose`` (2-D: x, y, θ; 3-D: x, y, z, qw, qx, qy, qz), ``velocity`` (linear then
-        angular) and the centres of mass as ``position``."""
+        """All bodies together: ``pose`` (k, 3) in 2-D (x, y, θ) or (k, 7) in 3-D (x, y, z,
+        qw, qx, qy, qz), ``velocity`` (k, 3 | 6: linear then angular), and the centres of
+        mass as ``position``."""
         spin = self.angular_velocity.reshape(self.count(), -1)
         return {"position": self.position.copy(),
                 "pose": np.hstack([self.position,
                                    self.orientation.reshape(self.count(), -1)]),
                 "velocity": np.hstack([self.velocity, spin])}
+
+    def frame_groups(self) -> dict[str, dict[str, NDArray[Any]]]:
+        """One group per body, by its name: its ``pose`` and ``velocity`` (one row of
+        :meth:`frame_arrays`), and its samples where they are now (``position``, with
+        ``color`` and ``radius`` for drawing)."""
+        whole = self.frame_arrays()
+        samples = self.boundary_samples().position
+        radius = 0.5 * (self.sample_spacing or 0.01)
+        groups = {}
+        for k, name in enumerate(self.names):
+            mine = samples[self.owner == k] if self.samples else self.position[k:k + 1]
+            groups[name] = {"position": mine,
+                            "color": np.tile(self.bodies[k].color, (len(mine), 1)),
+                            "radius": np.full(len(mine), radius),
+                            "pose": whole["pose"][k], "velocity": whole["velocity"][k]}
+        return groups
 
     def mass(self) -> float:
         return float(self.mass_of.sum())
@@ -297,9 +335,10 @@ class RigidBodies(Model):
         return -float(np.sum(self.mass_of * (self.position @ self.gravity)))
 
     def diagnostics(self, t: float) -> dict[str, float | int]:
-        """Each body's mass and height (``body<k>_mass``, ``body<k>_height``)."""
+        """Each body's mass and the height of its centre of mass (``<name>_mass``,
+        ``<name>_height``)."""
         row: dict[str, float | int] = {}
-        for k in range(self.count()):
-            row[f"body{k}_mass"] = float(self.mass_of[k])
-            row[f"body{k}_height"] = float(self.position[k, -1])
+        for k, name in enumerate(self.names):
+            row[f"{name}_mass"] = float(self.mass_of[k])
+            row[f"{name}_height"] = float(self.position[k, -1])
         return row

@@ -1,16 +1,22 @@
-"""Contacts of rigid bodies with fixed half-spaces (floor, tank walls): impulses with
-restitution and Coulomb friction, by sequential impulses (Guendelman, Bridson & Fedkiw
-2003, *Nonconvex rigid bodies with stacking*; Catto 2005, *Iterative dynamics with
-temporal coherence*).
+"""Contacts of rigid bodies with fixed half-spaces (floor, tank walls) and with each other:
+impulses with restitution and Coulomb friction, by sequential impulses (Guendelman,
+Bridson & Fedkiw 2003, *Nonconvex rigid bodies with stacking*; Catto 2005, *Iterative
+dynamics with temporal coherence*).
 
-Each body is represented against walls by hull points in its own frame (a box's
-corners, a sphere's surface samples). After the step's velocity update, every hull point
-on or behind a wall that moves into it receives a normal impulse that stops it, or
-reverses it with restitution ``e`` when it would leave faster than gravity adds in one
-step (slower contacts are resting: ``e = 0``, so a body at rest stays at rest), and a
-tangential impulse up to ``μ`` times the normal one. The iterations sweep all contacts a
-few times. After the positions move, a body still behind a wall is put back onto it
-(no sinking).
+A body meets the world through its shape's hull points, each with a margin (a box's
+corners with none, a ball's centre with its radius: :mod:`motes.rigid.shapes`). After the
+step's velocity update, each hull point behind a wall or another body's surface, or that
+would reach it within the step (a speculative contact: a resting point may close its gap
+exactly and never passes through, so nothing has to lift it afterwards and feed it
+energy), gets a normal impulse that stops it, or reverses it with restitution ``e`` when
+it would leave faster than gravity adds in one step (slower contacts are resting:
+``e = 0``, so a body at rest stays at rest), and a tangential impulse up to ``μ`` times the
+normal one. The sweeps over all contacts run in :func:`motes.rigid._kernels.sequential_impulses`.
+After the positions move, bodies still overlapping a wall or each other are pushed apart.
+
+Two bodies in contact use the larger restitution and the geometric mean of their
+frictions (as Box2D does); a wall uses its own values where it has them, else the body's.
+Everything here is 3-D; 2-D bodies are embedded with z = 0 and ω along z.
 """
 
 from __future__ import annotations
@@ -20,7 +26,14 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-__all__ = ["Wall", "resolve_contacts", "separate"]
+from motes.rigid import _kernels
+from motes.rigid.shapes import Shape
+
+__all__ = ["BodyFrames", "ContactCache", "Wall", "resolve_contacts", "separate"]
+
+BAUMGARTE = 0.2
+"""Fraction of an overlap between two bodies the contact velocity removes per step (Baumgarte
+stabilisation; walls instead put a body back on them at once)."""
 
 
 @dataclass(frozen=True)
@@ -33,138 +46,264 @@ class Wall:
         A point on the wall, m.
     normal : array_like, shape (d,)
         Towards the side bodies stay on (normalised here).
-    restitution : float
-        Coefficient of restitution in [0, 1].
-    friction : float
-        Coulomb friction coefficient ≥ 0.
+    restitution : float or None
+        Coefficient of restitution in [0, 1] (None: the body's).
+    friction : float or None
+        Coulomb friction coefficient ≥ 0 (None: the body's).
     """
 
     point: NDArray[np.float64]
     normal: NDArray[np.float64]
-    restitution: float = 0.0
-    friction: float = 0.0
+    restitution: float | None = None
+    friction: float | None = None
 
     @classmethod
-    def make(cls, point: ArrayLike, normal: ArrayLike, restitution: float = 0.0,
-             friction: float = 0.0) -> Wall:
+    def make(cls, point: ArrayLike, normal: ArrayLike, restitution: float | None = None,
+             friction: float | None = None) -> Wall:
         """A wall with its normal normalised and its parameters checked."""
         n = np.asarray(normal, dtype=np.float64)
         length = float(np.linalg.norm(n))
         if not length > 0:
             raise ValueError("a wall's normal must not be zero")
-        if not 0.0 <= restitution <= 1.0 or friction < 0:
+        if (restitution is not None and not 0.0 <= restitution <= 1.0) or (
+                friction is not None and friction < 0):
             raise ValueError("a wall needs restitution in [0, 1] and friction ≥ 0")
         return cls(point=np.asarray(point, dtype=np.float64), normal=n / length,
                    restitution=restitution, friction=friction)
 
 
-def _cross(a: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.float64] | float:
-    if a.shape[-1] == 2:
-        return float(a[0] * b[1] - a[1] * b[0])
-    return np.cross(a, b)
+@dataclass
+class BodyFrames:
+    """Where every body is and how it moves, embedded in 3-D, for the contact solver.
 
-
-def _spin_velocity(omega: NDArray[np.float64] | float, r: NDArray[np.float64]
-                   ) -> NDArray[np.float64]:
-    if r.shape[-1] == 2:
-        return float(omega) * np.array([-r[1], r[0]])
-    return np.cross(omega, r)
-
-
-def resolve_contacts(position: NDArray[np.float64], velocity: NDArray[np.float64],
-                     omega: NDArray[np.float64] | float, rotation: NDArray[np.float64],
-                     hull: NDArray[np.float64], inverse_mass: float,
-                     inverse_inertia: NDArray[np.float64] | float, walls: list[Wall],
-                     resting_speed: float, dt: float, iterations: int = 32
-                     ) -> tuple[NDArray[np.float64], NDArray[np.float64] | float]:
-    """Velocities of one body after the impulses of its contacts, ``(v, ω)``.
-
-    ``hull`` (h, d) in the body frame; ``inverse_inertia`` in the world frame (3, 3), or a
-    scalar in 2-D. A point counts as in contact when it would reach the wall within the
-    step (a speculative contact, Catto): a resting one may then close the gap exactly,
-    ``v_n ≥ −depth/dt``, and never passes through the wall, so no separation afterwards
-    has to lift it (which would feed it energy: a box would hop on the floor forever).
+    Attributes
+    ----------
+    position : ndarray, shape (k, 3)
+        Centres of mass, m.
+    rotation : ndarray, shape (k, 3, 3)
+        Body-to-world rotations.
+    velocity, omega : ndarray, shape (k, 3)
+        Linear (m/s) and angular (rad/s, world frame) velocities; updated in place.
+    inverse_mass : ndarray, shape (k,)
+        1/kg; 0 for bodies that are not dynamic.
+    inverse_inertia : ndarray, shape (k, 3, 3)
+        World-frame inverse inertia, 1/(kg m²); 0 for bodies that are not dynamic.
+    restitution, friction : ndarray, shape (k,)
     """
-    v = velocity.copy()
-    w: NDArray[np.float64] | float = (omega.copy() if isinstance(omega, np.ndarray)
-                                       else float(omega))
-    arms = hull @ rotation.T
-    points = position + arms
-    for wall in walls:
-        n = wall.normal
-        depth = (points - wall.point) @ n
-        approach_all = np.array([float((v + _spin_velocity(w, arm)) @ n) for arm in arms])
-        touching = np.flatnonzero((depth <= 1e-12) | (depth + dt * approach_all < 0))
-        if touching.size == 0:
+
+    position: NDArray[np.float64]
+    rotation: NDArray[np.float64]
+    velocity: NDArray[np.float64]
+    omega: NDArray[np.float64]
+    inverse_mass: NDArray[np.float64]
+    inverse_inertia: NDArray[np.float64]
+    restitution: NDArray[np.float64]
+    friction: NDArray[np.float64]
+
+
+def _embed(points: NDArray[np.float64]) -> NDArray[np.float64]:
+    if points.shape[-1] == 3:
+        return points
+    return np.concatenate([points, np.zeros((*points.shape[:-1], 1))], axis=-1)
+
+
+@dataclass
+class ContactCache:
+    """Each contact's accumulated impulses at the end of a step, to start the next from
+    (a warm start), keyed by (body, what it touches: another body k ≥ 0 or wall −1 − w,
+    hull point).
+
+    Attributes
+    ----------
+    keys : ndarray, shape (c, 3), int64
+    normal : ndarray, shape (c,)
+        N s.
+    tangent : ndarray, shape (c, 3)
+        N s.
+    """
+
+    keys: NDArray[np.int64]
+    normal: NDArray[np.float64]
+    tangent: NDArray[np.float64]
+
+    @classmethod
+    def empty(cls) -> ContactCache:
+        return cls(keys=np.zeros((0, 3), dtype=np.int64), normal=np.zeros(0),
+                   tangent=np.zeros((0, 3)))
+
+
+@dataclass
+class _Contacts:
+    """Contacts found for one step (arrays over contacts)."""
+
+    a: list[int]
+    b: list[int]
+    keys: list[NDArray[np.int64]]
+    ra: list[NDArray[np.float64]]
+    rb: list[NDArray[np.float64]]
+    n: list[NDArray[np.float64]]
+    depth: list[NDArray[np.float64]]
+    restitution: list[NDArray[np.float64]]
+    friction: list[NDArray[np.float64]]
+
+    def add(self, a: int, b: int, tag: int, points: NDArray[np.int64],
+            ra: NDArray[np.float64], rb: NDArray[np.float64], n: NDArray[np.float64],
+            depth: NDArray[np.float64], restitution: float, friction: float) -> None:
+        count = len(depth)
+        self.a += [a] * count
+        self.b += [b] * count
+        self.keys.append(np.column_stack([np.full(count, a), np.full(count, tag), points]))
+        self.ra.append(ra)
+        self.rb.append(rb)
+        self.n.append(n)
+        self.depth.append(depth)
+        self.restitution.append(np.full(count, restitution))
+        self.friction.append(np.full(count, friction))
+
+
+def _hull_world(frames: BodyFrames, shapes: list[Shape | None], body: int
+                ) -> tuple[NDArray[np.float64], float]:
+    shape = shapes[body]
+    assert shape is not None
+    points, margin = shape.hull()
+    return _embed(points) @ frames.rotation[body].T, margin
+
+
+def _approach(frames: BodyFrames, a: int, b: int, ra: NDArray[np.float64],
+              rb: NDArray[np.float64], n: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Normal velocity of a's points relative to b's (−1: a wall), (c,)."""
+    relative = frames.velocity[a] + np.cross(frames.omega[a], ra)
+    if b >= 0:
+        relative = relative - frames.velocity[b] - np.cross(frames.omega[b], rb)
+    return np.einsum("ij,ij->i", relative, n)
+
+
+def _against_walls(frames: BodyFrames, shapes: list[Shape | None], walls: list[Wall],
+                   dt: float, found: _Contacts) -> None:
+    for body, shape in enumerate(shapes):
+        if shape is None or frames.inverse_mass[body] == 0.0:
             continue
-        # Restitution from the approach speed before any impulse; a bounce that would
-        # leave slower than gravity adds in one step is a resting contact (else e
-        # applied to a speed that includes this step's gravity hops for ever at
-        # e g dt / (1 − e)).
-        approach = approach_all[touching]
-        bounce = [wall.restitution if -wall.restitution * a > resting_speed else 0.0
-                  for a in approach]
-        gap = np.maximum(depth[touching], 0.0) / dt
-        normal_total = np.zeros(touching.size)
-        tangent_total = np.zeros((touching.size, n.shape[0]))
-        for _ in range(iterations):
-            for index, c in enumerate(touching):
-                r = arms[c]
-                relative = v + _spin_velocity(w, r)
-                # A bounce leaves at e times the approach; a resting contact may close the
-                # gap to the wall within the step, no more.
-                target = (-bounce[index] * float(approach[index]) if bounce[index] > 0
-                          else -float(gap[index]))
-                vn = float(relative @ n)
-                rn = _cross(r, n)
-                effective = inverse_mass + float(np.dot(rn, inverse_inertia @ rn)
-                                                 if isinstance(rn, np.ndarray)
-                                                 else rn * float(inverse_inertia) * rn)
-                impulse = (target - vn) / effective
-                # Accumulated normal impulses stay ≥ 0: contacts push, never pull.
-                new_total = max(normal_total[index] + impulse, 0.0)
-                impulse, normal_total[index] = new_total - normal_total[index], new_total
-                v, w = _apply(v, w, r, impulse * n, inverse_mass, inverse_inertia)
-                if wall.friction > 0:
-                    relative = v + _spin_velocity(w, r)
-                    slip = relative - float(relative @ n) * n
-                    speed = float(np.linalg.norm(slip))
-                    if speed > 0:
-                        t = slip / speed
-                        rt = _cross(r, t)
-                        effective_t = inverse_mass + float(
-                            np.dot(rt, inverse_inertia @ rt) if isinstance(rt, np.ndarray)
-                            else rt * float(inverse_inertia) * rt)
-                        # Coulomb: the accumulated friction impulse stays within μ times
-                        # the accumulated normal impulse.
-                        wanted = tangent_total[index] - (speed / effective_t) * t
-                        size = float(np.linalg.norm(wanted))
-                        limit = wall.friction * normal_total[index]
-                        if size > limit:
-                            wanted = wanted * (limit / size)
-                        change = wanted - tangent_total[index]
-                        tangent_total[index] = wanted
-                        v, w = _apply(v, w, r, change, inverse_mass, inverse_inertia)
-    return v, w
+        arms, margin = _hull_world(frames, shapes, body)
+        for index, wall in enumerate(walls):
+            n = _embed(wall.normal)
+            points = frames.position[body] + arms - margin * n
+            depth = (points - _embed(wall.point)) @ n
+            contact_arms = arms - margin * n
+            normal = np.broadcast_to(n, contact_arms.shape)
+            approach = _approach(frames, body, -1, contact_arms, contact_arms, normal)
+            near = (depth <= 1e-12) | (depth + dt * approach < 0)
+            if near.any():
+                found.add(body, -1, -1 - index, np.flatnonzero(near), contact_arms[near],
+                          contact_arms[near], normal[near], depth[near],
+                          frames.restitution[body] if wall.restitution is None
+                          else wall.restitution,
+                          frames.friction[body] if wall.friction is None else wall.friction)
 
 
-def _apply(v: NDArray[np.float64], w: NDArray[np.float64] | float, r: NDArray[np.float64],
-           impulse: NDArray[np.float64], inverse_mass: float,
-           inverse_inertia: NDArray[np.float64] | float
-           ) -> tuple[NDArray[np.float64], NDArray[np.float64] | float]:
-    v = v + inverse_mass * impulse
-    turn = _cross(r, impulse)
-    if isinstance(turn, np.ndarray):
-        return v, np.asarray(w) + inverse_inertia @ turn
-    return v, float(w) + float(inverse_inertia) * turn
+def _against(frames: BodyFrames, shapes: list[Shape | None], a: int, b: int, dt: float,
+             found: _Contacts) -> None:
+    """a's hull points against b's surface."""
+    shape_b = shapes[b]
+    assert shape_b is not None
+    arms, margin = _hull_world(frames, shapes, a)
+    points = frames.position[a] + arms
+    local = (points - frames.position[b]) @ frames.rotation[b]
+    dim = shape_b.dim
+    toward = (frames.position[a] - frames.position[b]) @ frames.rotation[b]
+    phi, normal_local = shape_b.distance(local[:, :dim], toward[:dim])
+    n = _embed(normal_local) @ frames.rotation[b].T  # from b towards a
+    depth = phi - margin
+    contact = points - margin * n
+    ra, rb = contact - frames.position[a], contact - frames.position[b]
+    approach = _approach(frames, a, b, ra, rb, n)
+    near = (depth <= 1e-12) | (depth + dt * approach < 0)
+    if near.any():
+        found.add(a, b, b, np.flatnonzero(near), ra[near], rb[near], n[near], depth[near],
+                  max(frames.restitution[a], frames.restitution[b]),
+                  float(np.sqrt(frames.friction[a] * frames.friction[b])))
 
 
-def separate(position: NDArray[np.float64], rotation: NDArray[np.float64],
-             hull: NDArray[np.float64], walls: list[Wall]) -> NDArray[np.float64]:
-    """The centre of mass moved out of every wall its hull is behind (no sinking)."""
-    x = position.copy()
-    for wall in walls:
-        depth = float(((x + hull @ rotation.T - wall.point) @ wall.normal).min())
-        if depth < 0:
-            x = x - depth * wall.normal
-    return x
+def _pairs(frames: BodyFrames, shapes: list[Shape | None], dt: float
+           ) -> list[tuple[int, int]]:
+    """Body pairs whose bounding balls come within a step's travel of each other."""
+    shaped = [k for k, s in enumerate(shapes) if s is not None]
+    pairs = []
+    for index, a in enumerate(shaped):
+        for b in shaped[index + 1:]:
+            if frames.inverse_mass[a] == 0.0 and frames.inverse_mass[b] == 0.0:
+                continue
+            sa, sb = shapes[a], shapes[b]
+            assert sa is not None and sb is not None
+            gap = float(np.linalg.norm(frames.position[a] - frames.position[b])) - (
+                sa.reach() + sb.reach())
+            speed = float(np.linalg.norm(frames.velocity[a] - frames.velocity[b])
+                          + np.linalg.norm(frames.omega[a]) * sa.reach()
+                          + np.linalg.norm(frames.omega[b]) * sb.reach())
+            if gap < dt * speed + 1e-12:
+                pairs.append((a, b))
+    return pairs
+
+
+def _found() -> _Contacts:
+    return _Contacts([], [], [], [], [], [], [], [], [])
+
+
+def resolve_contacts(frames: BodyFrames, shapes: list[Shape | None], walls: list[Wall],
+                     resting_speed: float, dt: float, cache: ContactCache | None = None,
+                     iterations: int = 32) -> ContactCache:
+    """Impulses at every contact, applied to ``frames.velocity`` and ``frames.omega``,
+    warm-started from ``cache``; returns this step's cache."""
+    found = _found()
+    _against_walls(frames, shapes, walls, dt, found)
+    for a, b in _pairs(frames, shapes, dt):
+        # Each body's hull against the other's surface; a fixed one's hull is not needed
+        # (a contact needs a dynamic a).
+        if frames.inverse_mass[a] > 0:
+            _against(frames, shapes, a, b, dt, found)
+        if frames.inverse_mass[b] > 0:
+            _against(frames, shapes, b, a, dt, found)
+    if not found.a:
+        return ContactCache.empty()
+    first, second = np.array(found.a, dtype=np.int64), np.array(found.b, dtype=np.int64)
+    keys = np.concatenate(found.keys)
+    ra, rb, n = (np.concatenate(x) for x in (found.ra, found.rb, found.n))
+    depth, restitution = np.concatenate(found.depth), np.concatenate(found.restitution)
+    friction = np.concatenate(found.friction)
+    approach = np.array([_approach(frames, first[c], second[c], ra[c:c + 1], rb[c:c + 1],
+                                   n[c:c + 1])[0] for c in range(len(first))])
+    # Restitution from the approach speed before any impulse; a bounce that would leave
+    # slower than gravity adds in one step is a resting contact (else e applied to a speed
+    # that includes this step's gravity hops for ever at e g dt / (1 − e)), which may
+    # close its gap within the step, no more; two bodies that overlap move apart at a
+    # fraction of the overlap a step.
+    bounce = -restitution * approach > resting_speed
+    closing = np.where(depth > 0, -depth,
+                       np.where(second >= 0, -BAUMGARTE * depth, 0.0)) / dt
+    target = np.where(bounce, -restitution * approach, closing)
+    normal_total, tangent_total = np.zeros(len(first)), np.zeros((len(first), 3))
+    if cache is not None and len(cache.keys):
+        index = {tuple(key): k for k, key in enumerate(cache.keys.tolist())}
+        for c, key in enumerate(keys.tolist()):
+            k = index.get(tuple(key))
+            if k is not None and not bounce[c]:
+                normal_total[c], tangent_total[c] = cache.normal[k], cache.tangent[k]
+    _kernels.sequential_impulses(first, second, ra, rb, n, target, friction, frames.velocity,
+                                 frames.omega, frames.inverse_mass, frames.inverse_inertia,
+                                 normal_total, tangent_total, iterations)
+    return ContactCache(keys=keys, normal=normal_total, tangent=tangent_total)
+
+
+def separate(frames: BodyFrames, shapes: list[Shape | None], walls: list[Wall]) -> None:
+    """Move bodies out of the walls their hulls are behind (no sinking), in
+    ``frames.position``; bodies overlapping each other are left to the contact
+    velocities (:data:`BAUMGARTE`)."""
+    for body, shape in enumerate(shapes):
+        if shape is None or frames.inverse_mass[body] == 0.0:
+            continue
+        for wall in walls:
+            arms, margin = _hull_world(frames, shapes, body)
+            n = _embed(wall.normal)
+            depth = float(((frames.position[body] + arms - _embed(wall.point)) @ n).min()
+                          - margin)
+            if depth < 0:
+                frames.position[body] -= depth * n

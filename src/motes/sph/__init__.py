@@ -7,7 +7,7 @@ Build a :class:`SPHFluid` (spacing, rest density, boundary samples from
 :class:`FluidModel` in a world.
 """
 
-from motes.sph.boundary import container_samples, fluid_block, mesh_samples, sphere_samples
+from motes.sph.boundary import container_samples, fluid_block
 from motes.sph.fluid import SPHFluid
 from motes.sph.kernels import KERNELS, Kernel
 from motes.sph.model import FluidModel
@@ -17,5 +17,4 @@ from motes.sph.stepper import SPHStepper
 
 __all__ = ["DFSPH", "KERNELS", "PRESSURE_SOLVERS", "WCSPH", "FluidModel", "Kernel", "Neighbourhood",
            "PressureSolver",
-           "SPHFluid", "SPHStepper", "container_samples", "fluid_block", "mesh_samples",
-           "sphere_samples"]
+           "SPHFluid", "SPHStepper", "container_samples", "fluid_block"]

@@ -7,20 +7,15 @@ sampling (mesh corners, sphere poles) still presents a smooth wall to the fluid.
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.spatial import cKDTree
 
 from motes.forces.pair import three_columns
-from motes.geometry.mesh import TriangleMesh
 from motes.neighbors.grid import NeighborSearch
 from motes.sph import _kernels
 from motes.sph.kernels import KERNELS
 
-__all__ = ["boundary_volumes", "container_samples", "fluid_block", "mesh_samples",
-           "sphere_samples", "thin"]
+__all__ = ["boundary_volumes", "container_samples", "fluid_block"]
 
 
 def _lattice(lower: NDArray[np.float64], upper: NDArray[np.float64], spacing: float
@@ -56,53 +51,6 @@ def container_samples(lower: ArrayLike, upper: ArrayLike, spacing: float, layers
     inside = np.all((grid > lower) & (grid < upper), axis=1)
     above = grid[:, -1] > upper[-1] if open_top else np.zeros(len(grid), bool)
     return np.asarray(grid[~inside & ~above])
-
-
-def sphere_samples(center: ArrayLike, radius: float, spacing: float, dim: int = 3
-                   ) -> NDArray[np.float64]:
-    """Samples about ``spacing`` apart on a sphere (Fibonacci lattice) or circle, (m, d)."""
-    center = np.asarray(center, float)
-    if dim == 2:
-        count = max(8, math.ceil(2 * math.pi * radius / spacing))
-        angle = 2 * math.pi * np.arange(count) / count
-        return center + radius * np.column_stack([np.cos(angle), np.sin(angle)])
-    count = max(12, math.ceil(4 * math.pi * radius**2 / spacing**2))
-    k = np.arange(count) + 0.5
-    polar = np.arccos(1 - 2 * k / count)
-    azimuth = math.pi * (1 + math.sqrt(5)) * k
-    unit = np.column_stack([np.cos(azimuth) * np.sin(polar), np.sin(azimuth) * np.sin(polar),
-                            np.cos(polar)])
-    return center + radius * unit
-
-
-def thin(points: NDArray[np.float64], distance: float) -> NDArray[np.float64]:
-    """Drop points nearer than ``distance`` to an earlier kept point (greedy, in order)."""
-    tree = cKDTree(points)
-    keep = np.ones(len(points), dtype=bool)
-    for i, j in sorted(tree.query_pairs(distance)):
-        if keep[i]:
-            keep[j] = False
-    return np.asarray(points[keep])
-
-
-def mesh_samples(mesh: TriangleMesh, spacing: float) -> NDArray[np.float64]:
-    """Samples about ``spacing`` apart over every triangle of ``mesh`` (a barycentric
-    lattice per triangle; the copies along shared edges thinned away), shape (m, 3)."""
-    a, b, c = (mesh.vertices[mesh.triangles[:, k]] for k in range(3))
-    longest = np.maximum.reduce([np.linalg.norm(b - a, axis=1), np.linalg.norm(c - b, axis=1),
-                                 np.linalg.norm(a - c, axis=1)])
-    divisions_of = np.maximum(1, np.ceil(longest / spacing)).astype(int)
-    chunks = []
-    for divisions in np.unique(divisions_of):
-        chosen = divisions_of == divisions
-        i, j = np.meshgrid(np.arange(divisions + 1), np.arange(divisions + 1), indexing="ij")
-        below = (i + j) <= divisions
-        u, v = i[below] / divisions, j[below] / divisions
-        base, edge1, edge2 = a[chosen], b[chosen] - a[chosen], c[chosen] - a[chosen]
-        points = (base[:, None, :] + u[None, :, None] * edge1[:, None, :]
-                  + v[None, :, None] * edge2[:, None, :])
-        chunks.append(points.reshape(-1, 3))
-    return thin(np.concatenate(chunks), 0.5 * spacing)
 
 
 def boundary_volumes(samples: NDArray[np.float64], support: float, dim: int

@@ -14,11 +14,12 @@ Subclass :class:`Model` and give it a ``name`` (its group ``models/<name>/`` in
 Override what applies: :meth:`Model.advance` when the model runs alone faster or
 differently than step after step (an adaptive ODE driver), :meth:`Model.stable_dt` when
 the model limits the step (a CFL rule), :meth:`Model.frame_arrays` for what a frame
-stores and draws, :meth:`Model.diagnostics` for columns of ``diagnostics.csv``, and the
-books (:meth:`Model.mass`, :meth:`Model.momentum`, :meth:`Model.kinetic_energy`,
-:meth:`Model.potential_energy`) so conservation checks can be written once for every
-model. A model never imports another model: what two models exchange goes through a
-:class:`motes.world.Coupling` and a plain record (:class:`motes.geometry.BoundarySamples`).
+stores and draws (:meth:`Model.frame_groups` for several groups), :meth:`Model.diagnostics`
+for columns of ``diagnostics.csv``, and the books (:meth:`Model.mass`,
+:meth:`Model.momentum`, :meth:`Model.kinetic_energy`, :meth:`Model.potential_energy`) so
+conservation checks can be written once for every model. A model never imports another
+model: what two models exchange goes through a :class:`motes.world.Coupling` and a plain
+record (:class:`motes.geometry.BoundarySamples`).
 Then build it from a scene (:mod:`motes.scene`) and add the scene to the built-in ones:
 the parametrised scene tests (a few frames, resume bit for bit) pick it up.
 """
@@ -87,6 +88,13 @@ class Model(ABC):
     def frame_arrays(self) -> dict[str, NDArray[Any]]:
         """Per-frame arrays for ``run.h5`` (``position`` (k, d) first, then fields)."""
         return {}
+
+    def frame_groups(self) -> dict[str, dict[str, NDArray[Any]]]:
+        """The run file's groups for this model per frame, by name: one,
+        ``models/<name>/``, holding :meth:`frame_arrays` (a model of several named things,
+        such as rigid bodies, gives one group each)."""
+        arrays = self.frame_arrays()
+        return {self.name: arrays} if arrays else {}
 
     def diagnostics(self, t: float) -> dict[str, float | int]:
         """Columns of ``diagnostics.csv`` at time ``t``."""

@@ -17,6 +17,7 @@ from motes.coupling import SolidBoundary, Wetting
 from motes.forces import Gravity
 from motes.geometry.keyframes import Keyframes
 from motes.geometry.mesh import lattice_inside, load_mesh
+from motes.geometry.surface import mesh_samples, sphere_samples
 from motes.particles.system import ParticleSystem
 from motes.porous import PorousBody
 from motes.porous.model import PorousModel
@@ -33,8 +34,6 @@ from motes.sph import (
     SPHStepper,
     container_samples,
     fluid_block,
-    mesh_samples,
-    sphere_samples,
 )
 from motes.sph.boundary import boundary_volumes
 from motes.sph.inflow import Inflow
