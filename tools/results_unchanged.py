@@ -3,6 +3,7 @@ with its default seed, against numbers saved from the code before the change.
 
     python tools/results_unchanged.py --save    # record (before the change)
     python tools/results_unchanged.py           # compare (after it); exit 1 on a difference
+    python tools/results_unchanged.py --add     # record new scenes, keep the saved ones
 
 Recorded per scene, through the public output (``run.h5`` and ``diagnostics.csv``, so the
 check does not depend on the internals it guards): every diagnostics column of every frame,
@@ -86,9 +87,21 @@ def compare(before: dict[str, np.ndarray], after: dict[str, np.ndarray]) -> list
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--save", action="store_true", help="record instead of comparing")
+    parser.add_argument("--add", action="store_true",
+                        help="record the scenes the saved numbers lack, keeping the others")
     parser.add_argument("scenes", nargs="*", help="built-in scenes (default: all)")
     args = parser.parse_args()
     names = args.scenes or sorted(builtin_scenes())
+    if args.add:
+        saved = dict(np.load(SAVED))
+        known = {key.split("/", 1)[0] for key in saved}
+        new = [name for name in names if name not in known]
+        for name in new:
+            saved.update(record(name))
+            print(f"ran {name}", flush=True)
+        np.savez_compressed(SAVED, **saved)
+        print(f"added {', '.join(new) or 'no scene'} to {SAVED}")
+        return 0
     after: dict[str, np.ndarray] = {}
     for name in names:
         after.update(record(name))

@@ -40,7 +40,7 @@ ENERGY = {"bounce": "dissipated", "jelly": "dissipated", "droplets": "conserved"
           "double-dam-break": "dissipated", "sponge": "fed",
           "wicking": "dissipated", "faucet": "fed",
           "soak": "dissipated", "dunk": "driven", "ring-drop": "cohesive",
-          "tow": "driven"}
+          "tow": "driven", "float-2d": "coupled"}
 """What each built-in scene does with its total energy (a new scene must say)."""
 
 
@@ -52,6 +52,8 @@ def test_every_builtin_runs_three_frames_and_stays_physical(name):
     energy = system.kinetic_energy() + system.potential_energy()
     wetting = [c for c in built.world.couplings if isinstance(c, Wetting)]
     water = wetting[0].water()["total_water"] if wetting else None
+    start_total = sum(m.kinetic_energy() + m.potential_energy()
+                      for m in built.world.models.values())
     built.world.run(frames=built.frames)
     assert built.world.frame == 3
     position = system.particles.position
@@ -92,6 +94,13 @@ def test_every_builtin_runs_three_frames_and_stays_physical(name):
         expected = particles.mass.sum() * built.world.t * np.array(
             [0.0] * (particles.dim - 1) + [-9.81])
         np.testing.assert_allclose(momentum, expected, atol=1e-4 * np.abs(expected).max())
+    elif ENERGY[name] == "coupled":
+        # Fluid and free bodies trade energy through pressure; together, with viscosity
+        # and inelastic contacts, their energy cannot grow.
+        models = list(built.world.models.values())
+        assert len(models) > 1
+        total = sum(m.kinetic_energy() + m.potential_energy() for m in models)
+        assert total <= start_total + 1e-9 * abs(start_total)
     elif ENERGY[name] == "fed":
         # A tap feeds fluid in (the water books are checked in tests/porous).
         assert system.particles.n > 0

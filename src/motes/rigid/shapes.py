@@ -37,7 +37,9 @@ of flush boxes standing (see :meth:`Box.hull`)."""
 class Shape(Protocol):
     """What a rigid body's shape provides (body frame, centred on the centre of mass)."""
 
-    dim: int
+    @property
+    def dim(self) -> int:
+        """Spatial dimension, 2 or 3."""
 
     def properties(self, density: float) -> MassProperties:
         """Mass, inertia and volume at uniform ``density`` (kg/m^d)."""

@@ -191,7 +191,7 @@ def _key_path(data: dict[str, Any], loc: tuple[str | int, ...]
     return tuple(kept), path + (f" ({tags[-1]})" if tags and path else "")
 
 
-_FILE_KEYS = (("meshes", "path"), ("porous", "mesh"), ("blocks", "mesh"))
+_FILE_KEYS = (("meshes", "path"), ("porous", "mesh"), ("blocks", "mesh"), ("bodies", "mesh"))
 """List tables whose entries name files (meshes), resolved against the scene's folder."""
 
 

@@ -13,7 +13,7 @@ from numpy.typing import NDArray
 from scipy.spatial import cKDTree
 
 from motes.contact.colliders import Box
-from motes.coupling import SolidBoundary, Wetting
+from motes.coupling import RigidFluid, SolidBoundary, Wetting
 from motes.forces import Gravity
 from motes.geometry.keyframes import Keyframes
 from motes.geometry.mesh import lattice_inside, load_mesh
@@ -23,6 +23,7 @@ from motes.porous import PorousBody
 from motes.porous.model import PorousModel
 from motes.rigid import KinematicObstacles
 from motes.scene.built import BuiltScene, box_edges
+from motes.scene.fluid.bodies import SceneBodies, scene_bodies
 from motes.scene.fluid.porous import porous_bodies, porous_columns
 from motes.scene.fluid.schema import FluidBlockSpec, FluidScene
 from motes.sph import (
@@ -83,10 +84,12 @@ class _Mover:
     keys: Keyframes
 
 
-def _boundary(scene: FluidScene, lattice_volume: float, bodies: list[PorousBody]
+def _boundary(scene: FluidScene, lattice_volume: float, bodies: list[PorousBody],
+              rigid: SceneBodies | None
               ) -> tuple[NDArray[np.float64], NDArray[np.float64], list[_Mover]]:
     """Samples and volumes: the tank's lattice walls and porous bodies are frozen fluid
-    (of their own lattice), obstacles Akinci's; and the obstacles that move."""
+    (of their own lattice), obstacles and rigid bodies Akinci's (rigid bodies' last); and
+    the obstacles that move."""
     spacing, dim = scene.fluid.spacing, scene.dim
     samples, volumes = [np.zeros((0, dim))], [np.zeros(0)]
     if scene.container is not None:
@@ -110,6 +113,9 @@ def _boundary(scene: FluidScene, lattice_volume: float, bodies: list[PorousBody]
     for body in bodies:
         samples.append(body.position)
         volumes.append(np.full(body.n, body.volume))
+    if rigid is not None:
+        samples += rigid.placed()
+        volumes += rigid.volumes
     return np.concatenate(samples), np.concatenate(volumes), movers
 
 
@@ -131,7 +137,7 @@ def _block_lattice(scene: FluidScene, spec: FluidBlockSpec) -> NDArray[np.float6
 
 def _front_row(fluid: FluidModel, axis: int | None, wetting: Wetting | None = None,
                scene: FluidScene | None = None, inflows: list[Inflow] | None = None,
-               outflows: list[Outflow] | None = None
+               outflows: list[Outflow] | None = None, rigid: Model | None = None
                ) -> Callable[[World], dict[str, float | int]]:
     def row(world: World) -> dict[str, float | int]:
         values: dict[str, float | int] = {
@@ -148,6 +154,8 @@ def _front_row(fluid: FluidModel, axis: int | None, wetting: Wetting | None = No
             values["fed_water"] = sum(i.emitted for i in inflows or []) * fluid.fluid.particle_mass
             values["absorbed_particles"] = wetting.absorbed
             values["dripped_particles"] = wetting.dripped
+        if rigid is not None:
+            values.update(rigid.diagnostics(world.t))
         if outflows:
             # Water drained so far: total + drained − fed is the water at the start.
             values["drained_water"] = sum(o.drained_mass for o in outflows)
@@ -155,13 +163,15 @@ def _front_row(fluid: FluidModel, axis: int | None, wetting: Wetting | None = No
     return row
 
 
-def _outside(points: NDArray[np.float64], bodies: list[PorousBody], scene: FluidScene
-             ) -> NDArray[np.float64]:
+def _outside(points: NDArray[np.float64], bodies: list[PorousBody], scene: FluidScene,
+             rigid: SceneBodies | None) -> NDArray[np.float64]:
     """The fluid particles of a block farther than one sample spacing from every porous
     body and from a solid sphere's surface samples (where it starts), as the tank's walls
-    are: fluid overlapping a solid would blow up at the first step (at half a spacing
-    off the samples it starts 46 % compressed)."""
-    keep = np.ones(len(points), dtype=bool)
+    are, and half a spacing outside every rigid body (whose samples lie half a spacing
+    inside it): fluid overlapping a solid would blow up at the first step (at half a
+    spacing off the samples it starts 46 % compressed)."""
+    keep = np.ones(len(points), dtype=bool) if rigid is None else rigid.keep(
+        points, scene.fluid.spacing)
     for body in bodies:
         distance, _ = cKDTree(body.position).query(points, distance_upper_bound=body.spacing)
         keep &= ~np.isfinite(distance)
@@ -193,15 +203,16 @@ def build_fluid_scene(scene: FluidScene) -> BuiltScene:
     gravity = _gravity(scene)
     lattice = SPHFluid(spacing=settings.spacing, dim=dim).lattice_volume
     bodies = porous_bodies(scene, gravity)
+    rigid = scene_bodies(scene, gravity)
     lattices = [_block_lattice(scene, spec) for spec in scene.blocks]
-    samples, volumes, movers = _boundary(scene, lattice, bodies)
+    samples, volumes, movers = _boundary(scene, lattice, bodies, rigid)
     pressure = _solver(scene, gravity, lattices)
     fluid = SPHFluid(spacing=settings.spacing, dim=dim, rest_density=settings.rest_density,
                      viscosity=settings.viscosity,
                      boundary_viscosity=settings.boundary_viscosity, xsph=settings.xsph,
                      surface_tension=settings.surface_tension,
                      boundary=samples, boundary_volume=volumes)
-    blocks = [_outside(lattice, bodies, scene) for lattice in lattices]
+    blocks = [_outside(lattice, bodies, scene, rigid) for lattice in lattices]
     count = sum(len(b) for b in blocks)
     particles = Particles(dim, capacity=max(count, 1), fields={
         "color": FieldSpec(shape=(3,), default=0.8),
@@ -250,6 +261,12 @@ def build_fluid_scene(scene: FluidScene) -> BuiltScene:
         first_body = len(samples) - sum(body.n for body in bodies)
         solids.append((porous.boundary_samples,
                        list(first_body + np.cumsum([0, *[b.n for b in bodies[:-1]]]))))
+    if rigid is not None:
+        models.append(rigid.model)
+        first_rigid = len(samples) - sum(len(rest) for rest in rigid.samples)
+        starts = list(first_rigid + np.cumsum([0, *[len(r) for r in rigid.samples[:-1]]]))
+        solids.append((rigid.model.boundary_samples, starts))
+        couplings.append(RigidFluid(water, rigid.model, starts))
     if solids:
         boundary = SolidBoundary(fluid, solids)
         boundary.publish(0.0)  # solids where they are at t = 0 before anything reads them
@@ -283,4 +300,5 @@ def build_fluid_scene(scene: FluidScene) -> BuiltScene:
     return BuiltScene(world=world, bounds=bounds, spheres=spheres,
                       segments=_tank_edges(scene),
                       frames=run.frames, checkpoint_every=run.checkpoint_every,
-                      observables=_front_row(water, axis, wetting, scene, inflows, outflows))
+                      observables=_front_row(water, axis, wetting, scene, inflows, outflows,
+                                             rigid.model if rigid is not None else None))

@@ -10,6 +10,7 @@ import numpy as np
 from pydantic import Field, model_validator
 
 from motes.scene.common import Color, NonNegative, Positive, SceneBase, Strict, Unit, Vector
+from motes.scene.fluid.body_spec import BodySpec
 
 if TYPE_CHECKING:
     from motes.scene.built import BuiltScene
@@ -222,6 +223,8 @@ class FluidScene(SceneBase):
     """Drains taking fluid out."""
     porous: list[PorousSpec] = Field(default_factory=list)
     """Porous solids wetted by the fluid."""
+    bodies: list[BodySpec] = Field(default_factory=list)
+    """Rigid bodies: they float, sink and collide, pushed by the water as they push it."""
     front_axis: Literal["x", "y", "z"] | None = None
     """Write the surge front (largest coordinate of any particle along this axis) as the
     ``front`` column of diagnostics.csv."""
@@ -264,7 +267,7 @@ class FluidScene(SceneBase):
             ("blocks", list(self.blocks)), ("spheres", list(self.spheres)),
             ("meshes", list(self.meshes)), ("inflows", list(self.inflows)),
             ("outflows", list(self.outflows)),
-            ("porous", list(self.porous)),
+            ("porous", list(self.porous)), ("bodies", list(self.bodies)),
             ("container", [self.container] if self.container is not None else [])]
         for key, items in groups:
             for index, item in enumerate(items):
@@ -292,6 +295,17 @@ class FluidScene(SceneBase):
                 raise ValueError(f"outflows[{k}]: upper must exceed lower on every axis")
         if self.meshes and self.dim != 3:
             raise ValueError("meshes need dim = 3")
+        names = [body.name for body in self.bodies]
+        for k, body in enumerate(self.bodies):
+            where = f"bodies[{k}]"
+            try:
+                body.check(self.dim)
+            except ValueError as error:
+                raise ValueError(f"{where}: {error}") from None
+            if names.index(body.name) != k:
+                raise ValueError(f"{where}: another body is named {body.name!r}")
+            if body.name in ("porous", "obstacles", "bodies"):
+                raise ValueError(f"{where}: the name {body.name!r} is taken by a model")
         spacing = self.fluid.spacing
         boxes: list[tuple[str, list[float], list[float]]] = []
         shaped: list[tuple[str, FluidBlockSpec | PorousSpec]] = [

@@ -1,0 +1,112 @@
+"""The rigid bodies of ``model = "fluid"`` scenes: built from ``[[bodies]]``, walled in by
+the tank, sampled for the fluid."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from numpy.typing import NDArray
+
+from motes.geometry.keyframes import Keyframes
+from motes.geometry.mesh import load_mesh
+from motes.rigid import Ball, Body, Box, Cylinder, MeshShape, RigidBodies, Shape, Wall
+from motes.rigid.rotation import euler_quaternion
+from motes.scene.fluid.body_spec import BodySpec
+from motes.scene.fluid.schema import FluidScene
+from motes.sph.boundary import boundary_volumes
+
+__all__ = ["SceneBodies", "scene_bodies"]
+
+
+def _shape(spec: BodySpec, dim: int) -> Shape:
+    if spec.shape == "box":
+        assert spec.size is not None
+        return Box(tuple(spec.size))
+    if spec.shape == "sphere":
+        assert spec.radius is not None
+        return Ball(spec.radius, dim=dim)
+    if spec.shape == "cylinder":
+        assert spec.radius is not None and spec.height is not None
+        return Cylinder(spec.radius, spec.height)
+    assert spec.mesh is not None
+    mesh = load_mesh(Path(spec.mesh)).placed(spec.scale, [0.0, 0.0, 0.0])
+    return MeshShape(mesh)
+
+
+def _orientation(spec: BodySpec, dim: int) -> NDArray[np.float64]:
+    turn = spec.orientation
+    if dim == 2:
+        return np.array([np.radians(float(turn or 0.0))])  # type: ignore[arg-type]
+    if turn is None:
+        return np.array([1.0, 0.0, 0.0, 0.0])
+    values = np.asarray(turn, dtype=np.float64)
+    return euler_quaternion(values) if len(values) == 3 else values / np.linalg.norm(values)
+
+
+def tank_walls(scene: FluidScene) -> list[Wall]:
+    """The container's faces as walls bodies stay inside (the top left out when open)."""
+    if scene.container is None:
+        return []
+    walls = []
+    for axis in range(scene.dim):
+        normal = np.eye(scene.dim)[axis]
+        walls.append(Wall.make(scene.container.lower, normal))
+        if not (axis == scene.dim - 1 and scene.container.open_top):
+            walls.append(Wall.make(scene.container.upper, -normal))
+    return walls
+
+
+@dataclass(frozen=True)
+class SceneBodies:
+    """The scene's bodies as one model, and their samples for the fluid's boundary."""
+
+    model: RigidBodies
+    samples: list[NDArray[np.float64]]
+    volumes: list[NDArray[np.float64]]
+
+    def placed(self) -> list[NDArray[np.float64]]:
+        """Each body's samples where it starts, in the world, (m_k, d)."""
+        return [np.asarray(self.model.position[k] + rest @ self.model.rotation(k).T)
+                for k, rest in enumerate(self.samples)]
+
+    def keep(self, points: NDArray[np.float64], spacing: float) -> NDArray[np.bool_]:
+        """Which fluid points lie at least half a spacing outside every body (fluid
+        overlapping a body at the start would be thrown out of it at the first step)."""
+        keep = np.ones(len(points), dtype=bool)
+        bodies = self.model
+        for k, body in enumerate(bodies.bodies):
+            assert body.shape is not None
+            local = (points - bodies.position[k]) @ bodies.rotation(k)
+            phi, _ = body.shape.distance(local)
+            keep &= phi >= 0.5 * spacing - 1e-9 * spacing
+        return keep
+
+
+def scene_bodies(scene: FluidScene, gravity: NDArray[np.float64]) -> SceneBodies | None:
+    """The ``[[bodies]]`` of a scene as :class:`RigidBodies` (None when it has none)."""
+    if not scene.bodies:
+        return None
+    dim, spacing = scene.dim, scene.fluid.spacing
+    bodies, samples, volumes = [], [], []
+    for spec in scene.bodies:
+        shape = _shape(spec, dim)
+        bodies.append(Body.of(shape, density=spec.density, mass=spec.mass, name=spec.name,
+                              restitution=spec.restitution, friction=spec.friction,
+                              dynamic=spec.dynamic,
+                              path=Keyframes(spec.motion) if spec.motion is not None else None,
+                              color=tuple(spec.color)))
+        rest = shape.surface(spacing)
+        samples.append(rest)
+        volumes.append(boundary_volumes(rest, 2.0 * spacing, dim))
+    spin = [np.atleast_1d(np.asarray(s.angular_velocity or 0.0, dtype=np.float64))
+            for s in scene.bodies]
+    model = RigidBodies(
+        bodies, [s.position for s in scene.bodies],
+        orientation=np.array([_orientation(s, dim) for s in scene.bodies]),
+        velocity=[s.velocity or [0.0] * dim for s in scene.bodies],
+        angular_velocity=np.array([np.resize(w, 3 if dim == 3 else 1) for w in spin]),
+        gravity=gravity, max_step=scene.simulation.max_step, samples=samples,
+        sample_volume=volumes, sample_spacing=spacing, walls=tank_walls(scene), name="bodies")
+    return SceneBodies(model=model, samples=samples, volumes=volumes)
