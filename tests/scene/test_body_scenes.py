@@ -44,7 +44,7 @@ def test_a_resumed_float_2d_continues_bit_for_bit(resumes_bit_for_bit):
 def test_fluid_overlapping_a_body_is_cut_away_at_the_start():
     built = build_scene(load_scene("float-2d", ("bodies[0].position=[0.5, 0.4]",)).scene)
     position = built.world.primary.particles.position
-    inside = np.all(np.abs(position - [0.5, 0.4]) < [0.1 + 0.005 - 1e-9, 0.05 + 0.005 - 1e-9],
+    inside = np.all(np.abs(position - [0.5, 0.4]) < [0.1 + 0.01 - 1e-9, 0.05 + 0.01 - 1e-9],
                     axis=1)
     assert not inside.any()
     assert len(position) < 100 * 50  # some were cut

@@ -40,7 +40,7 @@ ENERGY = {"bounce": "dissipated", "jelly": "dissipated", "droplets": "conserved"
           "double-dam-break": "dissipated", "sponge": "fed",
           "wicking": "dissipated", "faucet": "fed",
           "soak": "dissipated", "dunk": "driven", "ring-drop": "cohesive",
-          "tow": "driven", "float-2d": "coupled"}
+          "tow": "driven", "float-2d": "coupled", "floating-objects": "coupled"}
 """What each built-in scene does with its total energy (a new scene must say)."""
 
 

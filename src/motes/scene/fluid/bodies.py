@@ -72,15 +72,22 @@ class SceneBodies:
                 for k, rest in enumerate(self.samples)]
 
     def keep(self, points: NDArray[np.float64], spacing: float) -> NDArray[np.bool_]:
-        """Which fluid points lie at least half a spacing outside every body (fluid
-        overlapping a body at the start would be thrown out of it at the first step)."""
+        """Which fluid points lie at least a spacing outside every body.
+
+        Fluid overlapping a body at the start would be thrown out of it at the first step;
+        and fluid half a spacing off a face — where it rests against the tank's walls —
+        reads about 7 % over ρ0 against a body's single layer of samples (whose Akinci
+        volumes stand in for more fluid than the layer replaces), and the first step's
+        pressure throws a body in the water out of it. A spacing off, the fluid starts
+        below ρ0 (no pressure) and closes the gap to where it rests.
+        """
         keep = np.ones(len(points), dtype=bool)
         bodies = self.model
         for k, body in enumerate(bodies.bodies):
             assert body.shape is not None
             local = (points - bodies.position[k]) @ bodies.rotation(k)
             phi, _ = body.shape.distance(local)
-            keep &= phi >= 0.5 * spacing - 1e-9 * spacing
+            keep &= phi >= spacing - 1e-9 * spacing
         return keep
 
 
