@@ -28,7 +28,7 @@ def test_float_2d_writes_each_bodys_pose_velocity_samples_and_columns(tmp_path):
     assert pose.shape == (3,) and velocity.shape == (3,)
     assert pose[1] < 0.555 and velocity[1] < 0  # falling onto the water
     assert samples.shape[1] == 2 and len(samples) > 20
-    # Its samples lie half a spacing inside its faces, about its centre.
+    # Its samples are the outer cells of its lattice: their centres half a spacing in.
     np.testing.assert_allclose(np.abs(samples - pose[:2]).max(axis=0), [0.095, 0.045],
                                atol=1e-6)
     with open(tmp_path / "diagnostics.csv") as handle:
@@ -44,10 +44,12 @@ def test_a_resumed_float_2d_continues_bit_for_bit(resumes_bit_for_bit):
 def test_fluid_overlapping_a_body_is_cut_away_at_the_start():
     built = build_scene(load_scene("float-2d", ("bodies[0].position=[0.5, 0.4]",)).scene)
     position = built.world.primary.particles.position
-    inside = np.all(np.abs(position - [0.5, 0.4]) < [0.1 + 0.01 - 1e-9, 0.05 + 0.01 - 1e-9],
+    # The slab's faces lie on the fluid's lattice lines: the fluid starts half a spacing
+    # off them (a spacing from the slab's outer samples), as against the tank's walls.
+    inside = np.all(np.abs(position - [0.5, 0.4]) < [0.1 + 0.005 - 1e-9, 0.05 + 0.005 - 1e-9],
                     axis=1)
     assert not inside.any()
-    assert len(position) < 100 * 50  # some were cut
+    assert len(position) == 100 * 50 - 20 * 10  # exactly the slab's cells were cut
 
 
 def _scene_3d(tmp_path: Path) -> Path:

@@ -21,12 +21,16 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.spatial import ConvexHull
 
-from motes.geometry.mesh import TriangleMesh
-from motes.geometry.surface import box_samples, cylinder_samples, mesh_samples, sphere_samples
+from motes.geometry.mesh import TriangleMesh, inside
+from motes.geometry.shell import lattice_shell
 from motes.rigid import mass
 from motes.rigid.mass import MassProperties
 
-__all__ = ["ROUNDING", "SHAPES", "Ball", "Box", "Cylinder", "MeshShape", "Shape"]
+__all__ = ["LAYERS", "ROUNDING", "SHAPES", "Ball", "Box", "Cylinder", "MeshShape", "Shape"]
+
+LAYERS = 2
+"""Cells deep a body's boundary samples are: the kernel's reach (two spacings), so fluid
+against a face reads its rest density as against more fluid."""
 
 ROUNDING = 0.01
 """Radius of the rounding of a box's edges and a cylinder's rims, as a fraction of the
@@ -44,8 +48,10 @@ class Shape(Protocol):
     def properties(self, density: float) -> MassProperties:
         """Mass, inertia and volume at uniform ``density`` (kg/m^d)."""
 
-    def surface(self, spacing: float) -> NDArray[np.float64]:
-        """Boundary samples about ``spacing`` apart, half a spacing inside the faces, (m, d)."""
+    def samples(self, spacing: float) -> tuple[NDArray[np.float64], float]:
+        """Boundary samples: the outer :data:`LAYERS` layers of the lattice cells of about
+        ``spacing`` filling the shape (:func:`motes.geometry.shell.lattice_shell`), (m, d),
+        and each one's volume, m^d."""
 
     def hull(self) -> tuple[NDArray[np.float64], float]:
         """Contact points (h, d) and the margin around each, m."""
@@ -75,8 +81,10 @@ class Box:
     def properties(self, density: float) -> MassProperties:
         return mass.box(self.size, density)
 
-    def surface(self, spacing: float) -> NDArray[np.float64]:
-        return box_samples(self.size, spacing, inset=0.5 * spacing)
+    def samples(self, spacing: float) -> tuple[NDArray[np.float64], float]:
+        half = 0.5 * np.asarray(self.size)
+        return lattice_shell(lambda p: np.ones(len(p), dtype=bool), -half, half, spacing,
+                             LAYERS)
 
     def hull(self) -> tuple[NDArray[np.float64], float]:
         # The corners of a box with edges rounded by ROUNDING of the shortest: each corner
@@ -122,9 +130,10 @@ class Ball:
     def properties(self, density: float) -> MassProperties:
         return mass.sphere(self.radius, density, dim=self.dim)
 
-    def surface(self, spacing: float) -> NDArray[np.float64]:
-        return sphere_samples(np.zeros(self.dim), self.radius, spacing, self.dim,
-                              inset=0.5 * spacing)
+    def samples(self, spacing: float) -> tuple[NDArray[np.float64], float]:
+        reach = np.full(self.dim, self.radius)
+        return lattice_shell(lambda p: np.linalg.norm(p, axis=1) < self.radius, -reach, reach,
+                             spacing, LAYERS)
 
     def hull(self) -> tuple[NDArray[np.float64], float]:
         return np.zeros((1, self.dim)), self.radius
@@ -156,8 +165,10 @@ class Cylinder:
     def properties(self, density: float) -> MassProperties:
         return mass.cylinder(self.radius, self.height, density)
 
-    def surface(self, spacing: float) -> NDArray[np.float64]:
-        return cylinder_samples(self.radius, self.height, spacing, inset=0.5 * spacing)
+    def samples(self, spacing: float) -> tuple[NDArray[np.float64], float]:
+        reach = np.array([self.radius, self.radius, 0.5 * self.height])
+        return lattice_shell(lambda p: np.linalg.norm(p[:, :2], axis=1) < self.radius,
+                             -reach, reach, spacing, LAYERS)
 
     def hull(self) -> tuple[NDArray[np.float64], float]:
         margin = ROUNDING * min(self.radius, self.height)  # rounded rims, as a box's edges
@@ -209,8 +220,10 @@ class MeshShape:
     def properties(self, density: float) -> MassProperties:
         return mass.mesh(self.mesh, density)
 
-    def surface(self, spacing: float) -> NDArray[np.float64]:
-        return mesh_samples(self.mesh, spacing, inset=0.5 * spacing)
+    def samples(self, spacing: float) -> tuple[NDArray[np.float64], float]:
+        vertices = self.mesh.vertices
+        return lattice_shell(lambda p: inside(self.mesh, p), vertices.min(axis=0),
+                             vertices.max(axis=0), spacing, LAYERS)
 
     def hull(self) -> tuple[NDArray[np.float64], float]:
         return np.asarray(self.mesh.vertices[ConvexHull(self.mesh.vertices).vertices]), 0.0

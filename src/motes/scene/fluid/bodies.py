@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 from numpy.typing import NDArray
+from scipy.spatial import cKDTree
 
 from motes.geometry.keyframes import Keyframes
 from motes.geometry.mesh import load_mesh
@@ -15,7 +16,6 @@ from motes.rigid import Ball, Body, Box, Cylinder, MeshShape, RigidBodies, Shape
 from motes.rigid.rotation import euler_quaternion
 from motes.scene.fluid.body_spec import BodySpec
 from motes.scene.fluid.schema import FluidScene
-from motes.sph.boundary import boundary_volumes
 
 __all__ = ["SceneBodies", "scene_bodies"]
 
@@ -72,22 +72,19 @@ class SceneBodies:
                 for k, rest in enumerate(self.samples)]
 
     def keep(self, points: NDArray[np.float64], spacing: float) -> NDArray[np.bool_]:
-        """Which fluid points lie at least a spacing outside every body.
-
-        Fluid overlapping a body at the start would be thrown out of it at the first step;
-        and fluid half a spacing off a face — where it rests against the tank's walls —
-        reads about 7 % over ρ0 against a body's single layer of samples (whose Akinci
-        volumes stand in for more fluid than the layer replaces), and the first step's
-        pressure throws a body in the water out of it. A spacing off, the fluid starts
-        below ρ0 (no pressure) and closes the gap to where it rests.
-        """
+        """Which fluid points lie outside every body and a spacing or more from its
+        samples, as fluid starts against the tank's walls: fluid overlapping a body at
+        the start would be thrown out of it at the first step. (Where the fluid's lattice
+        and a body's do not line up, that leaves a gap of under a spacing, which the
+        fluid closes.)"""
         keep = np.ones(len(points), dtype=bool)
         bodies = self.model
-        for k, body in enumerate(bodies.bodies):
+        for k, (body, placed) in enumerate(zip(bodies.bodies, self.placed(), strict=True)):
             assert body.shape is not None
             local = (points - bodies.position[k]) @ bodies.rotation(k)
             phi, _ = body.shape.distance(local)
-            keep &= phi >= spacing - 1e-9 * spacing
+            near, _ = cKDTree(placed).query(points, distance_upper_bound=spacing * (1 - 1e-9))
+            keep &= (phi > 0) & ~np.isfinite(near)
         return keep
 
 
@@ -104,9 +101,9 @@ def scene_bodies(scene: FluidScene, gravity: NDArray[np.float64]) -> SceneBodies
                               dynamic=spec.dynamic,
                               path=Keyframes(spec.motion) if spec.motion is not None else None,
                               color=tuple(spec.color)))
-        rest = shape.surface(spacing)
+        rest, volume = shape.samples(spacing)
         samples.append(rest)
-        volumes.append(boundary_volumes(rest, 2.0 * spacing, dim))
+        volumes.append(np.full(len(rest), volume))
     spin = [np.atleast_1d(np.asarray(s.angular_velocity or 0.0, dtype=np.float64))
             for s in scene.bodies]
     model = RigidBodies(
