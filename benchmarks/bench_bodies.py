@@ -33,22 +33,10 @@ from pathlib import Path
 
 import numpy as np
 
+from bench_sph import GL_DISPATCH, SPLISHSPLASH_RUN  # the same headless SPlisHSPlasH run
 from motes.rigid.rotation import euler_quaternion, multiply, rotation_quaternion
 
-GL_DISPATCH = "/usr/lib/x86_64-linux-gnu/libGLdispatch.so.0"
 DATA = Path(sys.prefix) / "bin" / "data"
-
-SPLISHSPLASH_RUN = """
-import sys, time
-import pysplishsplash as sph
-base = sph.Exec.SimulatorBase()
-base.init(useGui=False, outputDir=sys.argv[2], sceneFile=sys.argv[1])
-start = time.perf_counter()
-base.run()
-print("LOOP", time.perf_counter() - start, flush=True)
-import os
-os._exit(0)  # the module crashes in its own teardown
-"""
 
 MOTES_RUN = """
 import sys, time
@@ -163,7 +151,7 @@ def splishsplash(duration: float, boundary: int, threads: int, folder: Path) -> 
     whole, out = _timed([sys.executable, "-c", SPLISHSPLASH_RUN, str(scene), str(folder)], env)
     total = float(re.search(r"Time sum: SimStep: (\S+) ms", out).group(1))  # type: ignore[union-attr]
     mean = float(re.search(r"Average time: SimStep: (\S+) ms", out).group(1))  # type: ignore[union-attr]
-    return {"whole": whole, "loop": float(re.search(r"LOOP (\S+)", out).group(1)),  # type: ignore[union-attr]
+    return {"whole": whole, "loop": float(re.search(r"WALL (\S+)", out).group(1)),  # type: ignore[union-attr]
             "steps": round(total / mean),
             "particles": int(re.search(r"Number of fluid particles: (\d+)", out).group(1))}  # type: ignore[union-attr]
 
