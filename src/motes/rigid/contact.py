@@ -21,7 +21,7 @@ Everything here is 3-D; 2-D bodies are embedded with z = 0 and ω along z.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -134,29 +134,35 @@ class ContactCache:
 
 @dataclass
 class _Contacts:
-    """Contacts found for one step (arrays over contacts)."""
+    """Contacts found for one step (arrays over contacts, in pieces)."""
 
-    a: list[int]
-    b: list[int]
-    keys: list[NDArray[np.int64]]
-    ra: list[NDArray[np.float64]]
-    rb: list[NDArray[np.float64]]
-    n: list[NDArray[np.float64]]
-    depth: list[NDArray[np.float64]]
-    restitution: list[NDArray[np.float64]]
-    friction: list[NDArray[np.float64]]
+    a: list[int] = field(default_factory=list)
+    b: list[int] = field(default_factory=list)
+    keys: list[NDArray[np.int64]] = field(default_factory=list)
+    ra: list[NDArray[np.float64]] = field(default_factory=list)
+    rb: list[NDArray[np.float64]] = field(default_factory=list)
+    n: list[NDArray[np.float64]] = field(default_factory=list)
+    depth: list[NDArray[np.float64]] = field(default_factory=list)
+    approach: list[NDArray[np.float64]] = field(default_factory=list)
+    restitution: list[NDArray[np.float64]] = field(default_factory=list)
+    friction: list[NDArray[np.float64]] = field(default_factory=list)
 
-    def add(self, a: int, b: int, tag: int, points: NDArray[np.int64],
+    def add(self, a: int, b: int, tag: int, near: NDArray[np.bool_],
             ra: NDArray[np.float64], rb: NDArray[np.float64], n: NDArray[np.float64],
-            depth: NDArray[np.float64], restitution: float, friction: float) -> None:
-        count = len(depth)
+            depth: NDArray[np.float64], approach: NDArray[np.float64], restitution: float,
+            friction: float) -> None:
+        """The hull points ``near`` of body a touching b (tag: b, or −1 − w for wall w),
+        with the per-point arrays over all of a's hull points."""
+        points = np.flatnonzero(near)
+        count = len(points)
         self.a += [a] * count
         self.b += [b] * count
         self.keys.append(np.column_stack([np.full(count, a), np.full(count, tag), points]))
-        self.ra.append(ra)
-        self.rb.append(rb)
-        self.n.append(n)
-        self.depth.append(depth)
+        self.ra.append(ra[near])
+        self.rb.append(rb[near])
+        self.n.append(n[near])
+        self.depth.append(depth[near])
+        self.approach.append(approach[near])
         self.restitution.append(np.full(count, restitution))
         self.friction.append(np.full(count, friction))
 
@@ -193,8 +199,8 @@ def _against_walls(frames: BodyFrames, shapes: list[Shape | None], walls: list[W
             approach = _approach(frames, body, -1, contact_arms, contact_arms, normal)
             near = (depth <= 1e-12) | (depth + dt * approach < 0)
             if near.any():
-                found.add(body, -1, -1 - index, np.flatnonzero(near), contact_arms[near],
-                          contact_arms[near], normal[near], depth[near],
+                found.add(body, -1, -1 - index, near, contact_arms, contact_arms, normal,
+                          depth, approach,
                           frames.restitution[body] if wall.restitution is None
                           else wall.restitution,
                           frames.friction[body] if wall.friction is None else wall.friction)
@@ -218,7 +224,7 @@ def _against(frames: BodyFrames, shapes: list[Shape | None], a: int, b: int, dt:
     approach = _approach(frames, a, b, ra, rb, n)
     near = (depth <= 1e-12) | (depth + dt * approach < 0)
     if near.any():
-        found.add(a, b, b, np.flatnonzero(near), ra[near], rb[near], n[near], depth[near],
+        found.add(a, b, b, near, ra, rb, n, depth, approach,
                   max(frames.restitution[a], frames.restitution[b]),
                   float(np.sqrt(frames.friction[a] * frames.friction[b])))
 
@@ -244,16 +250,12 @@ def _pairs(frames: BodyFrames, shapes: list[Shape | None], dt: float
     return pairs
 
 
-def _found() -> _Contacts:
-    return _Contacts([], [], [], [], [], [], [], [], [])
-
-
 def resolve_contacts(frames: BodyFrames, shapes: list[Shape | None], walls: list[Wall],
                      resting_speed: float, dt: float, cache: ContactCache | None = None,
                      iterations: int = 32) -> ContactCache:
     """Impulses at every contact, applied to ``frames.velocity`` and ``frames.omega``,
     warm-started from ``cache``; returns this step's cache."""
-    found = _found()
+    found = _Contacts()
     _against_walls(frames, shapes, walls, dt, found)
     for a, b in _pairs(frames, shapes, dt):
         # Each body's hull against the other's surface; a fixed one's hull is not needed
@@ -267,10 +269,8 @@ def resolve_contacts(frames: BodyFrames, shapes: list[Shape | None], walls: list
     first, second = np.array(found.a, dtype=np.int64), np.array(found.b, dtype=np.int64)
     keys = np.concatenate(found.keys)
     ra, rb, n = (np.concatenate(x) for x in (found.ra, found.rb, found.n))
-    depth, restitution = np.concatenate(found.depth), np.concatenate(found.restitution)
-    friction = np.concatenate(found.friction)
-    approach = np.array([_approach(frames, first[c], second[c], ra[c:c + 1], rb[c:c + 1],
-                                   n[c:c + 1])[0] for c in range(len(first))])
+    depth, approach = np.concatenate(found.depth), np.concatenate(found.approach)
+    restitution, friction = np.concatenate(found.restitution), np.concatenate(found.friction)
     # Restitution from the approach speed before any impulse; a bounce that would leave
     # slower than gravity adds in one step is a resting contact (else e applied to a speed
     # that includes this step's gravity hops for ever at e g dt / (1 − e)), which may
