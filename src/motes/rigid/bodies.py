@@ -24,7 +24,14 @@ from numpy.typing import ArrayLike, NDArray
 from motes.geometry.samples import BoundarySamples
 from motes.rigid.body import Body
 from motes.rigid.contact import BodyFrames, ContactCache, Wall, resolve_contacts, separate
-from motes.rigid.rotation import multiply, quaternion_matrix, rotation_quaternion, skew
+from motes.rigid.mass import MassProperties
+from motes.rigid.rotation import (
+    implicit_spin,
+    multiply,
+    quaternion_matrix,
+    rotation_quaternion,
+)
+from motes.rigid.shapes import Shape, Shifted
 from motes.world.model import Model
 
 __all__ = ["RigidBodies"]
@@ -122,8 +129,53 @@ class RigidBodies(Model):
                                     or [np.zeros(0, dtype=np.int64)])
         self.sample_spacing = sample_spacing
         self.walls = list(walls)
-        self.shapes = [body.shape for body in self.bodies]
+        # Where each body's shape sits from its centre of mass (body frame): zero until
+        # :meth:`reshape` moves the centre of mass of a body whose mass changes.
+        self.offset = np.zeros((count, self.dim))
+        self._rest_samples = [s.copy() for s in self.samples]
+        self.shapes: list[Shape | None] = [body.shape for body in self.bodies]
         self.contacts = ContactCache.empty()
+
+    def reshape(self, body: int, properties: MassProperties, *,
+                impulse: ArrayLike | None = None,
+                angular_impulse: ArrayLike | float = 0.0) -> None:
+        """New mass properties for a dynamic body whose mass changes (a sponge taking up
+        water), and an impulse; its momentum is kept.
+
+        Parameters
+        ----------
+        body : int
+        properties : MassProperties
+            Mass, inertia about the new centre of mass, and that centre in the frame of
+            the body's shape (about the shape's own centre), m. The pose moves to the new
+            centre of mass; the shape and samples stay where they are in the world.
+        impulse : array_like, shape (d,), optional
+            Momentum handed to the body, kg m/s.
+        angular_impulse : float or array_like, shape (3,)
+            Angular momentum about the origin handed to it, kg m²/s.
+
+        Notes
+        -----
+        With p = m v + J and L = x × m v + I ω + J_L (about the origin) before, the body
+        after has ``v' = p / m'`` and ``ω' = I'⁻¹ (L − x' × p)``: momentum and angular
+        momentum are those of before plus the impulses, to round-off.
+        """
+        if not self.dynamic[body]:
+            raise ValueError(f"body {self.names[body]} is not dynamic: its mass is fixed")
+        linear = self.mass_of[body] * self.velocity[body] + (
+            0.0 if impulse is None else np.asarray(impulse, dtype=np.float64))
+        angular = self._angular_momentum(body) + np.asarray(angular_impulse, dtype=np.float64)
+        center = np.asarray(properties.center, dtype=np.float64).reshape(self.dim)
+        self.position[body] += self.rotation(body) @ (center + self.offset[body])
+        self._set_mass(body, properties, -center)
+        self.velocity[body] = linear / properties.mass
+        x = self.position[body]
+        if self.dim == 2:
+            orbital = x[0] * linear[1] - x[1] * linear[0]
+            self.angular_velocity[body] = (angular - orbital) / float(properties.inertia)
+        else:
+            self.angular_velocity[body] = np.linalg.solve(self.world_inertia(body),
+                                                          angular - np.cross(x, linear))
 
     def rotation(self, body: int) -> NDArray[np.float64]:
         """Body-to-world rotation of one body, (d, d)."""
@@ -190,15 +242,9 @@ class RigidBodies(Model):
             if self.dim == 2:
                 self.angular_velocity[k] += dt * self.torque[k] / float(props.inertia)
                 continue
-            rotation = quaternion_matrix(self.orientation[k])
-            inertia = np.asarray(props.inertia)
-            omega = rotation.T @ self.angular_velocity[k]  # body frame
-            torque = rotation.T @ self.torque[k]
-            # One Newton step on I (ω₁ − ω₀) + h ω₁ × I ω₁ = h τ from ω₀ (Catto 2015).
-            residual = dt * (np.cross(omega, inertia @ omega) - torque)
-            jacobian = inertia + dt * (skew(omega) @ inertia - skew(inertia @ omega))
-            omega = omega - np.linalg.solve(jacobian, residual)
-            self.angular_velocity[k] = rotation @ omega
+            self.angular_velocity[k] = implicit_spin(
+                quaternion_matrix(self.orientation[k]), np.asarray(props.inertia),
+                self.angular_velocity[k], self.torque[k], dt)
         contacts = any(shape is not None for shape in self.shapes) and (
             self.walls or self.count() > 1)
         if contacts:
@@ -230,27 +276,11 @@ class RigidBodies(Model):
 
     def _frames(self) -> BodyFrames:
         """The bodies embedded in 3-D for the contact solver."""
-        count, pad = self.count(), 3 - self.dim
-        position = np.pad(self.position, ((0, 0), (0, pad)))
-        velocity = np.pad(self.velocity, ((0, 0), (0, pad)))
-        rotation = np.tile(np.eye(3), (count, 1, 1))
-        inverse_inertia = np.zeros((count, 3, 3))
-        omega = np.zeros((count, 3))
-        for k in range(count):
-            rotation[k, :self.dim, :self.dim] = self.rotation(k)
-            if self.dim == 2:
-                omega[k, 2] = self.angular_velocity[k]
-                inverse_inertia[k, 2, 2] = 1.0 / float(self.properties[k].inertia)
-            else:
-                omega[k] = self.angular_velocity[k]
-                inverse_inertia[k] = (rotation[k] @ np.linalg.inv(self.properties[k].inertia)
-                                      @ rotation[k].T)
-        inverse_inertia[~self.dynamic] = 0.0
-        return BodyFrames(position=position, rotation=rotation, velocity=velocity, omega=omega,
-                          inverse_mass=np.where(self.dynamic, 1.0 / self.mass_of, 0.0),
-                          inverse_inertia=inverse_inertia,
-                          restitution=np.array([b.restitution for b in self.bodies]),
-                          friction=np.array([b.friction for b in self.bodies]))
+        return BodyFrames.embed(
+            self.position, self.velocity, np.array([self.rotation(k) for k in range(self.count())]),
+            self.angular_velocity, [p.inertia for p in self.properties], self.mass_of,
+            self.dynamic, restitution=np.array([b.restitution for b in self.bodies]),
+            friction=np.array([b.friction for b in self.bodies]))
 
     def _take(self, frames: BodyFrames) -> None:
         """The velocities the contact solver left in ``frames``."""
@@ -261,6 +291,8 @@ class RigidBodies(Model):
         return {"time": self.t, "steps": self.steps, "position": self.position.copy(),
                 "orientation": self.orientation.copy(), "velocity": self.velocity.copy(),
                 "angular_velocity": self.angular_velocity.copy(),
+                "mass": self.mass_of.copy(), "offset": self.offset.copy(),
+                "inertia": np.array([p.inertia for p in self.properties]),
                 "contacts": {"keys": self.contacts.keys.copy(),
                              "normal": self.contacts.normal.copy(),
                              "tangent": self.contacts.tangent.copy()}}
@@ -269,11 +301,36 @@ class RigidBodies(Model):
         self.t, self.steps = float(state["time"]), int(state["steps"])
         for key in ("position", "orientation", "velocity", "angular_velocity"):
             getattr(self, key)[...] = np.asarray(state[key], dtype=np.float64)
+        if "mass" in state:  # reshaped bodies (checkpoints before reshaping had none)
+            self._restore_shapes(np.asarray(state["mass"], dtype=np.float64),
+                                 np.asarray(state["offset"], dtype=np.float64),
+                                 np.asarray(state["inertia"], dtype=np.float64))
         cache = state["contacts"]
         self.contacts = ContactCache(
             keys=np.asarray(cache["keys"], dtype=np.int64).reshape(-1, 3),
             normal=np.asarray(cache["normal"], dtype=np.float64).reshape(-1),
             tangent=np.asarray(cache["tangent"], dtype=np.float64).reshape(-1, 3))
+
+    def _set_mass(self, k: int, properties: MassProperties,
+                  offset: NDArray[np.float64]) -> None:
+        """Body k's mass properties, and its shape and samples at ``offset`` from its
+        centre of mass."""
+        self.properties[k], self.mass_of[k], self.offset[k] = properties, properties.mass, offset
+        base = self.bodies[k].shape
+        self.shapes[k] = None if base is None else Shifted(base, tuple(map(float, offset)))
+        if self.samples:
+            self.samples[k] = self._rest_samples[k] + offset
+
+    def _restore_shapes(self, masses: NDArray[np.float64], offsets: NDArray[np.float64],
+                        inertias: NDArray[np.float64]) -> None:
+        """Mass properties and shape offsets as a checkpoint has them."""
+        for k in range(self.count()):
+            if np.array_equal(offsets[k], self.offset[k]) and masses[k] == self.mass_of[k]:
+                continue
+            self._set_mass(k, MassProperties(
+                mass=float(masses[k]), center=-offsets[k], volume=self.properties[k].volume,
+                inertia=float(inertias[k]) if self.dim == 2 else inertias[k].copy()),
+                offsets[k].copy())
 
     def count(self) -> int:
         return len(self.properties)
@@ -310,15 +367,19 @@ class RigidBodies(Model):
     def momentum(self) -> NDArray[np.float64]:
         return np.asarray(self.mass_of @ self.velocity)
 
+    def _angular_momentum(self, k: int) -> Any:
+        """``x × m v + I ω`` of body k about the origin (a scalar in 2-D)."""
+        x, p = self.position[k], self.mass_of[k] * self.velocity[k]
+        spin = self.world_inertia(k) @ self.angular_velocity[k] if self.dim == 3 else (
+            self.world_inertia(k) * self.angular_velocity[k])
+        orbital = np.cross(x, p) if self.dim == 3 else x[0] * p[1] - x[1] * p[0]
+        return orbital + spin
+
     def angular_momentum(self) -> NDArray[np.float64] | float:
         """``Σ x × m v + I ω`` about the origin, kg m²/s (a scalar in 2-D)."""
         total: Any = 0.0 if self.dim == 2 else np.zeros(3)
         for k in range(self.count()):
-            x, p = self.position[k], self.mass_of[k] * self.velocity[k]
-            spin = self.world_inertia(k) @ self.angular_velocity[k] if self.dim == 3 else (
-                self.world_inertia(k) * self.angular_velocity[k])
-            orbital = np.cross(x, p) if self.dim == 3 else x[0] * p[1] - x[1] * p[0]
-            total = total + orbital + spin
+            total = total + self._angular_momentum(k)
         return total
 
     def kinetic_energy(self) -> float:

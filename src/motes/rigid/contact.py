@@ -22,6 +22,7 @@ Everything here is 3-D; 2-D bodies are embedded with z = 0 and ω along z.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -99,6 +100,35 @@ class BodyFrames:
     inverse_inertia: NDArray[np.float64]
     restitution: NDArray[np.float64]
     friction: NDArray[np.float64]
+
+    @classmethod
+    def embed(cls, position: NDArray[np.float64], velocity: NDArray[np.float64],
+              rotation: NDArray[np.float64], angular_velocity: NDArray[np.float64],
+              inertia: list[Any], mass: NDArray[np.float64], dynamic: NDArray[np.bool_], *,
+              restitution: NDArray[np.float64], friction: NDArray[np.float64]) -> BodyFrames:
+        """Bodies of a 2-D or 3-D world in 3-D: positions and velocities (k, d), rotations
+        (k, d, d), angular velocities (k,) in 2-D or (k, 3), body-frame inertias (floats
+        in 2-D, (3, 3) in 3-D), masses (k,); bodies that are not dynamic get infinite
+        mass."""
+        count, dim = position.shape
+        pad = 3 - dim
+        turn = np.tile(np.eye(3), (count, 1, 1))
+        turn[:, :dim, :dim] = rotation
+        omega = np.zeros((count, 3))
+        inverse_inertia = np.zeros((count, 3, 3))
+        for k in range(count):
+            if dim == 2:
+                omega[k, 2] = angular_velocity[k]
+                inverse_inertia[k, 2, 2] = 1.0 / float(inertia[k])
+            else:
+                omega[k] = angular_velocity[k]
+                inverse_inertia[k] = turn[k] @ np.linalg.inv(inertia[k]) @ turn[k].T
+        inverse_inertia[~dynamic] = 0.0
+        return cls(position=np.pad(position, ((0, 0), (0, pad))), rotation=turn,
+                   velocity=np.pad(velocity, ((0, 0), (0, pad))), omega=omega,
+                   inverse_mass=np.where(dynamic, 1.0 / mass, 0.0),
+                   inverse_inertia=inverse_inertia, restitution=restitution,
+                   friction=friction)
 
 
 def _embed(points: NDArray[np.float64]) -> NDArray[np.float64]:

@@ -5,7 +5,8 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-__all__ = ["euler_quaternion", "multiply", "quaternion_matrix", "rotation_quaternion", "skew"]
+__all__ = ["euler_quaternion", "implicit_spin", "multiply", "quaternion_matrix",
+           "rotation_quaternion", "skew"]
 
 
 def quaternion_matrix(q: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -49,3 +50,20 @@ def euler_quaternion(degrees: ArrayLike) -> NDArray[np.float64]:
 def skew(a: NDArray[np.float64]) -> NDArray[np.float64]:
     """The matrix of ``a × ·``, (3, 3)."""
     return np.array([[0.0, -a[2], a[1]], [a[2], 0.0, -a[0]], [-a[1], a[0], 0.0]])
+
+
+def implicit_spin(rotation: NDArray[np.float64], inertia: NDArray[np.float64],
+                  omega: NDArray[np.float64], torque: NDArray[np.float64],
+                  dt: float) -> NDArray[np.float64]:
+    """World angular velocity after a step of ``I ω̇ + ω × I ω = τ``, rad/s, (3,).
+
+    One Newton step on ``I (ω₁ − ω₀) + h ω₁ × I ω₁ = h τ`` from ω₀ in the body frame
+    (Catto 2015, *Numerical methods*, GDC): the gyroscopic term taken explicitly gains
+    energy and blows up a fast-spinning asymmetric body. ``rotation`` is body to world
+    (3, 3), ``inertia`` the body-frame tensor (3, 3), ``omega`` and ``torque`` (3,) in
+    the world frame.
+    """
+    spin = rotation.T @ omega
+    residual = dt * (np.cross(spin, inertia @ spin) - rotation.T @ torque)
+    jacobian = inertia + dt * (skew(spin) @ inertia - skew(inertia @ spin))
+    return np.asarray(rotation @ (spin - np.linalg.solve(jacobian, residual)))

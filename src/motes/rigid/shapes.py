@@ -26,7 +26,8 @@ from motes.geometry.shell import lattice_shell
 from motes.rigid import mass
 from motes.rigid.mass import MassProperties
 
-__all__ = ["LAYERS", "ROUNDING", "SHAPES", "Ball", "Box", "Cylinder", "MeshShape", "Shape"]
+__all__ = ["LAYERS", "ROUNDING", "SHAPES", "Ball", "Box", "Cylinder", "MeshShape", "Shape",
+           "Shifted"]
 
 LAYERS = 2
 """Cells deep a body's boundary samples are: the kernel's reach (two spacings), so fluid
@@ -238,6 +239,39 @@ class MeshShape:
 
     def reach(self) -> float:
         return float(np.linalg.norm(self.mesh.vertices, axis=1).max())
+
+
+@dataclass(frozen=True)
+class Shifted:
+    """A shape whose own centre sits at ``offset`` (d,) from the body's centre of mass, m:
+    a body of uneven density (a sponge wet on one side). Its mass properties are the
+    body's business (uniform ``density`` gives the base shape's, about its own centre)."""
+
+    base: Shape
+    offset: tuple[float, ...]
+
+    @property
+    def dim(self) -> int:
+        return self.base.dim
+
+    def properties(self, density: float) -> MassProperties:
+        return self.base.properties(density)
+
+    def samples(self, spacing: float) -> tuple[NDArray[np.float64], float]:
+        points, volume = self.base.samples(spacing)
+        return points + np.asarray(self.offset), volume
+
+    def hull(self) -> tuple[NDArray[np.float64], float]:
+        points, margin = self.base.hull()
+        return points + np.asarray(self.offset), margin
+
+    def distance(self, points: NDArray[np.float64], toward: NDArray[np.float64] | None = None
+                 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        offset = np.asarray(self.offset)
+        return self.base.distance(points - offset, None if toward is None else toward - offset)
+
+    def reach(self) -> float:
+        return self.base.reach() + float(np.linalg.norm(self.offset))
 
 
 SHAPES: dict[str, type] = {"box": Box, "sphere": Ball, "cylinder": Cylinder, "mesh": MeshShape}
