@@ -5,9 +5,11 @@ and the porous model stepped to t, for each body:
 
 1. **Absorption.** A fluid particle within ``reach`` of a surface sample whose saturation
    is S is drawn in with chance ``1 − exp(−r (1 − S) Δt)`` (r the material's absorption
-   rate): in proportion to the free pore space, never at a saturated face. Its whole
-   mass joins the sample's water (beyond the pores' room it is buffered and pushes on
-   into the body), so the books balance exactly; the particle is removed.
+   rate): in proportion to the free pore space, never at a saturated face, and only
+   while the body as a whole has room for it (its free pore space less the water it
+   already buffers: a full sponge under water takes no more). Its whole mass joins the
+   sample's water (beyond that sample's room it is buffered and pushes on into the
+   body), so the books balance exactly; the particle is removed.
 2. **Transport** inside the body for Δt (:meth:`PorousBody.transport`).
 3. **Dripping.** A seepage-face sample whose drop holds one fluid particle's mass lets
    a particle go half a spacing below its face, at rest — unless fluid, a wall or another
@@ -16,9 +18,11 @@ and the porous model stepped to t, for each body:
 
 To the fluid the body is a boundary: its samples are the last boundary samples of the
 :class:`~motes.sph.SPHFluid` (lattice volumes, like the tank's walls), body after body,
-moved with a kinematic body by the boundary coupling (:class:`motes.coupling.SolidBoundary`);
-its drops leave with its velocity. Total water — free (fluid particles), pore, buffered
-and dripping — is conserved to round-off.
+moved with a moving body by the boundary coupling (:class:`motes.coupling.SolidBoundary`);
+its drops leave with the velocity of the sample they form under. The momentum of what
+comes in and goes out is booked on the body (:meth:`PorousBody.add_inflow`), for a body
+that is a rigid body to take (:class:`motes.coupling.Soaking`). Total water — free
+(fluid particles), pore, buffered and dripping — is conserved to round-off.
 """
 
 from __future__ import annotations
@@ -57,6 +61,10 @@ class Wetting(Coupling):
     reach : float or None
         Absorption distance from a surface sample's centre, m; None takes the fluid's
         spacing plus half the body's (a particle resting on the face).
+    first : int or None
+        Index of the first body's first sample among the fluid's boundary samples (the
+        bodies' samples follow one another there, in body order); None: they are the
+        last ones.
     """
 
     fluid: SPHFluid
@@ -64,6 +72,7 @@ class Wetting(Coupling):
     porous: PorousModel
     seed: int = 0
     reach: float | None = None
+    first: int | None = None
     name: str = "wetting"
     absorbed: int = field(init=False, default=0)
     dripped: int = field(init=False, default=0)
@@ -80,16 +89,20 @@ class Wetting(Coupling):
         self._solids = [cKDTree(body.rest_position) for body in self.bodies]
         self._outlets = [self._outlet_offsets(body) for body in self.bodies]
         samples = self.fluid.boundary_samples
-        first = len(samples) - sum(body.n for body in self.bodies)
+        held = sum(body.n for body in self.bodies)
+        first = len(samples) - held if self.first is None else self.first
         self._starts = list(first + np.cumsum([0, *[b.n for b in self.bodies[:-1]]]))
         for body, start in zip(self.bodies, self._starts, strict=True):
-            if first < 0 or not np.allclose(samples[start:start + body.n], body.position):
-                raise ValueError("the porous bodies' samples must be the fluid's last "
-                                 "boundary samples, in order")
-        # Walls and static bodies, which never move.
+            if first < 0 or first + held > len(samples) or not np.allclose(
+                    samples[start:start + body.n], body.position):
+                raise ValueError("the porous bodies' samples must follow one another "
+                                 "among the fluid's boundary samples, in order")
+        # Walls and static bodies, which never move (the rigid bodies' samples, after the
+        # porous bodies', move).
         still = np.ones(len(samples), dtype=bool)
         for body, start in zip(self.bodies, self._starts, strict=True):
             still[start:start + body.n] = not body.moving
+        still[self._starts[-1] + self.bodies[-1].n:] = False
         walls = samples[still]
         self._walls = cKDTree(walls if len(walls) else np.full((1, self.fluid.dim), 1e30))
 
@@ -119,7 +132,7 @@ class Wetting(Coupling):
     def _absorb(self, k: int, body: PorousBody, particles: Particles, dt: float) -> bool:
         if particles.n == 0 or body.material.absorption_rate == 0:
             return False
-        distance, nearest = self._trees[k].query(particles.position - body.displacement,
+        distance, nearest = self._trees[k].query(body.to_rest(particles.position),
                                                  distance_upper_bound=self._reach(body))
         touching = np.flatnonzero(np.isfinite(distance))
         if touching.size == 0:
@@ -128,11 +141,18 @@ class Wetting(Coupling):
         free = 1.0 - body.saturation[sample]
         chance = 1.0 - np.exp(-body.material.absorption_rate * free * dt)
         drawn = self._rng.random(touching.size) < chance
+        # As many as the body has room for, in particle order.
+        room = float((body.capacity - body.water).sum() - body.buffer.sum() - body.drip.sum())
+        drawn[drawn] = np.cumsum(particles.mass[touching[drawn]]) <= room
         if not drawn.any():
             return False
-        body.receive(sample[drawn], particles.mass[touching[drawn]].copy())
+        taken = touching[drawn]
+        body.receive(sample[drawn], particles.mass[taken].copy())
+        # The water's momentum goes in with it (kept by a carried body's rigid body).
+        body.add_inflow(particles.mass[taken], particles.velocity[taken],
+                        particles.position[taken])
         dead = np.zeros(particles.n, dtype=bool)
-        dead[touching[drawn]] = True
+        dead[taken] = True
         particles.remove(dead)
         self.absorbed += int(drawn.sum())
         return True
@@ -150,7 +170,7 @@ class Wetting(Coupling):
         blocked = np.isfinite(distance)
         for other, solid in zip(self.bodies, self._solids, strict=True):
             if other.moving:  # not in the walls' tree
-                distance, _ = solid.query(outlets - other.displacement,
+                distance, _ = solid.query(other.to_rest(outlets),
                                           distance_upper_bound=self.fluid.spacing)
                 blocked |= np.isfinite(distance)
         if particles.n:
@@ -166,8 +186,11 @@ class Wetting(Coupling):
         body.drip[ready] -= drop
         colors = ({"color": np.full((ready.size, 3), (0.25, 0.55, 0.95))}
                   if "color" in particles.field_names else {})
-        particles.add(body.position[ready] + self._outlets[k],
-                      np.tile(body.velocity, (ready.size, 1)), drop, **colors)
+        # A drop leaves with the velocity of the sample it forms under (v + ω × r of a
+        # carried body), and takes that momentum from the body's books.
+        velocity, where = body.velocity[ready], body.position[ready] + self._outlets[k]
+        particles.add(where, velocity, drop, **colors)
+        body.add_inflow(np.full(ready.size, -drop), velocity, where)
         self.dripped += int(ready.size)
         return True
 

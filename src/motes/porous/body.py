@@ -78,6 +78,9 @@ class PorousBody:
     path : Keyframes, optional
         A kinematic body's translation from ``position`` over time (:meth:`move_to`);
         static without. The lattice moves rigidly, so its faces stay as they are.
+    carried : bool
+        The body is carried by a coupling (a porous body that is a rigid body: see
+        :class:`motes.coupling.Soaking`), which places it every step (:meth:`place`).
 
     Attributes
     ----------
@@ -85,10 +88,19 @@ class PorousBody:
         Pore water, buffered water and the drop forming below a seepage face, kg (kg/m
         in 2-D).
     rest_position : ndarray, shape (n, dim)
-        The samples where ``position`` first put them; ``position`` is ``rest_position``
-        plus :attr:`displacement`.
-    displacement, velocity : ndarray, shape (dim,)
-        The body's translation, m, and its rate, m/s, at the last :meth:`move_to`.
+        The samples where ``position`` first put them; ``position`` is ``rest_position
+        Rᵀ + t`` for the body's rigid frame (:attr:`rotation` R, :attr:`translation` t).
+    rotation : ndarray, shape (dim, dim)
+    translation : ndarray, shape (dim,)
+        The rigid frame the body was last placed in (:meth:`move_to`, :meth:`place`).
+    velocity : ndarray, shape (n, dim)
+        Each sample's velocity, m/s: what the fluid's boundary moves at and drops leave
+        with.
+    linear_inflow, angular_inflow : ndarray
+        Momentum (dim,), kg m/s, and angular momentum about the origin (a scalar in 2-D,
+        (3,) in 3-D), kg m²/s, that water brought in (absorbed particles) less what it
+        took out (drops), since a coupling last took them (:meth:`take_inflow`); per unit
+        depth in 2-D.
     """
 
     position: NDArray[np.float64]
@@ -98,14 +110,18 @@ class PorousBody:
     initial_saturation: ArrayLike = 0.0
     reservoir: NDArray[np.bool_] | None = None
     path: Keyframes | None = None
+    carried: bool = False
     water: NDArray[np.float64] = field(init=False)
     buffer: NDArray[np.float64] = field(init=False)
     drip: NDArray[np.float64] = field(init=False)
     supplied: float = field(init=False, default=0.0)
     faces: NDArray[np.int64] = field(init=False, repr=False)
     rest_position: NDArray[np.float64] = field(init=False, repr=False)
-    displacement: NDArray[np.float64] = field(init=False, repr=False)
+    rotation: NDArray[np.float64] = field(init=False, repr=False)
+    translation: NDArray[np.float64] = field(init=False, repr=False)
     velocity: NDArray[np.float64] = field(init=False, repr=False)
+    linear_inflow: NDArray[np.float64] = field(init=False, repr=False)
+    angular_inflow: NDArray[np.float64] = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         self.position = np.ascontiguousarray(self.position, dtype=np.float64)
@@ -121,8 +137,13 @@ class PorousBody:
         self.faces = lattice_faces(self.position, self.spacing)
         if self.path is not None and self.path.dim != dim:
             raise ValueError(f"a {dim}-D porous body needs a {dim}-D path, got {self.path.dim}")
+        if self.path is not None and self.carried:
+            raise ValueError("a porous body follows a path or is carried, not both")
         self.rest_position = self.position.copy()
-        self.displacement, self.velocity = np.zeros(dim), np.zeros(dim)
+        self.rotation, self.translation = np.eye(dim), np.zeros(dim)
+        self.velocity = np.zeros((n, dim))
+        self.linear_inflow = np.zeros(dim)
+        self.angular_inflow = np.zeros(3 if dim == 3 else ())
         self.water = start * self.capacity
         self.buffer = np.zeros(n)
         self.drip = np.zeros(n)
@@ -137,16 +158,51 @@ class PorousBody:
 
     @property
     def moving(self) -> bool:
-        """Whether the body follows a path."""
-        return self.path is not None
+        """Whether the body moves: along a path, or carried."""
+        return self.path is not None or self.carried
 
     def move_to(self, t: float) -> None:
-        """Place a kinematic body where its path has it at time t (a static one stays)."""
+        """Place a kinematic body where its path has it at time t (a static or carried one
+        stays)."""
         if self.path is None:
             return
-        self.displacement = self.path.at(t)
-        self.velocity = self.path.velocity(t)
-        np.add(self.rest_position, self.displacement, out=self.position)
+        self.translation = self.path.at(t)
+        self.velocity[...] = self.path.velocity(t)
+        np.add(self.rest_position, self.translation, out=self.position)
+
+    def place(self, rotation: NDArray[np.float64], translation: NDArray[np.float64],
+              velocity: NDArray[np.float64]) -> None:
+        """Put the body in the rigid frame ``x = R x_rest + t``, its samples moving at
+        ``velocity`` (n, dim), m/s."""
+        self.rotation = np.array(rotation, dtype=np.float64).reshape(self.dim, self.dim)
+        self.translation = np.array(translation, dtype=np.float64).reshape(self.dim)
+        np.matmul(self.rest_position, self.rotation.T, out=self.position)
+        self.position += self.translation
+        self.velocity[...] = velocity
+
+    def to_rest(self, points: NDArray[np.float64]) -> NDArray[np.float64]:
+        """World points (m, dim) in the body's rest placement, ``Rᵀ (x − t)``."""
+        return np.asarray((points - self.translation) @ self.rotation)
+
+    def add_inflow(self, mass: NDArray[np.float64], velocity: NDArray[np.float64],
+                   position: NDArray[np.float64]) -> None:
+        """Book the momentum of water of ``mass`` (m,) at ``position`` (m, dim) moving at
+        ``velocity`` (m, dim) coming in (``mass`` < 0: going out)."""
+        momentum = mass[:, None] * velocity
+        self.linear_inflow += momentum.sum(axis=0)
+        if self.dim == 2:
+            self.angular_inflow += float(np.sum(position[:, 0] * momentum[:, 1]
+                                                - position[:, 1] * momentum[:, 0]))
+        else:
+            self.angular_inflow += np.cross(position, momentum).sum(axis=0)
+
+    def take_inflow(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """The booked momentum and angular momentum (:attr:`linear_inflow`,
+        :attr:`angular_inflow`), the books then cleared."""
+        taken = self.linear_inflow.copy(), self.angular_inflow.copy()
+        self.linear_inflow[...] = 0.0
+        self.angular_inflow[...] = 0.0
+        return taken
 
     @property
     def n(self) -> int:
@@ -298,10 +354,17 @@ class PorousBody:
 
     def get_state(self) -> dict[str, Any]:
         return {"water": self.water.copy(), "buffer": self.buffer.copy(),
-                "drip": self.drip.copy(), "supplied": self.supplied}
+                "drip": self.drip.copy(), "supplied": self.supplied,
+                "rotation": self.rotation.copy(), "translation": self.translation.copy(),
+                "velocity": self.velocity.copy(), "linear_inflow": self.linear_inflow.copy(),
+                "angular_inflow": self.angular_inflow.copy()}
 
     def set_state(self, state: dict[str, Any]) -> None:
         self.water = np.array(state["water"], dtype=np.float64)
         self.buffer = np.array(state["buffer"], dtype=np.float64)
         self.drip = np.array(state["drip"], dtype=np.float64)
         self.supplied = float(state["supplied"])
+        if "rotation" in state:  # checkpoints before carried bodies had none
+            self.place(state["rotation"], state["translation"], state["velocity"])
+            self.linear_inflow[...] = state["linear_inflow"]
+            self.angular_inflow[...] = state["angular_inflow"]

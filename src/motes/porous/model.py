@@ -1,8 +1,10 @@
-"""PorousModel: porous bodies (static or kinematic) and the water in them, as a world model.
+"""PorousModel: porous bodies (static, kinematic or carried) and the water in them, as a
+world model.
 
 The water's exchange with a fluid (absorption, transport, dripping) is the wetting
-coupling's (:class:`motes.coupling.Wetting`); the model moves its kinematic bodies and
-reports what they hold.
+coupling's (:class:`motes.coupling.Wetting`); a body that is also a rigid body is carried
+by the soaking coupling (:class:`motes.coupling.Soaking`). The model moves its kinematic
+bodies and reports what they hold.
 """
 
 from __future__ import annotations
@@ -71,8 +73,7 @@ class PorousModel(Model):
         bodies = self.bodies
         return BoundarySamples(
             position=np.concatenate([b.position for b in bodies]),
-            velocity=np.concatenate([np.broadcast_to(b.velocity, b.position.shape)
-                                     for b in bodies]),
+            velocity=np.concatenate([b.velocity for b in bodies]),
             volume=np.concatenate([np.full(b.n, b.volume) for b in bodies]),
             owner=np.concatenate([np.full(b.n, k) for k, b in enumerate(bodies)]),
             moving=any(b.moving for b in bodies))
@@ -84,7 +85,7 @@ class PorousModel(Model):
                                       for b in self.bodies)}
 
     def mass(self) -> float:
-        """The water the bodies hold, kg (their dry mass is not modelled yet)."""
+        """The water the bodies hold, kg (a carried body's dry mass is its rigid body's)."""
         return sum(b.total_water() for b in self.bodies)
 
     def state_dict(self) -> dict[str, Any]:
