@@ -6,7 +6,7 @@ import re
 import numpy as np
 import pytest
 
-from motes.coupling import Wetting
+from motes.coupling import Soaking, Wetting
 from motes.rigid import KinematicObstacles
 from motes.scene import builtin_scenes, load_scene, parse_scene
 from motes.scene.build import build_scene
@@ -40,7 +40,8 @@ ENERGY = {"bounce": "dissipated", "jelly": "dissipated", "droplets": "conserved"
           "double-dam-break": "dissipated", "sponge": "fed",
           "wicking": "dissipated", "faucet": "fed",
           "soak": "dissipated", "dunk": "driven", "ring-drop": "cohesive",
-          "tow": "driven", "float-2d": "coupled", "floating-objects": "coupled"}
+          "tow": "driven", "float-2d": "coupled", "floating-objects": "coupled",
+          "sponge-drop": "soaking"}
 """What each built-in scene does with its total energy (a new scene must say)."""
 
 
@@ -101,6 +102,17 @@ def test_every_builtin_runs_three_frames_and_stays_physical(name):
         assert len(models) > 1
         total = sum(m.kinetic_energy() + m.potential_energy() for m in models)
         assert total <= start_total + 1e-9 * abs(start_total)
+    elif ENERGY[name] == "soaking":
+        # Capillary suction lifts water into a free porous body (surface energy, not in
+        # the books of energy): its water books hold instead, and it weighs its dry mass
+        # plus the water it holds.
+        total = wetting[0].water()["total_water"]
+        assert water is not None and abs(total - water) <= 1e-12 * water
+        soaking = next(c for c in built.world.couplings if isinstance(c, Soaking))
+        for pair, (j, k) in enumerate(soaking.pairs):
+            held = soaking.porous.bodies[j].total_water()
+            weight = soaking.bodies.mass_of[k]
+            assert abs(weight - soaking.dry_mass(pair) - held) <= 1e-12 * weight
     elif ENERGY[name] == "fed":
         # A tap feeds fluid in (the water books are checked in tests/porous).
         assert system.particles.n > 0

@@ -1,8 +1,9 @@
 """Couplings between world models: solids seen by a fluid, the fluid's pressure on rigid
-bodies, porous bodies wetted by it."""
+bodies, porous bodies wetted by it, and porous bodies that are rigid bodies."""
 
 from motes.coupling.boundary import SolidBoundary
 from motes.coupling.rigid import RigidFluid
+from motes.coupling.soaking import Soaking
 from motes.coupling.wetting import Wetting
 
-__all__ = ["RigidFluid", "SolidBoundary", "Wetting"]
+__all__ = ["RigidFluid", "Soaking", "SolidBoundary", "Wetting"]

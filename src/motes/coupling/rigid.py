@@ -33,16 +33,22 @@ class RigidFluid(Coupling):
     bodies : RigidBodies
     starts : sequence of int
         Index of each body's first sample among the fluid's boundary samples.
+    sizes : sequence of int, optional
+        How many samples each body has there (default: its own samples; a porous body
+        that is a rigid body is seen through the porous body's samples instead).
     """
 
     name = "rigid-fluid"
 
-    def __init__(self, fluid: FluidModel, bodies: RigidBodies, starts: Sequence[int]) -> None:
-        if len(starts) != bodies.count() or not bodies.samples:
+    def __init__(self, fluid: FluidModel, bodies: RigidBodies, starts: Sequence[int],
+                 sizes: Sequence[int] | None = None) -> None:
+        if sizes is None:
+            sizes = [len(rest) for rest in bodies.samples]
+        if len(starts) != bodies.count() or len(sizes) != bodies.count():
             raise ValueError("every body needs boundary samples and a start among the "
                              "fluid's")
         self.fluid, self.bodies = fluid, bodies
-        self.runs = [(int(start), len(rest)) for start, rest in zip(starts, bodies.samples,
+        self.runs = [(int(start), int(size)) for start, size in zip(starts, sizes,
                                                                     strict=True)]
         self.impulse = np.zeros(bodies.dim)
 

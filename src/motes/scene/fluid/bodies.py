@@ -1,5 +1,5 @@
-"""The rigid bodies of ``model = "fluid"`` scenes: built from ``[[bodies]]``, walled in by
-the tank, sampled for the fluid."""
+"""The rigid bodies of ``model = "fluid"`` scenes: built from ``[[bodies]]`` and the dynamic
+``[[porous]]`` entries, walled in by the tank, sampled for the fluid."""
 
 from __future__ import annotations
 
@@ -12,6 +12,7 @@ from scipy.spatial import cKDTree
 
 from motes.geometry.keyframes import Keyframes
 from motes.geometry.mesh import load_mesh
+from motes.porous import PorousBody
 from motes.rigid import Ball, Body, Box, Cylinder, MeshShape, RigidBodies, Shape, Wall
 from motes.rigid.rotation import euler_quaternion
 from motes.scene.fluid.body_spec import BodySpec
@@ -60,11 +61,17 @@ def tank_walls(scene: FluidScene) -> list[Wall]:
 
 @dataclass(frozen=True)
 class SceneBodies:
-    """The scene's bodies as one model, and their samples for the fluid's boundary."""
+    """The scene's bodies as one model, and their samples for the fluid's boundary.
+
+    ``carried`` pairs each dynamic porous body (its index among the porous bodies) with
+    its rigid body, which comes after the ``[[bodies]]`` and has no samples of its own:
+    the fluid sees it through the porous body's.
+    """
 
     model: RigidBodies
     samples: list[NDArray[np.float64]]
     volumes: list[NDArray[np.float64]]
+    carried: list[tuple[int, int]]
 
     def placed(self) -> list[NDArray[np.float64]]:
         """Each body's samples where it starts, in the world, (m_k, d)."""
@@ -80,6 +87,8 @@ class SceneBodies:
         keep = np.ones(len(points), dtype=bool)
         bodies = self.model
         for k, (body, placed) in enumerate(zip(bodies.bodies, self.placed(), strict=True)):
+            if not len(placed):
+                continue  # a porous body's: the fluid keeps off its own samples
             assert body.shape is not None
             local = (points - bodies.position[k]) @ bodies.rotation(k)
             phi, _ = body.shape.distance(local)
@@ -88,9 +97,29 @@ class SceneBodies:
         return keep
 
 
-def scene_bodies(scene: FluidScene, gravity: NDArray[np.float64]) -> SceneBodies | None:
-    """The ``[[bodies]]`` of a scene as :class:`RigidBodies` (None when it has none)."""
-    if not scene.bodies:
+def _carried(scene: FluidScene, porous: list[PorousBody]
+             ) -> list[tuple[int, str, PorousBody, Body]]:
+    """Each dynamic porous body, its name and its rigid body: a box around its lattice
+    at its dry density (whose mass properties the soaking coupling takes over)."""
+    found = []
+    for j, (spec, body) in enumerate(zip(scene.porous, porous, strict=True)):
+        if not spec.dynamic:
+            continue
+        name = spec.name or f"sponge{j}"
+        rest = body.rest_position
+        size = tuple(float(v) for v in np.ptp(rest, axis=0) + body.spacing)
+        rigid = Body.of(Box(size), density=body.material.solid_density, name=name,
+                        friction=spec.friction, color=tuple(body.material.dry_color))
+        found.append((j, name, body, rigid))
+    return found
+
+
+def scene_bodies(scene: FluidScene, gravity: NDArray[np.float64],
+                 porous: list[PorousBody] | None = None) -> SceneBodies | None:
+    """The ``[[bodies]]`` of a scene and its dynamic porous bodies as one
+    :class:`RigidBodies` (None when it has neither)."""
+    carried = _carried(scene, porous or [])
+    if not scene.bodies and not carried:
         return None
     dim, spacing = scene.dim, scene.fluid.spacing
     bodies, samples, volumes = [], [], []
@@ -106,11 +135,23 @@ def scene_bodies(scene: FluidScene, gravity: NDArray[np.float64]) -> SceneBodies
         volumes.append(np.full(len(rest), volume))
     spin = [np.atleast_1d(np.asarray(s.angular_velocity or 0.0, dtype=np.float64))
             for s in scene.bodies]
+    positions = [list(s.position) for s in scene.bodies]
+    orientations = [_orientation(s, dim) for s in scene.bodies]
+    velocities = [s.velocity or [0.0] * dim for s in scene.bodies]
+    for j, _, body, rigid in carried:
+        rest = body.rest_position
+        bodies.append(rigid)
+        positions.append(list(0.5 * (rest.min(axis=0) + rest.max(axis=0))))
+        orientations.append(np.zeros(1) if dim == 2 else np.array([1.0, 0.0, 0.0, 0.0]))
+        velocities.append(scene.porous[j].velocity or [0.0] * dim)
+        spin.append(np.zeros(1))
+        samples.append(np.zeros((0, dim)))
+        volumes.append(np.zeros(0))
     model = RigidBodies(
-        bodies, [s.position for s in scene.bodies],
-        orientation=np.array([_orientation(s, dim) for s in scene.bodies]),
-        velocity=[s.velocity or [0.0] * dim for s in scene.bodies],
+        bodies, positions, orientation=np.array(orientations), velocity=velocities,
         angular_velocity=np.array([np.resize(w, 3 if dim == 3 else 1) for w in spin]),
         gravity=gravity, max_step=scene.simulation.max_step, samples=samples,
         sample_volume=volumes, sample_spacing=spacing, walls=tank_walls(scene), name="bodies")
-    return SceneBodies(model=model, samples=samples, volumes=volumes)
+    first = len(scene.bodies)
+    return SceneBodies(model=model, samples=samples, volumes=volumes,
+                       carried=[(j, first + i) for i, (j, *_) in enumerate(carried)])

@@ -13,7 +13,7 @@ from numpy.typing import NDArray
 from scipy.spatial import cKDTree
 
 from motes.contact.colliders import Box
-from motes.coupling import RigidFluid, SolidBoundary, Wetting
+from motes.coupling import RigidFluid, Soaking, SolidBoundary, Wetting
 from motes.forces import Gravity
 from motes.geometry.keyframes import Keyframes
 from motes.geometry.mesh import lattice_inside, load_mesh
@@ -203,7 +203,7 @@ def build_fluid_scene(scene: FluidScene) -> BuiltScene:
     gravity = _gravity(scene)
     lattice = SPHFluid(spacing=settings.spacing, dim=dim).lattice_volume
     bodies = porous_bodies(scene, gravity)
-    rigid = scene_bodies(scene, gravity)
+    rigid = scene_bodies(scene, gravity, bodies)
     lattices = [_block_lattice(scene, spec) for spec in scene.blocks]
     samples, volumes, movers = _boundary(scene, lattice, bodies, rigid)
     pressure = _solver(scene, gravity, lattices)
@@ -256,24 +256,33 @@ def build_fluid_scene(scene: FluidScene) -> BuiltScene:
         models.append(obstacles)
         solids.append((obstacles.boundary_samples, [m.start for m in movers]))
     porous = PorousModel(bodies) if bodies else None
+    first_rigid = len(samples) - (0 if rigid is None else sum(len(r) for r in rigid.samples))
+    first_body = first_rigid - sum(body.n for body in bodies)
+    porous_starts = list(first_body + np.cumsum([0, *[b.n for b in bodies[:-1]]]))
     if porous is not None:
         models.append(porous)
-        first_body = len(samples) - sum(body.n for body in bodies)
-        solids.append((porous.boundary_samples,
-                       list(first_body + np.cumsum([0, *[b.n for b in bodies[:-1]]]))))
+        solids.append((porous.boundary_samples, porous_starts))
     if rigid is not None:
         models.append(rigid.model)
-        first_rigid = len(samples) - sum(len(rest) for rest in rigid.samples)
         starts = list(first_rigid + np.cumsum([0, *[len(r) for r in rigid.samples[:-1]]]))
+        sizes = [len(r) for r in rigid.samples]
+        for j, k in rigid.carried:  # seen by the fluid through the porous body's samples
+            starts[k], sizes[k] = porous_starts[j], bodies[j].n
         solids.append((rigid.model.boundary_samples, starts))
-        couplings.append(RigidFluid(water, rigid.model, starts))
+        couplings.append(RigidFluid(water, rigid.model, starts, sizes))
+        if rigid.carried:
+            assert porous is not None
+            soaking = Soaking(porous, rigid.model, rigid.carried)
+            soaking.publish(0.0)  # the bodies' wet mass before anything reads it
+            couplings.append(soaking)
     if solids:
         boundary = SolidBoundary(fluid, solids)
         boundary.publish(0.0)  # solids where they are at t = 0 before anything reads them
         couplings.append(boundary)
     wetting = None
     if porous is not None:
-        wetting = Wetting(fluid=fluid, particles=particles, porous=porous, seed=scene.seed)
+        wetting = Wetting(fluid=fluid, particles=particles, porous=porous, seed=scene.seed,
+                          first=first_body)
         couplings.append(wetting)
     world = World(models, couplings, fps=run.fps)
     if scene.container is not None:

@@ -22,6 +22,8 @@ _OVERRIDES = ("porosity", "permeability", "suction", "absorption_rate")
 def _body(spec: PorousSpec, spacing: float, gravity: NDArray[np.float64]) -> PorousBody:
     changes = {name: getattr(spec, name) for name in _OVERRIDES
                if getattr(spec, name) is not None}
+    if spec.density is not None:
+        changes["solid_density"] = spec.density
     material = MATERIALS[spec.material].with_(**changes)
     step = spec.spacing if spec.spacing is not None else spacing
     if spec.mesh is not None:
@@ -33,14 +35,15 @@ def _body(spec: PorousSpec, spacing: float, gravity: NDArray[np.float64]) -> Por
         assert spec.lower is not None and spec.upper is not None
         samples = fluid_block(spec.lower, spec.upper, step)
     body = PorousBody(position=samples, spacing=step, material=material, gravity=gravity,
-                      initial_saturation=spec.saturation,
+                      initial_saturation=spec.saturation, carried=spec.dynamic,
                       path=Keyframes(spec.motion) if spec.motion is not None else None)
     body.move_to(0.0)  # a motion may start away from where the body is placed
     return body
 
 
 def porous_bodies(scene: FluidScene, gravity: NDArray[np.float64]) -> list[PorousBody]:
-    """One static body per ``[[porous]]`` box, sampled on its lattice."""
+    """One body per ``[[porous]]`` entry, sampled on its lattice (a dynamic one is
+    carried by its rigid body: :func:`motes.scene.fluid.bodies.scene_bodies`)."""
     return [_body(spec, scene.fluid.spacing, gravity) for spec in scene.porous]
 
 

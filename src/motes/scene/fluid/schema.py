@@ -160,10 +160,14 @@ class OutflowSpec(Strict):
 
 
 class PorousSpec(Strict):
-    """``[[porous]]``: a static porous solid — a box, or a closed triangle mesh (3-D) —
-    that soaks up, carries and drips the water."""
+    """``[[porous]]``: a porous solid — a box, or a closed triangle mesh (3-D) — that soaks
+    up, carries and drips the water: static, moved along ``motion``, or ``dynamic`` (a
+    box only: a rigid body whose mass is its dry mass plus the water it holds, so it
+    floats, soaks, grows heavy and settles lower; its pose and velocity are the group
+    ``models/<name>/`` in run.h5, its mass and height ``<name>_mass`` and
+    ``<name>_height`` in diagnostics.csv)."""
 
-    vector_fields: ClassVar[tuple[str, ...]] = ("lower", "upper")
+    vector_fields: ClassVar[tuple[str, ...]] = ("lower", "upper", "velocity")
     lower: Vector | None = None
     """Lower corner of a box, m."""
     upper: Vector | None = None
@@ -195,6 +199,18 @@ class PorousSpec(Strict):
     """A kinematic body: keyframes ``[t, [dx, dy(, dz)]]`` (s, m) of its translation from
     where it is placed, linear between keys and held before the first and after the
     last (static when omitted). The fluid is pushed and dragged by it."""
+    dynamic: bool = False
+    """A free rigid body (a box) moved by gravity, the water and contacts, heavier by the
+    water it holds."""
+    density: Positive | None = None
+    """The dry solid's bulk density (skeleton mass over total volume), kg/m³ (default:
+    the material's)."""
+    name: Annotated[str, Field(pattern=r"^[A-Za-z_][A-Za-z0-9_]{0,63}$")] | None = None
+    """A dynamic body's name in run.h5 and diagnostics.csv (default ``sponge<k>``)."""
+    velocity: Vector | None = None
+    """A dynamic body's velocity at the start, m/s."""
+    friction: NonNegative = 0.5
+    """A dynamic body's Coulomb friction against walls and bodies."""
 
 
 class FluidScene(SceneBase):
@@ -320,6 +336,20 @@ class FluidScene(SceneBase):
                 raise ValueError(f"{where}.offset must have 3 components")
             if item.lower is not None and item.upper is not None:
                 boxes.append((where, item.lower, item.upper))
+        for k, spec in enumerate(self.porous):
+            where = f"porous[{k}]"
+            if spec.dynamic and (spec.mesh is not None or spec.motion is not None):
+                raise ValueError(f"{where}: a dynamic porous body is a box, and moves by "
+                                 "itself (no mesh, no motion)")
+            if not spec.dynamic and (spec.name is not None or spec.velocity is not None):
+                raise ValueError(f"{where}: name and velocity are for dynamic = true")
+        taken = [*names, *(spec.name or f"sponge{k}" for k, spec in enumerate(self.porous)
+                           if spec.dynamic)]
+        for name in taken:
+            if taken.count(name) > 1:
+                raise ValueError(f"two bodies are named {name!r}")
+            if name in ("porous", "obstacles", "bodies"):
+                raise ValueError(f"the name {name!r} is taken by a model")
         moving: list[tuple[str, list[tuple[float, list[float]]] | None]] = [
             *((f"porous[{k}]", b.motion) for k, b in enumerate(self.porous)),
             *((f"spheres[{k}]", b.motion) for k, b in enumerate(self.spheres)),
