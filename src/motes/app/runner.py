@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import shutil
 import signal
 import time
 from collections.abc import Callable, Iterator
@@ -14,12 +15,13 @@ from typing import Any
 from motes import __version__
 from motes.io.checkpoint import read_checkpoint, write_checkpoint
 from motes.io.diagnostics import DiagnosticsWriter
-from motes.io.runfile import RunFileWriter
+from motes.io.runfile import RunFileWriter, frame_name
 from motes.scene.build import BuiltScene, build_scene
 from motes.scene.load import LoadedScene, parse_scene
 from motes.world import World
 
-__all__ = ["RunInterruptedError", "RunResult", "prepare_output", "resume_run", "run_scene"]
+__all__ = ["OUTPUTS", "FolderInUseError", "RunInterruptedError", "RunResult", "prepare_output",
+           "resume_run", "run_scene"]
 
 Progress = Callable[[World, int], None]
 """Called after every frame with the world and the total frame count."""
@@ -40,9 +42,35 @@ class RunResult:
     seconds: float
 
 
-def prepare_output(out: Path) -> None:
-    """Create the output folder and prove it is writable (raises OSError otherwise)."""
+OUTPUTS = ("run.h5", "frames", "diagnostics.csv", "checkpoint.h5", "movie.mp4", "movie.gif",
+           "png", "export")
+"""What a run and its rendering and export write into an output folder (``--force``
+removes these, and nothing else)."""
+
+
+class FolderInUseError(ValueError):
+    """The output folder holds another run already."""
+
+
+def prepare_output(out: Path, *, force: bool = False) -> None:
+    """Create the output folder and prove it is writable (raises OSError otherwise).
+
+    A folder that holds a run already is refused (:class:`FolderInUseError`) unless
+    ``force``, which first removes that run's files (:data:`OUTPUTS`): a new run never
+    sits beside the old one's movie, frames or exports.
+    """
     out.mkdir(parents=True, exist_ok=True)
+    found = [name for name in OUTPUTS if (out / name).exists()]
+    if found and not force:
+        raise FolderInUseError(f"{out}: holds a run already ({', '.join(found)}); resume it "
+                               "with 'motes resume', replace it with --force, or choose "
+                               "another folder with -o")
+    for name in found:
+        path = out / name
+        if path.is_dir():
+            shutil.rmtree(path)
+        else:
+            path.unlink()
     probe = out / ".motes-write-test"
     probe.write_bytes(b"")
     probe.unlink()
@@ -116,16 +144,19 @@ def _drive(built: BuiltScene, scene_text: str, model: str, seed: int, out: Path,
 
 
 def run_scene(loaded: LoadedScene, out: Path, *, frames: int | None = None,
-              duration: float | None = None, progress: Progress | None = None) -> RunResult:
+              duration: float | None = None, progress: Progress | None = None,
+              force: bool = False) -> RunResult:
     """Simulate a scene from the start into ``out`` (run.h5, diagnostics.csv, checkpoint.h5).
 
     ``frames`` or ``duration`` (simulated seconds, rounded to frames) override the scene's
-    own length.
+    own length. A folder holding a run already is refused unless ``force`` (then that
+    run's files are removed first: :func:`prepare_output`). The caller holds the folder
+    against other writers (``motes run`` does: :func:`motes.io.lock.output_lock`).
     """
     scene = loaded.scene
     # Build first: a scene that cannot be built (a missing mesh) leaves no folder behind.
     built = build_scene(scene)
-    prepare_output(out)
+    prepare_output(out, force=force)
     total = built.frames
     if frames is not None:
         total = frames
@@ -153,6 +184,14 @@ def resume_run(out: Path, *, frames: int | None = None,
     built = build_scene(scene)
     built.world.load_state_dict(state["world"])
     done = built.world.frame
+    if done < 0:
+        raise ValueError(f"{path}: its frame counter is {done}; the checkpoint is damaged")
+    missing = [k for k in range(done + 1)
+               if not (out / "frames" / f"{frame_name(k)}.h5").exists()]
+    if missing:
+        raise FileNotFoundError(f"{out}: frame {missing[0]} of the {done + 1} the checkpoint "
+                                f"follows is missing (frames/{frame_name(missing[0])}.h5); "
+                                "run the scene again")
     total = frames if frames is not None else max(built.frames, done)
     if total < done:
         raise ValueError(f"the run already has {done} frames; ask for more than that")

@@ -60,9 +60,14 @@ class RunFileWriter:
         self.frames_dir = self.out / "frames"
         self.frames_dir.mkdir(parents=True, exist_ok=True)
         self.count = keep_frames
-        for stale in self.frames_dir.glob("*.h5"):
-            if stale.stem.isdigit() and int(stale.stem) >= keep_frames:
-                stale.unlink()
+        stale = [path for path in self.frames_dir.glob("*.h5")
+                 if path.stem.isdigit() and int(path.stem) >= keep_frames]
+        if stale:
+            # The index first, then the files: a run killed in between (resuming) still
+            # lists only frames that exist.
+            self._write_index()
+            for path in stale:
+                path.unlink()
 
     def write(self, index: int, time: float, particles: Particles, step: int,
               models: dict[str, dict[str, NDArray[Any]]] | None = None) -> None:

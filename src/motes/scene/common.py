@@ -135,8 +135,10 @@ class SceneBase(Strict):
 
     model: str = "particles"
     """Which kind of scene this is."""
-    name: str = Field("scene", min_length=1, max_length=80, pattern=r"^[A-Za-z0-9_.-]+$")
-    """Used for the default output folder motes-out/<name>."""
+    name: str = Field("scene", min_length=1, max_length=80,
+                      pattern=r"^[A-Za-z0-9_][A-Za-z0-9_.-]*$")
+    """Used for the default output folder motes-out/<name> (letters, digits, ``_ . -``; not
+    starting with a dot, so never ``.`` or ``..``)."""
     description: str = ""
     """One line, shown by motes scenes."""
     seed: Annotated[int, Field(ge=0, lt=2**63)] = 0

@@ -47,6 +47,7 @@ SetOption = Annotated[
 @contextmanager
 def user_errors() -> Iterator[None]:
     """Turn the exceptions that mean "your input is wrong" into one line and exit code 2."""
+    from motes.io.lock import OutputBusyError
     from motes.scene.load import SceneError
     from motes.world.simulation import SimulationError
 
@@ -54,13 +55,17 @@ def user_errors() -> Iterator[None]:
         yield
     except SceneError as error:
         fail(str(error))
+    except OutputBusyError as error:
+        fail(str(error))
     except SimulationError as error:
         fail(str(error), code=1)
     except (ValueError, KeyError, FileNotFoundError) as error:
         fail(str(error).strip("'\""))
     except OSError as error:
         where = f" {error.filename}" if error.filename else ""
-        fail(f"cannot write{where}: {error.strerror or error}")
+        # One line: HDF5's errors carry their library's stack on the lines after.
+        detail = (error.strerror or str(error)).strip().splitlines() or ["I/O error"]
+        fail(f"cannot write{where}: {detail[0]}")
 
 
 def load(scene: str, overrides: list[str] | None, seed: int | None = None) -> Any:

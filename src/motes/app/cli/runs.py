@@ -53,9 +53,12 @@ def run(
     export: Annotated[str | None, typer.Option(help="Comma list of ply, vtu, usd.")] = None,
     threads: Annotated[int | None, typer.Option(help="Numba threads.")] = None,
     quiet: Annotated[bool, typer.Option("--quiet", help="No progress output.")] = False,
+    force: Annotated[bool, typer.Option("--force",
+                                        help="Replace a run already in OUTPUT.")] = False,
 ) -> None:
     """Simulate a scene: run.h5, diagnostics.csv, checkpoint.h5 and a movie in OUTPUT."""
     from motes.app.runner import run_scene
+    from motes.io.lock import output_lock
 
     if frames is not None and duration is not None:
         fail("give --frames or --duration, not both")
@@ -68,13 +71,15 @@ def run(
     with user_errors():
         loaded = load(scene, overrides, seed)
         out = output or Path("motes-out") / loaded.scene.name
-        result = _drive(lambda progress: run_scene(loaded, out, frames=frames,
-                                                   duration=duration, progress=progress),
-                        quiet)
-        if not quiet:
-            typer.echo(f"simulated {result.frames} frames ({result.steps} steps) in "
-                       f"{result.seconds:.1f} s into {out}")
-        finish(out, render, export, quiet, loaded.scene.render.model_dump(mode="json"))
+        with output_lock(out):
+            result = _drive(lambda progress: run_scene(loaded, out, frames=frames,
+                                                       duration=duration, progress=progress,
+                                                       force=force),
+                            quiet)
+            if not quiet:
+                typer.echo(f"simulated {result.frames} frames ({result.steps} steps) in "
+                           f"{result.seconds:.1f} s into {out}")
+            finish(out, render, export, quiet, loaded.scene.render.model_dump(mode="json"))
 
 
 @app.command("resume")
@@ -88,19 +93,23 @@ def resume(
 ) -> None:
     """Continue a run from its checkpoint, bit for bit."""
     from motes.app.runner import resume_run
+    from motes.io.lock import output_lock
+    from motes.io.runfile import run_info
     from motes.scene.load import parse_scene
 
     check_threads(threads)
     check_export(export)
     with user_errors():
-        result = _drive(lambda progress: resume_run(output, frames=frames, progress=progress),
-                        quiet)
-        if not quiet:
-            typer.echo(f"resumed to frame {result.frames} in {result.seconds:.1f} s")
-        from motes.io.runfile import run_info
-
-        scene = parse_scene(str(run_info(output)["scene"]), "run.h5").scene
-        finish(output, render, export, quiet, scene.render.model_dump(mode="json"))
+        if not output.is_dir():
+            raise FileNotFoundError(f"{output}: no checkpoint.h5 to resume from (no such "
+                                    "folder)")
+        with output_lock(output):
+            result = _drive(lambda progress: resume_run(output, frames=frames,
+                                                        progress=progress), quiet)
+            if not quiet:
+                typer.echo(f"resumed to frame {result.frames} in {result.seconds:.1f} s")
+            scene = parse_scene(str(run_info(output)["scene"]), "run.h5").scene
+            finish(output, render, export, quiet, scene.render.model_dump(mode="json"))
 
 
 @app.command("render")
@@ -121,6 +130,7 @@ def render_command(
     fov: Annotated[float | None, typer.Option(help="Vertical field of view, degrees.")] = None,
 ) -> None:
     """Re-render a run from its run.h5 without simulating."""
+    from motes.io.lock import output_lock
     from motes.io.runfile import run_info
     from motes.render.movie import MovieSettings, render_run
     from motes.scene.load import parse_scene
@@ -149,7 +159,8 @@ def render_command(
             exposure=exposure, projection=projection, fov=fov)
         if movie is not None:
             writable_file(movie)
-        path = render_run(output, settings, format.value, path=movie)
+        with output_lock(output):
+            path = render_run(output, settings, format.value, path=movie)
         typer.echo(f"wrote {path}")
 
 
@@ -160,12 +171,16 @@ def export_command(
 ) -> None:
     """Export a run's frames as PLY, VTU (+ PVD) or USD into OUTPUT/export."""
     from motes.io.export import export_run
+    from motes.io.lock import output_lock
 
     check_export(format)
     with user_errors():
         if not (output / "run.h5").exists():
             raise FileNotFoundError(f"{output}: no run.h5 (run a scene there first)")
-        for path in export_run(output, tuple(f.strip() for f in format.split(",") if f.strip())):
+        with output_lock(output):
+            paths = export_run(output, tuple(f.strip() for f in format.split(",")
+                                             if f.strip()))
+        for path in paths:
             typer.echo(f"wrote {path}")
 
 
@@ -179,7 +194,8 @@ def demo(
 ) -> None:
     """Run the best built-in scene and render OUTPUT/movie.mp4."""
     run(scene=DEMO_SCENE, output=output, overrides=None, seed=None, frames=frames,
-        duration=None, render=MovieFormat.mp4, export=None, threads=None, quiet=quiet)
+        duration=None, render=MovieFormat.mp4, export=None, threads=None, quiet=quiet,
+        force=True)
 
 
 DEMO_SCENE = "fire"
