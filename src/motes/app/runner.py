@@ -16,6 +16,7 @@ from motes import __version__
 from motes.io.checkpoint import read_checkpoint, write_checkpoint
 from motes.io.diagnostics import DiagnosticsWriter
 from motes.io.runfile import RunFileWriter, frame_name
+from motes.render.movie import check_color_by
 from motes.scene.build import BuiltScene, build_scene
 from motes.scene.load import LoadedScene, parse_scene
 from motes.world import World
@@ -156,6 +157,8 @@ def run_scene(loaded: LoadedScene, out: Path, *, frames: int | None = None,
     scene = loaded.scene
     # Build first: a scene that cannot be built (a missing mesh) leaves no folder behind.
     built = build_scene(scene)
+    # A colouring that names no field fails now, not after the whole simulation.
+    check_color_by(scene.render.color_by, built.world.primary.frame_arrays())
     prepare_output(out, force=force)
     total = built.frames
     if frames is not None:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -70,6 +71,11 @@ def inside(mesh: TriangleMesh, points: NDArray[np.float64]) -> NDArray[np.bool_]
     return np.asarray(_mesh_kernels.crossings(points, a, b, c, _mesh_kernels._RAY) % 2 == 1)
 
 
+MAX_LATTICE_CELLS = 50_000_000
+"""Most lattice cells a mesh's bounding box may span when it is filled (a vertex far out,
+or a mesh in millimetres read as metres, would ask for hundreds of GiB)."""
+
+
 def lattice_inside(mesh: TriangleMesh, spacing: float) -> NDArray[np.float64]:
     """Centres of the lattice cells (side ``spacing``) inside a closed mesh, shape (n, 3).
 
@@ -79,6 +85,13 @@ def lattice_inside(mesh: TriangleMesh, spacing: float) -> NDArray[np.float64]:
     if not spacing > 0:
         raise ValueError(f"lattice spacing must be > 0, got {spacing}")
     low, high = mesh.vertices.min(axis=0), mesh.vertices.max(axis=0)
+    cells = math.prod(max(1, math.ceil((hi - lo) / spacing)) for lo, hi in zip(low, high,
+                                                                             strict=True))
+    if cells > MAX_LATTICE_CELLS:
+        size = " × ".join(f"{v:.3g}" for v in high - low)
+        raise ValueError(f"a mesh of {size} m spans {cells:.3g} lattice cells of {spacing:g} m, "
+                         f"more than {MAX_LATTICE_CELLS:,}; scale it down or coarsen the "
+                         "spacing")
     axes = [np.arange(lo + 0.5 * spacing, hi, spacing) for lo, hi in zip(low, high, strict=True)]
     grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
     return np.asarray(grid[inside(mesh, grid)])
@@ -97,7 +110,10 @@ def _load_obj(path: Path) -> TriangleMesh:
             continue
         try:
             if parts[0] == "v":
-                vertices.append([float(x) for x in parts[1:4]])
+                point = [float(x) for x in parts[1:4]]
+                if len(point) != 3 or not all(math.isfinite(x) for x in point):
+                    raise ValueError
+                vertices.append(point)
             elif parts[0] == "f":
                 # "f 1/2/3 4/5/6 ..." — vertex index first, 1-based, negative from the end.
                 index = [int(p.split("/")[0]) for p in parts[1:]]
@@ -105,8 +121,13 @@ def _load_obj(path: Path) -> TriangleMesh:
                 triangles.extend(_fan(index))
         except ValueError:
             raise ValueError(f"{path}:{number}: cannot read {parts[0]!r} line") from None
-    return TriangleMesh(np.array(vertices, dtype=np.float64).reshape(-1, 3),
-                        np.array(triangles, dtype=np.int64).reshape(-1, 3))
+    faces = np.array(triangles, dtype=np.int64).reshape(-1, 3)
+    if len(faces) == 0:
+        raise ValueError(f"{path}: no faces")
+    if faces.min() < 0 or faces.max() >= len(vertices):
+        raise ValueError(f"{path}: a face refers to a vertex it does not have (of "
+                         f"{len(vertices)}); is the file cut short?")
+    return TriangleMesh(np.array(vertices, dtype=np.float64).reshape(-1, 3), faces)
 
 
 def _load_ply(path: Path) -> TriangleMesh:

@@ -36,6 +36,7 @@ def output_lock(out: Path) -> Iterator[None]:
         When another process holds it.
     """
     out = Path(out)
+    created = not out.exists()
     out.mkdir(parents=True, exist_ok=True)
     descriptor = os.open(out / LOCK_NAME, os.O_RDWR | os.O_CREAT, 0o644)
     try:
@@ -50,4 +51,8 @@ def output_lock(out: Path) -> Iterator[None]:
         os.pwrite(descriptor, f"{os.getpid()}\n".encode(), 0)
         yield
     finally:
+        if created and [p.name for p in out.iterdir()] == [LOCK_NAME]:
+            # A run refused before it wrote anything leaves no folder behind.
+            (out / LOCK_NAME).unlink()
+            out.rmdir()
         os.close(descriptor)  # closing drops the lock

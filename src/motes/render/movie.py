@@ -73,8 +73,18 @@ def field_values(frame: FrameData, name: str) -> NDArray[np.float64]:
         return np.arctan2(arrays["velocity"][:, 1], arrays["velocity"][:, 0])
     if name in arrays and arrays[name].ndim == 1:
         return np.asarray(arrays[name], dtype=np.float64)
+    check_color_by(name, arrays)
+    raise AssertionError("unreachable")
+
+
+def check_color_by(name: str, arrays: dict[str, NDArray[Any]]) -> None:
+    """Refuse a ``color_by`` that names nothing in a frame's ``arrays`` (checked when a run
+    is built, before it simulates)."""
+    if name == "color" or name in DERIVED_FIELDS or (
+            name in arrays and arrays[name].ndim == 1 and name != "id"):
+        return
     scalar = sorted(k for k, v in arrays.items() if v.ndim == 1 and k != "id")
-    raise ValueError(f"cannot colour by {name!r}; choose color, "
+    raise ValueError(f"render.color_by: cannot colour by {name!r}; choose color, "
                      f"{', '.join(DERIVED_FIELDS)} or one of {', '.join(scalar)}")
 
 

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, Annotated, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
 from motes.ode.registry import METHODS
 
@@ -18,6 +18,7 @@ if TYPE_CHECKING:
 
 __all__ = [
     "BYTES_PER_PARTICLE",
+    "MAX_STEPS_PER_FRAME",
     "PARTICLE_BUDGET_BYTES",
     "CameraSettings",
     "Color",
@@ -31,6 +32,7 @@ __all__ = [
     "Unit",
     "Vector",
     "check_budget",
+    "check_steps_per_frame",
 ]
 
 PARTICLE_BUDGET_BYTES = 8 * 2**30
@@ -38,6 +40,19 @@ PARTICLE_BUDGET_BYTES = 8 * 2**30
 
 BYTES_PER_PARTICLE = 8 * (2 * 3 + 1 + 3 + 1) + 8
 """Position, velocity, mass, colour, size (float64) and id (int64)."""
+
+
+MAX_STEPS_PER_FRAME = 10_000_000
+"""Most steps a frame may take: a step so small that a frame needs more is a typo (1e-10
+for 1e-4), and would run for days before the first frame."""
+
+
+def check_steps_per_frame(key: str, step: float, fps: float) -> None:
+    """Refuse a fixed step that would take more than :data:`MAX_STEPS_PER_FRAME` a frame."""
+    steps = 1.0 / (fps * step)
+    if steps > MAX_STEPS_PER_FRAME:
+        raise ValueError(f"{key} = {step:g} s takes {steps:.2g} steps a frame at {fps:g} fps "
+                         f"(more than {MAX_STEPS_PER_FRAME:,}); raise it")
 
 
 class ItemError(ValueError):
@@ -94,6 +109,8 @@ class SimulationSettings(Strict):
             raise ValueError(f"unknown method {self.method!r}; allowed: {', '.join(METHODS)}")
         if self.dt is None and not METHODS[self.method].adaptive:
             raise ValueError(f"method {self.method!r} is fixed-step and needs dt")
+        if self.dt is not None and not METHODS[self.method].adaptive:
+            check_steps_per_frame("dt", self.dt, self.fps)
         return self
 
 
@@ -123,6 +140,15 @@ class RenderSettings(Strict):
     color_by: str = Field("color", description="'color' or the name of a per-particle field.")
     colormap: str = "viridis"
     """Matplotlib colormap for color_by fields."""
+
+    @field_validator("colormap")
+    @classmethod
+    def _known_colormap(cls, name: str) -> str:
+        from matplotlib import colormaps
+
+        if name not in colormaps:
+            raise ValueError(f"unknown colormap {name!r} (see matplotlib.colormaps)")
+        return name
     radius_scale: Positive = 1.0
     """Multiplies every particle's radius."""
     exposure: Positive = 1.0

@@ -249,7 +249,28 @@ def parse_scene(text: str, origin: str, overrides: tuple[str, ...] = (),
         more = error.error_count() - 1
         suffix = f" (and {more} more problem{'s' if more > 1 else ''})" if more else ""
         raise SceneError(f"{where}: {path or 'scene'}: {detail}{suffix}") from None
+    _check_meshes(data, text, origin)
     return LoadedScene(scene=scene, origin=origin)
+
+
+def _check_meshes(data: dict[str, Any], text: str, origin: str) -> None:
+    """Read every mesh file a scene names, so that ``motes validate`` finds a missing,
+    truncated or malformed one (with the key naming it) before any run does."""
+    from motes.geometry.mesh import load_mesh
+
+    for table, key in (*_FILE_KEYS, ("emitters", "mesh")):
+        entries = data.get(table)
+        for index, entry in enumerate(entries if isinstance(entries, list) else []):
+            value = entry.get(key) if isinstance(entry, dict) else None
+            if not isinstance(value, str):
+                continue
+            try:
+                load_mesh(value)
+            except (ValueError, OSError, IndexError) as error:
+                line = locate(text, (table, index, key))
+                where = f"{origin}:{line}" if line else origin
+                raise SceneError(f"{where}: {table}[{index}].{key}: "
+                                 f"{str(error).strip(chr(39))}") from None
 
 
 def load_scene(source: str | Path, overrides: tuple[str, ...] = (),

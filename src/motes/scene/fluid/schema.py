@@ -6,10 +6,20 @@ import itertools
 import math
 from typing import TYPE_CHECKING, Annotated, ClassVar, Literal
 
-import numpy as np
 from pydantic import Field, model_validator
 
-from motes.scene.common import Color, NonNegative, Positive, SceneBase, Strict, Unit, Vector
+from motes.scene.common import (
+    Color,
+    ItemError,
+    NonNegative,
+    Positive,
+    SceneBase,
+    Strict,
+    Unit,
+    Vector,
+    check_budget,
+    check_steps_per_frame,
+)
 from motes.scene.fluid.body_spec import BodySpec
 
 if TYPE_CHECKING:
@@ -252,6 +262,14 @@ class FluidScene(SceneBase):
 
         return build_fluid_scene(self)
 
+    def _box_count(self) -> int:
+        """Fluid particles of the box blocks, counted without allocating them."""
+        spacing = self.fluid.spacing
+        return sum(math.prod(max(0, math.ceil((hi - 1e-9 * spacing - lo - 0.5 * spacing)
+                                              / spacing))
+                             for lo, hi in zip(b.lower, b.upper, strict=True))
+                   for b in self.blocks if b.lower is not None and b.upper is not None)
+
     def particle_count(self) -> int:
         """Fluid particles at the start (the blocks' lattices; inflows add more), before
         the cells within a spacing of a solid are cut away (so at most what a run starts
@@ -261,9 +279,7 @@ class FluidScene(SceneBase):
         kernels (validating a scene stays light).
         """
         spacing = self.fluid.spacing
-        count = sum(math.prod(len(np.arange(lo + 0.5 * spacing, hi - 1e-9 * spacing, spacing))
-                              for lo, hi in zip(b.lower, b.upper, strict=True))
-                    for b in self.blocks if b.lower is not None and b.upper is not None)
+        count = self._box_count()
         meshes = [b for b in self.blocks if b.mesh is not None]
         if meshes:  # only then the mesh kernels
             from motes.geometry.mesh import lattice_inside, load_mesh
@@ -376,6 +392,22 @@ class FluidScene(SceneBase):
                 if any(b < c - 1e-12 for b, c in zip(block.lower, lo, strict=True)) or any(
                         b > c + 1e-12 for b, c in zip(block.upper, hi, strict=True)):
                     raise ValueError(f"blocks[{k}] reaches outside the container")
+        try:
+            check_steps_per_frame("max_step", self.simulation.max_step, self.simulation.fps)
+        except ValueError as error:
+            raise ItemError(("simulation", "max_step"), str(error)) from None
+        # The fluid and the samples of its tank's walls (two layers), before any work.
+        walls = 0.0
+        if self.container is not None:
+            extent = [(hi - lo) / spacing for lo, hi in zip(self.container.lower,
+                                                            self.container.upper, strict=True)]
+            walls = 2 * 2 * sum(math.prod(extent[:axis] + extent[axis + 1:])
+                                for axis in range(self.dim))
+        try:
+            check_budget(int(min(self._box_count() + walls, 2**62)))
+        except ValueError as error:
+            raise ItemError(("fluid", "spacing"), f"{error} (fluid and tank walls at "
+                                                  f"spacing {spacing:g} m)") from None
         if self.simulation.min_step > self.simulation.max_step:
             raise ValueError("simulation.min_step exceeds simulation.max_step")
         first = self.simulation.first_step

@@ -3,10 +3,11 @@ the Genesis hierarchy, and the ramps and deaths of emitted particles."""
 
 from __future__ import annotations
 
+import math
 from typing import Annotated, Any, ClassVar, Literal
 
 import numpy as np
-from pydantic import Field, model_validator
+from pydantic import Field, ValidationInfo, field_validator, model_validator
 
 from motes.contact.colliders import Collider
 from motes.geometry.mesh import load_mesh
@@ -80,6 +81,14 @@ class EmitterSpec(Strict):
     """Fraction of the emitter's velocity particles inherit."""
     path: list[tuple[NonNegative, list[float]]] | None = None
     """Keyframes [time, position]: the emitter moves along them (its velocity is the slope)."""
+
+    def peak_particles(self, duration: float, dt: float) -> float:
+        """Most particles this emitter has alive at once over ``duration`` seconds of steps
+        ``dt``, s: its highest rate (variation and growth included) times the longest
+        lifetime, and one step's batch."""
+        growth = max(0.0, self.rate_change) * min(duration, self.stop - self.start)
+        rate = self.rate + self.rate_variation + growth
+        return rate * (min(self.lifetime + self.lifetime_variation, duration) + dt)
 
     @model_validator(mode="after")
     def _lifetime(self) -> EmitterSpec:
@@ -161,6 +170,24 @@ class LifeSpec(Strict):
     """Sparks spawned where emitted particles die."""
     die_on_contact: bool = False
     """Particles that touch any collider die (after the bounce is resolved)."""
+
+    @field_validator("color", "size", "alpha")
+    @classmethod
+    def _finite_stops(cls, stops: list[Stop] | None, info: ValidationInfo) -> list[Stop] | None:
+        width = 3 if info.field_name == "color" else 1
+        for k, (age, value) in enumerate(stops or []):
+            values = value if isinstance(value, list) else [value]
+            numbers = [age, *values]
+            if not all(isinstance(v, int | float) and not isinstance(v, bool)
+                       for v in numbers) or len(values) != width:
+                kind = "an RGB triple" if width == 3 else "a number"
+                raise ValueError(f"stop {k} must be [age, {kind}], got {[age, value]}")
+            if not all(math.isfinite(v) for v in numbers):
+                raise ValueError(f"stop {k} must be finite, got {[age, value]}")
+            if not 0.0 <= age <= 1.0 or min(values) < 0:
+                raise ValueError(f"stop {k}: the age must lie in [0, 1] and the value be "
+                                 f"≥ 0, got {[age, value]}")
+        return stops
 
 
 def ring_emitters(rings: RingsSpec) -> list[EmitterSpec]:

@@ -87,6 +87,22 @@ class ParticleScene(SceneBase):
                 raise ValueError(f"render.camera.{name} must have 3 components")
         count = self.particle_count()
         check_budget(count)
+        run = self.simulation
+        duration, step = run.frames / run.fps, run.dt or 1.0 / run.fps
+        emitted = [(("emitters", k), e.peak_particles(duration, step))
+                   for k, e in enumerate(self.emitters)]
+        emitted += [(("rings", k), r.rings * r.per_ring * r.child.peak_particles(duration, step))
+                    for k, r in enumerate(self.rings)]
+        for loc, peak in emitted:
+            try:
+                check_budget(int(min(count + peak, 2**62)))
+            except ValueError as error:
+                raise ItemError(loc, f"emits up to {peak:.3g} particles alive at once: "
+                                     f"{error}") from None
+        try:
+            check_budget(int(min(count + sum(peak for _, peak in emitted), 2**62)))
+        except ValueError as error:
+            raise ItemError(("emitters",), f"the emitters together: {error}") from None
         for index, group in enumerate(self.particles):
             problem = group.check(self.dim)
             if problem:
