@@ -1,4 +1,5 @@
-"""Exports read back by independent readers match run.h5: counts, ids and positions."""
+"""Exports read back by independent readers match run.h5: counts, ids, positions, times,
+names and colours (plyfile, an XML parser, meshio, pyvista, usd-core and its validators)."""
 
 import base64
 import xml.etree.ElementTree as ET
@@ -8,6 +9,7 @@ import pytest
 
 from motes.app.runner import run_scene
 from motes.io.export import export_run
+from motes.io.export_ply import srgb_bytes
 from motes.io.export_usd import usd_available
 from motes.io.runfile import read_frame, run_info
 from motes.scene import load_scene
@@ -40,8 +42,7 @@ def test_ply_read_by_plyfile(run_folder):
         for k, axis in enumerate("xyz"[:dim]):
             np.testing.assert_array_equal(vertex[axis], frame.arrays["position"][:, k])
             np.testing.assert_array_equal(vertex["v" + axis], frame.arrays["velocity"][:, k])
-        np.testing.assert_array_equal(vertex["red"],
-                                      np.round(frame.arrays["color"][:, 0] * 255).astype(int))
+        np.testing.assert_array_equal(vertex["red"], srgb_bytes(frame.arrays["color"])[:, 0])
 
 
 def _decode(array):
@@ -121,3 +122,96 @@ def test_usd_handles_a_particle_count_that_changes_between_frames(tmp_path):
         time = Usd.TimeCode(frame.index)
         assert len(points.GetPointsAttr().Get(time)) == frame.arrays["id"].shape[0]
         np.testing.assert_array_equal(np.array(points.GetIdsAttr().Get(time)), frame.arrays["id"])
+
+
+def test_srgb_encoding_matches_the_standard():
+    # IEC 61966-2-1 reference points: 0 → 0, 0.0031308 → 0.04045 (the knee), 0.5 → 0.7354,
+    # 1 → 1 (as 8-bit: 0, 10, 188, 255).
+    np.testing.assert_array_equal(srgb_bytes(np.array([0.0, 0.0031308, 0.5, 1.0])),
+                                  [0, 10, 188, 255])
+
+
+@pytest.fixture(scope="module")
+def fire_folder(tmp_path_factory):
+    """An emitter run: frame 0 is empty, and its particles carry ``alpha`` and ``tint``."""
+    out = tmp_path_factory.mktemp("fire")
+    run_scene(load_scene("fire", ("simulation.frames=3",)), out)
+    return out
+
+
+def test_ply_names_no_colour_channel_it_is_not_and_keeps_vector_fields(fire_folder):
+    from plyfile import PlyData
+
+    export_run(fire_folder, ("ply",))
+    frame = _frames(fire_folder)[2]
+    vertex = PlyData.read(str(fire_folder / "export" / "ply" / "frame_000002.ply"))["vertex"]
+    names = [p.name for p in vertex.properties]
+    assert "alpha" not in names and "opacity" in names
+    np.testing.assert_array_equal(vertex["opacity"], frame.arrays["alpha"])
+    for k, axis in enumerate("xyz"):
+        np.testing.assert_array_equal(vertex[f"tint_{axis}"], frame.arrays["tint"][:, k])
+
+
+def test_vtu_read_by_meshio_and_pyvista_with_times_and_empty_frames(fire_folder):
+    meshio = pytest.importorskip("meshio")
+    pyvista = pytest.importorskip("pyvista")
+    export_run(fire_folder, ("vtu",))
+    frames = _frames(fire_folder)
+    assert frames[0].arrays["position"].shape[0] == 0  # before the emitter's first batch
+    for frame in frames:
+        path = fire_folder / "export" / "vtu" / f"frame_{frame.index:06d}.vtu"
+        mesh, grid = meshio.read(path), pyvista.read(path)
+        n = frame.arrays["position"].shape[0]
+        assert len(mesh.points) == grid.n_points == n
+        assert float(grid.field_data["TimeValue"][0]) == frame.time
+        if n:
+            np.testing.assert_array_equal(np.ravel(mesh.point_data["id"]), frame.arrays["id"])
+            np.testing.assert_array_equal(np.asarray(grid.point_data["tint"]),
+                                          frame.arrays["tint"])
+
+
+@pytest.fixture(scope="module")
+def porous_folder(tmp_path_factory):
+    """A fluid and a static porous body: two models in one stage."""
+    out = tmp_path_factory.mktemp("soak")
+    run_scene(load_scene("soak", ("simulation.frames=2", "fluid.spacing=0.02")), out)
+    return out
+
+
+@pytest.mark.skipif(not usd_available(), reason="usd-core not installed")
+def test_usd_is_one_valid_stage_with_a_prim_per_model(porous_folder):
+    from pxr import Usd, UsdGeom, UsdValidation
+
+    from motes.app.cli.common import stage_props
+
+    export_run(porous_folder, ("usd",), props=stage_props(porous_folder))
+    stage = Usd.Stage.Open(str(porous_folder / "export" / "motes.usdc"))
+    paths = {str(p.GetPath()): p.GetTypeName() for p in stage.Traverse()}
+    assert paths == {"/motes": "Xform", "/motes/particles": "Points", "/motes/porous": "Points",
+                     "/motes/camera": "Camera", "/motes/tank": "BasisCurves"}
+    registry = UsdValidation.ValidationRegistry()
+    errors = UsdValidation.ValidationContext(registry.GetOrLoadAllValidators()).Validate(stage)
+    assert [e.GetMessage() for e in errors] == []
+    porous = UsdGeom.Points(stage.GetPrimAtPath("/motes/porous"))
+    assert porous.GetPointsAttr().GetNumTimeSamples() == 1  # static: written once
+    fluid = UsdGeom.Points(stage.GetPrimAtPath("/motes/particles"))
+    for frame in _frames(porous_folder):
+        time = Usd.TimeCode(frame.index)
+        lower, upper = np.array(fluid.GetExtentAttr().Get(time))
+        points = np.array(fluid.GetPointsAttr().Get(time))
+        assert np.all(points >= lower) and np.all(points <= upper)
+        np.testing.assert_allclose(np.array(porous.GetPointsAttr().Get(time)),
+                                   frame.models["porous"]["position"], rtol=1e-6)
+    assert stage.GetFramesPerSecond() == run_info(porous_folder)["fps"]
+
+
+@pytest.mark.skipif(not usd_available(), reason="usd-core not installed")
+def test_usd_refuses_ids_that_would_wrap(tmp_path):
+    from motes.io.export_usd import write_usd
+    from motes.io.runfile import FrameData
+
+    frame = FrameData(index=0, time=0.0, arrays={
+        "position": np.zeros((1, 3)), "velocity": np.zeros((1, 3)),
+        "id": np.array([2**31], dtype=np.int64)})
+    with pytest.raises(ValueError, match="2\\^31"):
+        write_usd(tmp_path / "wrap.usdc", [frame], fps=24.0, dim=3)

@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 
 from motes.io.export_ply import write_ply
-from motes.io.export_usd import usd_available, write_usd
+from motes.io.export_usd import StageProps, usd_available, write_usd
 from motes.io.export_vtk import write_pvd, write_vtu
 from motes.io.runfile import FrameData, read_frame, run_info
 
@@ -42,15 +42,22 @@ def _model_frame(frame: FrameData, model: str) -> FrameData:
     return FrameData(index=frame.index, time=frame.time, arrays=arrays)
 
 
+USD_RESERVED = ("particles", "camera", "tank")
+"""Prim names of the stage's own: a model of one of these names goes to ``model_<name>``."""
+
+
 def export_run(out: Path, formats: tuple[str, ...],
-               progress: Callable[[str], None] | None = None) -> list[Path]:
+               progress: Callable[[str], None] | None = None,
+               props: StageProps | None = None) -> list[Path]:
     """Write the requested formats; each appears complete or not at all.
 
     ``ply``: ``export/ply/frame_NNNNNN.ply``; ``vtu``: ``export/vtu/frame_NNNNNN.vtu`` with
     ``export/vtu/motes.pvd``; ``usd``: ``export/motes.usdc`` (needs ``motes[usd]``).
-    Further models (a porous body) go beside the particles as ``<model>_NNNNNN.ply``,
-    ``<model>_NNNNNN.vtu`` with ``<model>.pvd``, and ``export/<model>.usdc``, every
-    per-sample field (``saturation``) a PLY property, VTK point array or USD primvar.
+    Further models (a porous body) go beside the particles as ``<model>_NNNNNN.ply`` and
+    ``<model>_NNNNNN.vtu`` with ``<model>.pvd``, and into the one USD stage as
+    ``/motes/<model>`` (the particles are ``/motes/particles``; ``props`` adds the camera
+    and the tank), every per-sample field (``saturation``) a PLY property, VTK point array
+    or USD primvar.
     """
     unknown = [f for f in formats if f not in EXPORT_FORMATS]
     if unknown:
@@ -68,15 +75,16 @@ def export_run(out: Path, formats: tuple[str, ...],
         if progress is not None:
             progress(kind)
         if kind == "usd":
-            for stem, model in [("motes", None), *((m, m) for m in models)]:
-                target = root / f"{stem}.usdc"
-                partial = root / f".{stem}.partial.usdc"
-                try:
-                    write_usd(partial, _frames(out, count, model), fps, dim)
-                    os.replace(partial, target)
-                finally:
-                    partial.unlink(missing_ok=True)
-                written.append(target)
+            target, partial = root / "motes.usdc", root / ".motes.partial.usdc"
+            streams = {"particles": _frames(out, count)}
+            streams.update({(f"model_{m}" if m in USD_RESERVED else m): _frames(out, count, m)
+                            for m in models})
+            try:
+                write_usd(partial, streams, fps, dim, props)
+                os.replace(partial, target)
+            finally:
+                partial.unlink(missing_ok=True)
+            written.append(target)
             continue
         target = root / kind
         partial = root / f".{kind}.partial"

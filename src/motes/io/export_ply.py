@@ -5,10 +5,11 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+from numpy.typing import NDArray
 
 from motes.io.runfile import FrameData
 
-__all__ = ["write_ply"]
+__all__ = ["RENAMED", "srgb_bytes", "write_ply"]
 
 
 def _points3(position: np.ndarray) -> np.ndarray:
@@ -17,10 +18,26 @@ def _points3(position: np.ndarray) -> np.ndarray:
     return points
 
 
-def write_ply(path: Path, frame: FrameData) -> None:
-    """Write one frame: x y z, vx vy vz, id, mass, radius, red green blue, and other scalars.
+RENAMED = {"alpha": "opacity"}
+"""Scalars whose names readers take for something else: ``alpha`` is the colour's alpha
+channel to ParaView (which divides 1.0 by 255) and Blender (which drops it)."""
 
-    PLY has no 64-bit integer type, so ids are stored as ``uint32`` (refused above 2³²−1).
+
+def srgb_bytes(linear: NDArray[np.float64]) -> NDArray[np.uint8]:
+    """Linear RGB in [0, 1] as 8-bit sRGB, the encoding PLY readers assume for ``uchar``
+    colours (IEC 61966-2-1: ``12.92 c`` below 0.0031308, else ``1.055 c^(1/2.4) − 0.055``)."""
+    c = np.clip(np.asarray(linear, dtype=np.float64), 0.0, 1.0)
+    encoded = np.where(c <= 0.0031308, 12.92 * c, 1.055 * c ** (1.0 / 2.4) - 0.055)
+    return np.asarray(np.clip(np.round(encoded * 255.0), 0, 255), dtype=np.uint8)
+
+
+def write_ply(path: Path, frame: FrameData) -> None:
+    """Write one frame: x y z, vx vy vz, id, red green blue, the scalars (mass, radius, …)
+    and the components of any other vector field (``tint_x tint_y tint_z``).
+
+    Colours are 8-bit sRGB (the arrays hold linear RGB); a scalar ``alpha`` is written as
+    ``opacity`` (:data:`RENAMED`). PLY has no 64-bit integer type, so ids are stored as
+    ``uint32`` (refused above 2³²−1).
     """
     arrays = frame.arrays
     n = arrays["position"].shape[0]
@@ -34,13 +51,19 @@ def write_ply(path: Path, frame: FrameData) -> None:
         columns.append((axis, "double", values))
     columns.append(("id", "uint", ids.astype("<u4")))
     if "color" in arrays:
-        rgb = np.clip(np.round(arrays["color"] * 255.0), 0, 255).astype(np.uint8)
+        rgb = srgb_bytes(arrays["color"])
         columns += [("red", "uchar", rgb[:, 0]), ("green", "uchar", rgb[:, 1]),
                     ("blue", "uchar", rgb[:, 2])]
     for name, values in arrays.items():
-        if name in ("position", "velocity", "id", "color") or values.ndim != 1:
+        if name in ("position", "velocity", "id", "color") or values.ndim > 2:
             continue
-        columns.append((name, "double", values.astype(np.float64)))
+        if values.ndim == 1:
+            columns.append((RENAMED.get(name, name), "double", values.astype(np.float64)))
+            continue
+        width = values.shape[1]
+        suffixes = "xyz" if width <= 3 else [str(k) for k in range(width)]
+        columns += [(f"{name}_{suffix}", "double", values[:, k].astype(np.float64))
+                    for k, suffix in zip(range(width), suffixes, strict=False)]
     codes = {"double": "<f8", "uint": "<u4", "uchar": "u1"}
     record = np.empty(n, dtype=[(name, codes[kind]) for name, kind, _ in columns])
     for name, _, values in columns:

@@ -47,14 +47,25 @@ def write_vtu(path: Path, frame: FrameData) -> None:
         _data_array("offsets", np.arange(1, n + 1, dtype="<i8")),
         _data_array("types", np.ones(n, dtype="u1")),  # VTK_VERTEX
     ]
+    count = n
+    if n == 0:
+        # No particles yet (before an emitter starts): one empty VTK_POLY_VERTEX, as
+        # readers (meshio) fail on a piece with no cells at all.
+        cells[1] = _data_array("offsets", np.zeros(1, dtype="<i8"))
+        cells[2] = _data_array("types", np.full(1, 2, dtype="u1"))
+        count = 1
     text = "\n".join([
         '<?xml version="1.0"?>',
         '<VTKFile type="UnstructuredGrid" version="1.0" byte_order="LittleEndian" '
         'header_type="UInt64">',
         "<UnstructuredGrid>",
-        f'<FieldData><DataArray type="Float64" Name="TIME" NumberOfTuples="1" '
-        f'format="ascii">{frame.time!r}</DataArray></FieldData>',
-        f'<Piece NumberOfPoints="{n}" NumberOfCells="{n}">',
+        # TimeValue is the name ParaView reads a lone file's time from; TIME is kept for
+        # the readers that look for it.
+        "<FieldData>" + "".join(
+            f'<DataArray type="Float64" Name="{name}" NumberOfTuples="1" '
+            f'format="ascii">{frame.time!r}</DataArray>' for name in ("TimeValue", "TIME"))
+        + "</FieldData>",
+        f'<Piece NumberOfPoints="{n}" NumberOfCells="{count}">',
         f"<Points>{_data_array('Points', points, 3)}</Points>",
         f"<Cells>{''.join(cells)}</Cells>",
         f"<PointData>{''.join(point_data)}</PointData>",

@@ -125,9 +125,31 @@ def finish(out: Path, render: MovieFormat, export: str | None, quiet: bool,
     if export:
         from motes.io.export import export_run
 
-        for path in export_run(out, tuple(f.strip() for f in export.split(",") if f.strip())):
+        for path in export_run(out, tuple(f.strip() for f in export.split(",") if f.strip()),
+                               props=stage_props(out)):
             if not quiet:
                 typer.echo(f"wrote {path}")
+
+
+def stage_props(out: Path) -> Any:
+    """The camera (3-D runs) and the tank's edges of a run, for its USD stage."""
+    import numpy as np
+
+    from motes.io.export_usd import StageProps
+    from motes.io.runfile import run_info
+    from motes.render.movie import MovieSettings, make_camera
+    from motes.scene.load import parse_scene
+
+    info = run_info(out)
+    dim = int(info["dim"])
+    segments = np.asarray(info.get("segments", np.zeros((0, 2, 3))), dtype=np.float64)
+    if dim != 3:  # a 2-D run's orthographic view has no USD lens worth writing
+        return StageProps(segments=segments.reshape(-1, 2, 3))
+    scene = parse_scene(str(info["scene"]), "run.h5").scene
+    camera = make_camera(MovieSettings.from_scene(scene.render.model_dump(mode="json")),
+                         np.asarray(info["bounds"], dtype=np.float64), dim)
+    return StageProps(camera=(camera.position, camera.target, camera.up, camera.fov),
+                      segments=segments.reshape(-1, 2, 3))
 
 
 def check_threads(threads: int | None) -> None:

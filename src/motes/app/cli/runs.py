@@ -18,6 +18,7 @@ from motes.app.cli.common import (
     finish,
     load,
     progress_printer,
+    stage_props,
     user_errors,
     writable_file,
 )
@@ -179,7 +180,7 @@ def export_command(
             raise FileNotFoundError(f"{output}: no run.h5 (run a scene there first)")
         with output_lock(output):
             paths = export_run(output, tuple(f.strip() for f in format.split(",")
-                                             if f.strip()))
+                                             if f.strip()), props=stage_props(output))
         for path in paths:
             typer.echo(f"wrote {path}")
 
