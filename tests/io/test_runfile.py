@@ -45,3 +45,50 @@ def test_read_arrays_returns_just_the_arrays_asked_for(run):
 def test_read_arrays_of_a_missing_model_raises_key_error(run):
     with pytest.raises(KeyError, match="cloth"):
         read_arrays(run, 0, ("position",), model="cloth")
+
+
+def test_datasets_carry_their_units(run):
+    import h5py
+
+    with h5py.File(run / "run.h5") as file:
+        frame = file["frames"]["000000"]
+        assert frame["position"].attrs["units"] == "m"
+        assert frame["velocity"].attrs["units"] == "m/s"
+
+
+def test_a_run_h5_without_its_frames_names_the_missing_file(run, tmp_path):
+    import shutil
+
+    alone = tmp_path / "alone"
+    alone.mkdir()
+    shutil.copy(run / "run.h5", alone / "run.h5")
+    with pytest.raises(FileNotFoundError, match=r"frames/000000\.h5.*motes pack"):
+        read_frame(alone, 0)
+
+
+def test_a_packed_run_stands_alone(run, tmp_path):
+    from motes.io.runfile import pack_run
+
+    packed = tmp_path / "packed"
+    packed.mkdir()
+    pack_run(run, packed / "run.h5")
+    assert run_info(packed) == run_info(run)
+    for index in range(int(run_info(run)["frame_count"])):
+        a, b = read_frame(run, index), read_frame(packed, index)
+        assert a.time == b.time and a.arrays.keys() == b.arrays.keys()
+        for name in a.arrays:
+            np.testing.assert_array_equal(a.arrays[name], b.arrays[name])
+
+
+def test_diagnostics_rows_are_appended_and_a_resume_keeps_its_rows(tmp_path):
+    from motes.io.diagnostics import DiagnosticsWriter
+
+    path = tmp_path / "diagnostics.csv"
+    writer = DiagnosticsWriter(path)
+    for frame in range(5):
+        writer.add({"frame": frame, "energy": 0.1 * frame})
+    assert path.read_text().splitlines()[1:] == [f"{k},{0.1 * k!r}" for k in range(5)]
+    resumed = DiagnosticsWriter(path, keep_frames=3)  # resuming from frame 2
+    resumed.add({"frame": 3, "energy": 9.0})
+    assert path.read_text().splitlines() == ["frame,energy", "0,0.0", "1,0.1",
+                                             f"2,{0.2!r}", "3,9.0"]

@@ -44,7 +44,7 @@ class RunResult:
 
 
 OUTPUTS = ("run.h5", "frames", "diagnostics.csv", "checkpoint.h5", "movie.mp4", "movie.gif",
-           "png", "export")
+           "png", "export", "packed.h5")
 """What a run and its rendering and export write into an output folder (``--force``
 removes these, and nothing else)."""
 

@@ -1,10 +1,14 @@
 """The run file ``OUT/run.h5``: attributes of the run and one group per finished frame.
 
 Each frame is written to its own file ``OUT/frames/NNNNNN.h5`` (temporary name, then
-rename) and ``run.h5`` is rewritten, also atomically, as a small index whose group
-``frames/NNNNNN`` is an HDF5 external link to that file. h5py follows the links
-transparently, and a run killed at any instant (even by SIGKILL) leaves a ``run.h5``
-that opens and lists every frame that was finished.
+rename) and only then listed in ``run.h5``, a small index whose group ``frames/NNNNNN`` is
+an HDF5 external link to that file. h5py follows the links transparently. The index is
+written whole (temporary name, then rename) when a run starts or resumes, and between
+those one link is added in place per frame, so a frame costs the same at frame 10 and at
+frame 10,000 (rewriting the index every frame cost 150 ms a frame at 10,000). A run killed
+at any instant (even by SIGKILL) leaves every finished frame's file, and an index that
+lists them (``motes resume`` rewrites it whole, so even one cut in the middle of adding a
+link is mended). The layout is documented in ``docs/runfile.md``.
 """
 
 from __future__ import annotations
@@ -21,7 +25,8 @@ from numpy.typing import NDArray
 from motes.io.atomic import atomic_path
 from motes.state import Particles
 
-__all__ = ["FrameData", "RunFileWriter", "frame_name", "read_arrays", "read_frame", "run_info"]
+__all__ = ["UNITS", "FrameData", "RunFileWriter", "frame_name", "pack_run", "read_arrays",
+           "read_frame", "run_info"]
 
 
 def frame_name(index: int) -> str:
@@ -62,12 +67,11 @@ class RunFileWriter:
         self.count = keep_frames
         stale = [path for path in self.frames_dir.glob("*.h5")
                  if path.stem.isdigit() and int(path.stem) >= keep_frames]
-        if stale:
-            # The index first, then the files: a run killed in between (resuming) still
-            # lists only frames that exist.
-            self._write_index()
-            for path in stale:
-                path.unlink()
+        # The index first, then the files: a run killed in between (resuming) still lists
+        # only frames that exist.
+        self._write_index()
+        for path in stale:
+            path.unlink()
 
     def write(self, index: int, time: float, particles: Particles, step: int,
               models: dict[str, dict[str, NDArray[Any]]] | None = None) -> None:
@@ -88,13 +92,21 @@ class RunFileWriter:
             group.attrs["time"] = time
             group.attrs["step"] = step
             for name, values in arrays.items():
-                group.create_dataset(name, data=values)
+                _dataset(group, name, values)
             for model, model_arrays in (models or {}).items():
                 subgroup = group.create_group(f"models/{model}")
                 for name, values in model_arrays.items():
-                    subgroup.create_dataset(name, data=values)
+                    _dataset(subgroup, name, values)
         self.count = index + 1
-        self._write_index()
+        self._add_to_index(index)
+
+    def _add_to_index(self, index: int) -> None:
+        """List frame ``index`` in run.h5, in place (constant cost per frame)."""
+        with h5py.File(self.out / "run.h5", "r+") as file:
+            name = frame_name(index)
+            if name not in file["frames"]:  # a resumed run writes its first frame again
+                file["frames"][name] = h5py.ExternalLink(f"frames/{name}.h5", "/frame")
+            file.attrs["frame_count"] = self.count
 
     def _write_index(self) -> None:
         with atomic_path(self.out / "run.h5") as temporary, h5py.File(temporary, "w") as file:
@@ -107,6 +119,38 @@ class RunFileWriter:
                 frames[name] = h5py.ExternalLink(f"frames/{name}.h5", "/frame")
 
 
+UNITS = {"position": "m", "velocity": "m/s", "mass": "kg", "radius": "m", "color": "1",
+         "age": "s", "lifetime": "s", "saturation": "1", "water": "kg", "buffer": "kg",
+         "density": "kg/m^3", "pressure": "Pa", "pose": "m, rad", "gloss": "1", "id": "1",
+         "alpha": "1", "temperature": "1"}
+"""The ``units`` attribute of the datasets motes writes (SI; in 2-D, masses are per unit
+depth, kg/m, and volumes areas). A ``pose`` is a centre in m, then an angle in rad (2-D)
+or a unit quaternion (3-D)."""
+
+
+def _dataset(group: h5py.Group, name: str, values: NDArray[Any]) -> None:
+    dataset = group.create_dataset(name, data=values)
+    if name in UNITS:
+        dataset.attrs["units"] = UNITS[name]
+
+
+def pack_run(out: Path, target: Path) -> Path:
+    """Write ``target``: run.h5 with every frame copied in, standing alone (no frames/).
+
+    Written under a temporary name, then renamed; readers open it as they open run.h5
+    (:func:`read_frame` of its folder reads it when it is named run.h5).
+    """
+    out, target = Path(out), Path(target)
+    with h5py.File(out / "run.h5", "r") as source, atomic_path(target) as temporary, \
+            h5py.File(temporary, "w") as packed:
+        for key, value in source.attrs.items():
+            packed.attrs[key] = value
+        frames = packed.create_group("frames")
+        for index in range(int(source.attrs["frame_count"])):
+            source.copy(_frame_group(source, out, index), frames, name=frame_name(index))
+    return target
+
+
 def run_info(out: Path) -> dict[str, Any]:
     """Root attributes of ``OUT/run.h5`` (raises FileNotFoundError/OSError if unreadable)."""
     with h5py.File(Path(out) / "run.h5", "r") as file:
@@ -114,10 +158,26 @@ def run_info(out: Path) -> dict[str, Any]:
                 for key, value in file.attrs.items()}
 
 
+def _frame_group(file: h5py.File, out: Path, index: int) -> h5py.Group:
+    """Frame ``index`` of an open run.h5: its linked file's group (or a packed copy's own
+    group), with an error naming the file when the link leads nowhere."""
+    frames = file["frames"]
+    name = frame_name(index)
+    if name not in frames:
+        raise KeyError(f"{out}: run.h5 has no frame {index} (it lists {len(frames)})")
+    try:
+        return frames[name]
+    except KeyError:
+        raise FileNotFoundError(f"{Path(out) / 'frames' / (name + '.h5')}: frame {index}'s "
+                                "file is missing (run.h5 was copied without its frames/ "
+                                "folder? 'motes pack' writes a copy that stands alone)"
+                                ) from None
+
+
 def read_frame(out: Path, index: int) -> FrameData:
     """Read frame ``index`` of a run."""
     with h5py.File(Path(out) / "run.h5", "r") as file:
-        group = file["frames"][frame_name(index)]
+        group = _frame_group(file, Path(out), index)
         arrays = {name: np.asarray(item) for name, item in group.items()
                   if isinstance(item, h5py.Dataset)}
         models = {name: {key: np.asarray(values) for key, values in model.items()}
@@ -135,7 +195,7 @@ def read_arrays(out: Path, index: int, names: Collection[str], model: str | None
     KeyError when the frame has no such model.
     """
     with h5py.File(Path(out) / "run.h5", "r") as file:
-        frame = file["frames"][frame_name(index)]
+        frame = _frame_group(file, Path(out), index)
         group = frame
         if model is not None:
             if model not in frame.get("models", {}):

@@ -1,4 +1,4 @@
-"""Commands that simulate and re-draw: run, resume, render, export, demo."""
+"""Commands that simulate and re-draw: run, resume, render, export, pack, demo."""
 
 from __future__ import annotations
 
@@ -183,6 +183,25 @@ def export_command(
                                              if f.strip()), props=stage_props(output))
         for path in paths:
             typer.echo(f"wrote {path}")
+
+
+@app.command("pack")
+def pack(
+    output: Annotated[Path, typer.Argument(help="Run folder with a run.h5.")],
+    target: Annotated[Path | None, typer.Option("-o", "--to",
+                                                help="File to write [OUTPUT/packed.h5].")] = None,
+) -> None:
+    """Write a copy of run.h5 with every frame inside it, standing alone (no frames/)."""
+    from motes.io.lock import output_lock
+    from motes.io.runfile import pack_run
+
+    with user_errors():
+        if not (output / "run.h5").exists():
+            raise FileNotFoundError(f"{output}: no run.h5 (run a scene there first)")
+        path = target or output / "packed.h5"
+        writable_file(path)
+        with output_lock(output):
+            typer.echo(f"wrote {pack_run(output, path)}")
 
 
 @app.command("demo")
