@@ -129,3 +129,63 @@ def test_resume_without_its_frames_refuses_naming_the_file(tmp_path):
     (tmp_path / "frames" / "000002.h5").unlink()
     with pytest.raises(FileNotFoundError, match=r"frame 2 .*frames/000002\.h5"):
         resume_run(tmp_path, frames=6)
+
+
+def test_a_damaged_checkpoint_is_refused(tmp_path):
+    run_scene(load_scene("jelly", JELLY), tmp_path, frames=4)
+    path = tmp_path / "checkpoint.h5"
+    data = bytearray(path.read_bytes())
+    data[len(data) // 2] ^= 0x01  # one flipped bit, anywhere past the seal
+    path.write_bytes(bytes(data))
+    with pytest.raises(ValueError, match="damaged"):
+        resume_run(tmp_path, frames=6)
+
+
+def test_a_damaged_frame_is_an_error_not_other_numbers(tmp_path):
+    run_scene(load_scene("jelly", JELLY), tmp_path, frames=2)
+    path = tmp_path / "frames" / "000001.h5"
+    with h5py.File(path) as file:
+        offset = file["frame/position"].id.get_chunk_info(0).byte_offset
+    data = bytearray(path.read_bytes())
+    data[offset + 3] ^= 0x10
+    path.write_bytes(bytes(data))
+    with pytest.raises(OSError):
+        read_frame(tmp_path, 1)
+
+
+def test_resume_refuses_when_an_input_mesh_changed(tmp_path):
+    from importlib import resources
+
+    builtin = resources.files("motes.scene") / "builtin"
+    mesh = tmp_path / "torus.obj"
+    mesh.write_text((builtin / "meshes" / "torus.obj").read_text())
+    scene = tmp_path / "soak.toml"
+    scene.write_text((builtin / "soak.toml").read_text().replace('"meshes/torus.obj"',
+                                                                  f'"{mesh}"'))
+    out = tmp_path / "out"
+    run_scene(load_scene(scene, ("fluid.spacing=0.02",)), out, frames=2)
+    mesh.write_text(mesh.read_text().replace("v 0.145000", "v 0.146000", 1))
+    with pytest.raises(ValueError, match=r"torus\.obj: changed since the run started"):
+        resume_run(out, frames=3)
+
+
+def test_sigterm_stops_at_a_frame_boundary_with_a_checkpoint(tmp_path):
+    import signal
+
+    out = tmp_path / "out"
+    process = _motes("run", "jelly", "-o", str(out), "--frames", "3000", "--render", "none",
+                     "--quiet")
+    try:
+        deadline = time.monotonic() + 120
+        while not (out / "frames").exists() or len(list((out / "frames").glob("*.h5"))) < 3:
+            assert process.poll() is None and time.monotonic() < deadline
+            time.sleep(0.1)
+        process.send_signal(signal.SIGTERM)
+        _, error = process.communicate(timeout=120)
+    finally:
+        if process.poll() is None:
+            process.kill()
+    assert process.returncode == 130 and "motes resume" in error and "Traceback" not in error
+    done = int(run_info(out)["frame_count"]) - 1
+    resume_run(out, frames=done + 2)  # the checkpoint is the last frame's
+    assert int(run_info(out)["frame_count"]) == done + 3

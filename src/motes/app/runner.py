@@ -13,12 +13,12 @@ from types import FrameType
 from typing import Any
 
 from motes import __version__
-from motes.io.checkpoint import read_checkpoint, write_checkpoint
+from motes.io.checkpoint import file_digest, read_checkpoint, write_checkpoint
 from motes.io.diagnostics import DiagnosticsWriter
 from motes.io.runfile import RunFileWriter, frame_name
 from motes.render.movie import check_color_by
 from motes.scene.build import BuiltScene, build_scene
-from motes.scene.load import LoadedScene, parse_scene
+from motes.scene.load import LoadedScene, input_files, parse_scene
 from motes.world import World
 
 __all__ = ["OUTPUTS", "FolderInUseError", "RunInterruptedError", "RunResult", "prepare_output",
@@ -79,7 +79,8 @@ def prepare_output(out: Path, *, force: bool = False) -> None:
 
 @contextmanager
 def _stop_on_interrupt() -> Iterator[Callable[[], bool]]:
-    """Turn the first Ctrl-C into a request to stop at the next frame boundary."""
+    """Turn the first Ctrl-C (or SIGTERM, what a job scheduler or ``kill`` sends) into a
+    request to stop at the next frame boundary; a second one stops at once."""
     requested = False
 
     def handler(_signum: int, _frame: FrameType | None) -> None:
@@ -89,14 +90,16 @@ def _stop_on_interrupt() -> Iterator[Callable[[], bool]]:
         requested = True
 
     try:
-        previous = signal.signal(signal.SIGINT, handler)
-    except ValueError:  # not the main thread: leave Ctrl-C alone
+        previous = {number: signal.signal(number, handler)
+                    for number in (signal.SIGINT, signal.SIGTERM)}
+    except ValueError:  # not the main thread: leave the signals alone
         yield lambda: False
         return
     try:
         yield lambda: requested
     finally:
-        signal.signal(signal.SIGINT, previous)
+        for number, old in previous.items():
+            signal.signal(number, old)
 
 
 def frame_models(world: World) -> dict[str, dict[str, Any]]:
@@ -108,7 +111,8 @@ def frame_models(world: World) -> dict[str, dict[str, Any]]:
 
 
 def _drive(built: BuiltScene, scene_text: str, model: str, seed: int, out: Path,
-           total_frames: int, keep_frames: int, progress: Progress | None) -> RunResult:
+           total_frames: int, keep_frames: int, progress: Progress | None,
+           inputs: dict[str, str]) -> RunResult:
     checkpoint_every = built.checkpoint_every
     rows = built.observables or World.diagnostics
     world = built.world
@@ -127,7 +131,7 @@ def _drive(built: BuiltScene, scene_text: str, model: str, seed: int, out: Path,
                             frame_models(world))
         diagnostics.add(rows(world))
         if world.frame % checkpoint_every == 0 or world.frame == total_frames:
-            write_checkpoint(checkpoint, world, scene_text)
+            write_checkpoint(checkpoint, world, scene_text, inputs)
         if progress is not None:
             progress(world, total_frames)
 
@@ -137,7 +141,7 @@ def _drive(built: BuiltScene, scene_text: str, model: str, seed: int, out: Path,
         while world.frame < total_frames:
             world.advance_frame()
             if stop_requested() and world.frame < total_frames:
-                write_checkpoint(checkpoint, world, scene_text)
+                write_checkpoint(checkpoint, world, scene_text, inputs)
                 raise RunInterruptedError(f"stopped at frame {world.frame}; continue with "
                                           f"'motes resume {out}'")
     return RunResult(out=out, frames=world.frame, time=world.t,
@@ -166,8 +170,9 @@ def run_scene(loaded: LoadedScene, out: Path, *, frames: int | None = None,
     elif duration is not None:
         total = max(1, round(duration * built.world.fps))
     text = loaded.resolved_toml()
+    inputs = {path: file_digest(Path(path)) for path in input_files(text)}
     return _drive(built, text, scene.model, scene.seed, out, total, keep_frames=0,
-                  progress=progress)
+                  progress=progress, inputs=inputs)
 
 
 def resume_run(out: Path, *, frames: int | None = None,
@@ -182,6 +187,13 @@ def resume_run(out: Path, *, frames: int | None = None,
     if not path.exists():
         raise FileNotFoundError(f"{out}: no checkpoint.h5 to resume from")
     state = read_checkpoint(path)
+    for name, digest in state["inputs"].items():  # the files the run read, unchanged
+        if not Path(name).is_file():
+            raise FileNotFoundError(f"{name}: an input file of this run is gone; resuming "
+                                    "needs it as it was")
+        if file_digest(Path(name)) != digest:
+            raise ValueError(f"{name}: changed since the run started (its SHA-256 differs); "
+                             "resuming would not continue the same run — rerun the scene")
     loaded = parse_scene(state["scene"], f"{path} (scene)")
     scene = loaded.scene
     built = build_scene(scene)
@@ -199,4 +211,4 @@ def resume_run(out: Path, *, frames: int | None = None,
     if total < done:
         raise ValueError(f"the run already has {done} frames; ask for more than that")
     return _drive(built, state["scene"], scene.model, scene.seed, out, total, keep_frames=done + 1,
-                  progress=progress)
+                  progress=progress, inputs=state["inputs"])

@@ -129,7 +129,12 @@ or a unit quaternion (3-D)."""
 
 
 def _dataset(group: h5py.Group, name: str, values: NDArray[Any]) -> None:
-    dataset = group.create_dataset(name, data=values)
+    # Fletcher-32 checksums: HDF5 checks them on every read, so a flipped byte in a frame
+    # is an error, not a silently different array (empty and scalar arrays have none).
+    values = np.asarray(values)
+    sealed = values.ndim >= 1 and values.size > 0
+    dataset = group.create_dataset(name, data=values, fletcher32=sealed,
+                                   chunks=values.shape if sealed else None)
     if name in UNITS:
         dataset.attrs["units"] = UNITS[name]
 

@@ -224,7 +224,7 @@ def parse_scene(text: str, origin: str, overrides: tuple[str, ...] = (),
     if base is not None:
         _resolve_files(data, base)
     model_name = data.get("model", "particles")
-    if model_name not in SCENE_KINDS:
+    if not isinstance(model_name, str) or model_name not in SCENE_KINDS:
         line = locate(text, ("model",))
         where = f"{origin}:{line}" if line else origin
         raise SceneError(f"{where}: model: unknown model {model_name!r}; allowed: "
@@ -253,24 +253,36 @@ def parse_scene(text: str, origin: str, overrides: tuple[str, ...] = (),
     return LoadedScene(scene=scene, origin=origin)
 
 
+def _named_files(data: dict[str, Any]) -> list[tuple[str, int, str, str]]:
+    """(table, index, key, path) of every file a scene's data names."""
+    found = []
+    for table, key in (*_FILE_KEYS, ("emitters", "mesh")):
+        entries = data.get(table)
+        for index, entry in enumerate(entries if isinstance(entries, list) else []):
+            value = entry.get(key) if isinstance(entry, dict) else None
+            if isinstance(value, str):
+                found.append((table, index, key, value))
+    return found
+
+
+def input_files(text: str) -> list[str]:
+    """The files a resolved scene reads (its meshes), as it names them."""
+    return sorted({path for *_, path in _named_files(tomllib.loads(text))})
+
+
 def _check_meshes(data: dict[str, Any], text: str, origin: str) -> None:
     """Read every mesh file a scene names, so that ``motes validate`` finds a missing,
     truncated or malformed one (with the key naming it) before any run does."""
     from motes.geometry.mesh import load_mesh
 
-    for table, key in (*_FILE_KEYS, ("emitters", "mesh")):
-        entries = data.get(table)
-        for index, entry in enumerate(entries if isinstance(entries, list) else []):
-            value = entry.get(key) if isinstance(entry, dict) else None
-            if not isinstance(value, str):
-                continue
-            try:
-                load_mesh(value)
-            except (ValueError, OSError, IndexError) as error:
-                line = locate(text, (table, index, key))
-                where = f"{origin}:{line}" if line else origin
-                raise SceneError(f"{where}: {table}[{index}].{key}: "
-                                 f"{str(error).strip(chr(39))}") from None
+    for table, index, key, value in _named_files(data):
+        try:
+            load_mesh(value)
+        except (ValueError, OSError, IndexError) as error:
+            line = locate(text, (table, index, key))
+            where = f"{origin}:{line}" if line else origin
+            raise SceneError(f"{where}: {table}[{index}].{key}: "
+                             f"{str(error).strip(chr(39))}") from None
 
 
 def load_scene(source: str | Path, overrides: tuple[str, ...] = (),
