@@ -150,3 +150,17 @@ def test_help_is_quick_to_import():
 
 def test_module_entry_point_exists():
     assert (Path(__file__).parents[2] / "src" / "motes" / "__main__.py").exists()
+
+
+@pytest.mark.parametrize("args, expected", [
+    (["run", "jelly", "--format", "png"], "No such option: --format"),
+    (["no-such-command"], "No such command"),
+    (["resume"], "Missing argument"),
+    (["run", "jelly", "--frames", "many"], "--frames"),
+])
+def test_command_line_mistakes_are_one_line_not_a_box(args, expected, tmp_path):
+    result = _motes(*args, cwd=tmp_path)
+    assert result.returncode == 2
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("motes: error: ") and expected in lines[0]
+    assert "--help" in lines[0]

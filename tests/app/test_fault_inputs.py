@@ -79,3 +79,15 @@ def test_broken_meshes_are_refused(case, tmp_path):
     if case != "vertex far out":  # validate reads the file too (filling it is the build's)
         check, _ = _run(["validate", scene], tmp_path)
         assert check.returncode == 2 and "porous[0].mesh" in check.stderr
+
+
+def test_overlapping_fluid_blocks_are_refused(tmp_path):
+    from motes.scene import load_scene
+
+    text = load_scene("dam-break-2d").resolved_toml()
+    scene = tmp_path / "two.toml"
+    scene.write_text(text + "\n[[blocks]]\nlower = [0.1, 0.1]\nupper = [0.3, 0.3]\n")
+    out = tmp_path / "out"
+    result, seconds = _run(["run", str(scene), "-o", str(out), "--frames", "1",
+                            "--render", "none"], tmp_path)
+    _refused(result, seconds, "overlaps blocks[0]", out)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import struct
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -189,8 +190,15 @@ def load_mesh(path: str | Path) -> TriangleMesh:
     path = Path(path)
     if not path.is_file():
         raise FileNotFoundError(f"{path}: no such mesh file")
-    if path.suffix.lower() == ".obj":
-        return _load_obj(path)
-    if path.suffix.lower() == ".ply":
-        return _load_ply(path)
-    raise ValueError(f"{path}: meshes must be .obj or .ply")
+    readers = {".obj": _load_obj, ".ply": _load_ply}
+    reader = readers.get(path.suffix.lower())
+    if reader is None:
+        raise ValueError(f"{path}: meshes must be .obj or .ply")
+    try:
+        return reader(path)
+    except (ValueError, IndexError, KeyError, TypeError, OverflowError, struct.error,
+            UnicodeError) as error:
+        # Whatever the bytes were, one message that names the file.
+        message = str(error).strip("'\"")
+        raise ValueError(message if str(path) in message
+                         else f"{path}: not a readable mesh ({message})") from None

@@ -18,9 +18,22 @@ __all__ = ["app", "fail", "main"]
 
 
 def main() -> None:
-    """Entry point of the ``motes`` script."""
+    """Entry point of the ``motes`` script.
+
+    Command-line mistakes (an unknown option, a missing argument) end with one line, as
+    scene mistakes do, not a framed box: ``motes: error: … (see motes CMD --help)``.
+    """
     try:
-        app()
-    except KeyboardInterrupt:
+        code = app(standalone_mode=False)
+    except typer.TyperException as error:  # typer's usage errors (its own click's)
+        if type(error).__name__ == "NoArgsIsHelpError":  # bare `motes`: the help is shown
+            sys.exit(0)
+        context = getattr(error, "ctx", None)
+        message = " ".join(str(getattr(error, "format_message", error.__str__)()).split())
+        hint = f" (see {context.command_path} --help)" if context is not None else ""
+        typer.echo(f"motes: error: {message}{hint}", err=True)
+        sys.exit(int(getattr(error, "exit_code", 2)))
+    except (KeyboardInterrupt, typer.Abort):
         typer.echo("motes: interrupted", err=True)
         sys.exit(130)
+    sys.exit(code if isinstance(code, int) else 0)

@@ -3,24 +3,21 @@
 from __future__ import annotations
 
 import itertools
-import math
 from typing import TYPE_CHECKING, Annotated, ClassVar, Literal
 
 from pydantic import Field, model_validator
 
 from motes.scene.common import (
     Color,
-    ItemError,
     NonNegative,
     Positive,
     SceneBase,
     Strict,
     Unit,
     Vector,
-    check_budget,
-    check_steps_per_frame,
 )
 from motes.scene.fluid.body_spec import BodySpec
+from motes.scene.fluid.limits import box_count, check_cost, check_overlaps
 
 if TYPE_CHECKING:
     from motes.scene.built import BuiltScene
@@ -262,14 +259,6 @@ class FluidScene(SceneBase):
 
         return build_fluid_scene(self)
 
-    def _box_count(self) -> int:
-        """Fluid particles of the box blocks, counted without allocating them."""
-        spacing = self.fluid.spacing
-        return sum(math.prod(max(0, math.ceil((hi - 1e-9 * spacing - lo - 0.5 * spacing)
-                                              / spacing))
-                             for lo, hi in zip(b.lower, b.upper, strict=True))
-                   for b in self.blocks if b.lower is not None and b.upper is not None)
-
     def particle_count(self) -> int:
         """Fluid particles at the start (the blocks' lattices; inflows add more), before
         the cells within a spacing of a solid are cut away (so at most what a run starts
@@ -279,7 +268,7 @@ class FluidScene(SceneBase):
         kernels (validating a scene stays light).
         """
         spacing = self.fluid.spacing
-        count = self._box_count()
+        count = box_count(self.blocks, spacing)
         meshes = [b for b in self.blocks if b.mesh is not None]
         if meshes:  # only then the mesh kernels
             from motes.geometry.mesh import lattice_inside, load_mesh
@@ -384,6 +373,7 @@ class FluidScene(SceneBase):
             if any(hi - lo < spacing for lo, hi in zip(lower, upper, strict=True)):
                 raise ValueError(f"{path}: upper must exceed lower by at least one spacing "
                                  f"({spacing}) on every axis")
+        check_overlaps(self.blocks, spacing)
         if self.container is not None:
             lo, hi = self.container.lower, self.container.upper
             for k, block in enumerate(self.blocks):
@@ -392,22 +382,7 @@ class FluidScene(SceneBase):
                 if any(b < c - 1e-12 for b, c in zip(block.lower, lo, strict=True)) or any(
                         b > c + 1e-12 for b, c in zip(block.upper, hi, strict=True)):
                     raise ValueError(f"blocks[{k}] reaches outside the container")
-        try:
-            check_steps_per_frame("max_step", self.simulation.max_step, self.simulation.fps)
-        except ValueError as error:
-            raise ItemError(("simulation", "max_step"), str(error)) from None
-        # The fluid and the samples of its tank's walls (two layers), before any work.
-        walls = 0.0
-        if self.container is not None:
-            extent = [(hi - lo) / spacing for lo, hi in zip(self.container.lower,
-                                                            self.container.upper, strict=True)]
-            walls = 2 * 2 * sum(math.prod(extent[:axis] + extent[axis + 1:])
-                                for axis in range(self.dim))
-        try:
-            check_budget(int(min(self._box_count() + walls, 2**62)))
-        except ValueError as error:
-            raise ItemError(("fluid", "spacing"), f"{error} (fluid and tank walls at "
-                                                  f"spacing {spacing:g} m)") from None
+        check_cost(self)
         if self.simulation.min_step > self.simulation.max_step:
             raise ValueError("simulation.min_step exceeds simulation.max_step")
         first = self.simulation.first_step
