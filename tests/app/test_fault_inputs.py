@@ -41,6 +41,7 @@ OVERRIDES = {
     "fluid spacing 1e-6": ("dam-break-2d", "fluid.spacing=1e-6", "fluid.spacing"),
     "emitter rate 1e15": ("fire", "emitters.0.rate=1e15", "emitters[0]"),
     "NaN in a life ramp": ("fire", "life.size=[[nan, 0.6], [1.0, 1.8]]", "life.size"),
+    "Vicsek speed 1e308": ("vicsek", "speed=1e308", "half the box"),
 }
 
 
@@ -91,3 +92,24 @@ def test_overlapping_fluid_blocks_are_refused(tmp_path):
     result, seconds = _run(["run", str(scene), "-o", str(out), "--frames", "1",
                             "--render", "none"], tmp_path)
     _refused(result, seconds, "overlaps blocks[0]", out)
+
+
+@pytest.mark.parametrize("scene, assignments, blown", [
+    ("lj-melt", ("dt=0.5", "lattice.cells=4"), "etotal went from"),
+])
+def test_a_run_that_blows_up_stops_before_writing_the_bad_frame(scene, assignments, blown,
+                                                                 tmp_path):
+    from motes.io.runfile import read_frame, run_info
+
+    out = tmp_path / "out"
+    args = ["run", scene, "-o", str(out), "--render", "none", "--quiet"]
+    for assignment in assignments:
+        args += ["--set", assignment]
+    result, _ = _run(args, tmp_path)
+    assert result.returncode == 1, result.stderr
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and "blew up" in lines[0] and blown in lines[0], result.stderr
+    for index in range(int(run_info(out)["frame_count"])):  # every frame written is sane
+        import numpy as np
+
+        assert np.isfinite(read_frame(out, index).arrays["position"]).all()

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import shutil
 import signal
 import time
@@ -12,6 +13,8 @@ from pathlib import Path
 from types import FrameType
 from typing import Any
 
+import numpy as np
+
 from motes import __version__
 from motes.io.checkpoint import file_digest, read_checkpoint, write_checkpoint
 from motes.io.diagnostics import DiagnosticsWriter
@@ -20,6 +23,7 @@ from motes.render.movie import check_color_by
 from motes.scene.build import BuiltScene, build_scene
 from motes.scene.load import LoadedScene, input_files, parse_scene
 from motes.world import World
+from motes.world.simulation import SimulationError
 
 __all__ = ["OUTPUTS", "FolderInUseError", "RunInterruptedError", "RunResult", "prepare_output",
            "resume_run", "run_scene"]
@@ -110,6 +114,39 @@ def frame_models(world: World) -> dict[str, dict[str, Any]]:
     return models
 
 
+MAY_BE_NAN = ("wet_front",)
+"""Diagnostics columns whose NaN means "none yet", not a blow-up."""
+
+
+def _blown_up(world: World, what: str, checkpoint: Path) -> SimulationError:
+    kept = (f"{checkpoint.name} holds the last good frame" if world.frame > 0
+            else "nothing was written")
+    return SimulationError(f"simulation blew up by frame {world.frame} (t={world.t:.6g} s): "
+                           f"{what}; stopped before writing it ({kept}); try a smaller dt")
+
+
+def _check_finite(world: World, arrays: dict[str, Any], row: dict[str, float | int],
+                  checkpoint: Path) -> None:
+    """Refuse a frame with a non-finite position or diagnostic (a flock at speed 1e308)."""
+    position = arrays.get("position")
+    if position is not None and not np.isfinite(position).all():
+        raise _blown_up(world, "non-finite positions", checkpoint)
+    # NaN in a column that means "none yet" (the wet front before anything is wet) is
+    # the scene's business; anywhere else it is a blow-up.
+    bad = [key for key, value in row.items() if isinstance(value, float)
+           and not math.isfinite(value) and key not in MAY_BE_NAN]
+    if bad:
+        raise _blown_up(world, f"{bad[0]} is {row[bad[0]]}", checkpoint)
+
+
+def _check_conserved(world: World, name: str, first: float, now: float,
+                     checkpoint: Path) -> None:
+    """Refuse a conserved quantity grown a hundredfold past its start's scale (an NVE
+    run at too large a dt heats without bound: LJ at dt = 0.5 reached T = 1.5e45)."""
+    if abs(now - first) > 100.0 * max(abs(first), 1.0):
+        raise _blown_up(world, f"{name} went from {first:.6g} to {now:.6g}", checkpoint)
+
+
 def _drive(built: BuiltScene, scene_text: str, model: str, seed: int, out: Path,
            total_frames: int, keep_frames: int, progress: Progress | None,
            inputs: dict[str, str]) -> RunResult:
@@ -126,10 +163,18 @@ def _drive(built: BuiltScene, scene_text: str, model: str, seed: int, out: Path,
     diagnostics = DiagnosticsWriter(out / "diagnostics.csv", keep_frames=keep_frames)
     checkpoint = out / "checkpoint.h5"
 
+    conserved_at_start: list[float] = []
+
     def observe(world: World) -> None:
-        writer.write_arrays(world.frame, world.t, world.steps, world.primary.frame_arrays(),
-                            frame_models(world))
-        diagnostics.add(rows(world))
+        arrays, row = world.primary.frame_arrays(), rows(world)
+        # A blown-up state is not written: the run stops at its last good checkpoint.
+        _check_finite(world, arrays, row, checkpoint)
+        if built.conserved is not None:
+            conserved_at_start.append(float(row[built.conserved]))
+            _check_conserved(world, built.conserved, conserved_at_start[0],
+                             float(row[built.conserved]), checkpoint)
+        writer.write_arrays(world.frame, world.t, world.steps, arrays, frame_models(world))
+        diagnostics.add(row)
         if world.frame % checkpoint_every == 0 or world.frame == total_frames:
             write_checkpoint(checkpoint, world, scene_text, inputs)
         if progress is not None:

@@ -34,6 +34,9 @@ class BuiltScene:
     observables : callable, optional
         ``observables(world) -> row`` for diagnostics.csv; the default
         (:meth:`World.diagnostics`) has frame, time, step, particles and the energies.
+    conserved : str, optional
+        A column of that row the model conserves (an NVE run's ``etotal``): a run whose
+        value runs away from its start is stopped as blown up.
     """
 
     world: World
@@ -43,6 +46,7 @@ class BuiltScene:
     frames: int
     checkpoint_every: int
     observables: Callable[[World], dict[str, float | int]] | None = None
+    conserved: str | None = None
 
 
 def box_edges(bounds: NDArray[np.float64]) -> NDArray[np.float64]:

@@ -7,6 +7,7 @@ User mistakes end with one line on stderr and exit code 2, never a traceback.
 from __future__ import annotations
 
 import sys
+import warnings
 
 import typer
 
@@ -23,6 +24,9 @@ def main() -> None:
     Command-line mistakes (an unknown option, a missing argument) end with one line, as
     scene mistakes do, not a framed box: ``motes: error: … (see motes CMD --help)``.
     """
+    # NumPy's overflow warnings from a state that blew up would come before the one line
+    # the run's divergence check prints; the check reports it.
+    warnings.simplefilter("ignore", RuntimeWarning)
     try:
         code = app(standalone_mode=False)
     except typer.TyperException as error:  # typer's usage errors (its own click's)

@@ -59,6 +59,9 @@ class VicsekScene(SceneBase):
 
     @model_validator(mode="after")
     def _consistent(self) -> VicsekScene:
+        if self.speed * self.dt >= 0.5 * self.box:
+            raise ValueError(f"speed × dt = {self.speed * self.dt:.3g} moves a particle half "
+                             f"the box ({self.box}) or more a step; lower speed or dt")
         if self.steps % self.output_every:
             raise ValueError(f"steps ({self.steps}) must be a multiple of output_every "
                              f"({self.output_every})")

@@ -50,4 +50,5 @@ def build_md_scene(scene: MDScene) -> BuiltScene:
     bounds[1, :dim] = upper
     return BuiltScene(world=simulation, bounds=bounds, spheres=np.zeros((0, 4)),
                       segments=np.zeros((0, 2, 3)), frames=scene.steps // scene.thermo_every,
-                      checkpoint_every=scene.checkpoint_every, observables=observables)
+                      checkpoint_every=scene.checkpoint_every, observables=observables,
+                      conserved="etotal")
