@@ -165,3 +165,56 @@ def test_a_run_still_being_written_is_followed(growing_viewer, growing_run):
     n = struct.unpack_from("<I", body)[0]
     x = np.frombuffer(body, np.float32, n * 3, 16).reshape(n, 3)[:, 0]
     np.testing.assert_allclose(x, growing_run.particles.position[:, 0].astype(np.float32))
+
+
+def _raw(server, request: bytes) -> bytes:
+    import socket
+
+    address = urlsplit(server.url)
+    with socket.create_connection((address.hostname, address.port), timeout=10) as sock:
+        sock.sendall(request)
+        chunks = []
+        while chunk := sock.recv(65536):
+            chunks.append(chunk)
+            if b"\r\n\r\n" in b"".join(chunks):
+                break
+        return b"".join(chunks)
+
+
+def test_five_query_fields_get_a_400_not_silence(viewer):
+    status, body = _get(viewer, "/api/frame/0?a=1&b=2&c=3&d=4&e=5")
+    assert status == 400 and b"query fields" in body
+    assert _get(viewer, "/api/info")[0] == 200  # and it goes on serving
+
+
+@pytest.mark.parametrize("host, allowed", [
+    ("localhost:{port}", True), ("127.0.0.1:{port}", True), ("LOCALHOST:{port}", True),
+    ("evil.example:{port}", False), ("evil.example", False), ("127.0.0.1:1", False),
+    ("", False),
+])
+def test_only_requests_naming_this_server_are_served(viewer, host, allowed):
+    port = urlsplit(viewer.url).port
+    header = f"Host: {host.format(port=port)}\r\n" if host else ""
+    reply = _raw(viewer, f"GET /api/info HTTP/1.1\r\n{header}Connection: close\r\n\r\n"
+                 .encode())
+    status = int(reply.split(b" ", 2)[1])
+    assert status == (200 if allowed else 403)
+
+
+def test_idle_connections_are_closed(small_run):
+    import socket
+    import time
+
+    from motes.view.server import ViewerServer
+
+    server = ViewerServer(small_run, "127.0.0.1", 0, idle_timeout=0.5)
+    server.start_background()
+    try:
+        address = urlsplit(server.url)
+        with socket.create_connection((address.hostname, address.port), timeout=10) as sock:
+            start = time.monotonic()
+            assert sock.recv(1) == b""  # the server hung up on a connection saying nothing
+            assert time.monotonic() - start < 5
+    finally:
+        server.shutdown()
+        server.server_close()

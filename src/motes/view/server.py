@@ -10,9 +10,11 @@ followed live.
 from __future__ import annotations
 
 import csv
+import ipaddress
 import json
 import math
 import re
+import socket
 import struct
 import threading
 from http import HTTPStatus
@@ -31,6 +33,17 @@ __all__ = ["MAX_REQUEST", "PARTICLES", "ViewerServer", "describe_run", "frame_pa
 
 MAX_REQUEST = 2048
 """Longest request target accepted, characters (anything longer is refused with 414)."""
+
+MAX_FIELDS = 4
+"""Most query fields a request may carry (the page sends two; more is refused with 400)."""
+
+
+def _is_address(name: str) -> bool:
+    try:
+        ipaddress.ip_address(name)
+    except ValueError:
+        return False
+    return True
 
 STATIC = {"/": ("index.html", "text/html; charset=utf-8"),
           "/index.html": ("index.html", "text/html; charset=utf-8"),
@@ -163,6 +176,28 @@ class _Handler(BaseHTTPRequestHandler):
     def log_message(self, format: str, *args: Any) -> None:
         return  # quiet: the terminal shows the address, not every request
 
+    def setup(self) -> None:
+        # An idle keep-alive connection is closed after this long (each one holds a
+        # thread); a read that times out ends the connection quietly.
+        super().setup()
+        self.connection.settimeout(self.server.idle_timeout)
+
+    def _host_allowed(self) -> bool:
+        """Whether the request's ``Host`` names this server (DNS rebinding: a page from
+        another site whose name resolves to 127.0.0.1 must not read the run)."""
+        host = (self.headers.get("Host") or "").strip().lower()
+        name, _, port = host.rpartition(":") if not host.endswith("]") else (host, "", "")
+        if port and str(self.server.server_address[1]) != port:
+            return False
+        name = name.strip("[]")
+        bound = str(self.server.server_address[0])
+        if name in ("localhost", "127.0.0.1", "::1", bound):
+            return True
+        # Bound to every interface (LAN use): an address literal, or this machine's name.
+        if bound in ("0.0.0.0", "::"):
+            return _is_address(name) or name == socket.gethostname().lower()
+        return False
+
     def _send(self, status: int, body: bytes, content_type: str) -> None:
         self.send_response(status)
         self.send_header("Content-Type", content_type)
@@ -184,9 +219,16 @@ class _Handler(BaseHTTPRequestHandler):
         if len(self.path) > MAX_REQUEST:
             self._error(HTTPStatus.REQUEST_URI_TOO_LONG, "request too long")
             return
+        if not self._host_allowed():
+            self._error(HTTPStatus.FORBIDDEN, "unknown Host")
+            return
         parts = urlsplit(self.path)
-        route, query = parts.path, parse_qs(parts.query, max_num_fields=4)
-        out = self.server.out
+        try:
+            query = parse_qs(parts.query, max_num_fields=MAX_FIELDS)
+        except ValueError:
+            self._error(HTTPStatus.BAD_REQUEST, f"more than {MAX_FIELDS} query fields")
+            return
+        route, out = parts.path, self.server.out
         try:
             if route in STATIC:
                 name, content_type = STATIC[route]
@@ -228,8 +270,10 @@ class ViewerServer(ThreadingHTTPServer):
 
     daemon_threads = True
 
-    def __init__(self, out: Path, host: str = "127.0.0.1", port: int = 0) -> None:
+    def __init__(self, out: Path, host: str = "127.0.0.1", port: int = 0, *,
+                 idle_timeout: float = 30.0) -> None:
         self.out = Path(out)
+        self.idle_timeout = idle_timeout
         self._description: dict[str, Any] | None = None
         self._lock = threading.Lock()
         super().__init__((host, port), _Handler)
