@@ -215,3 +215,19 @@ def test_usd_refuses_ids_that_would_wrap(tmp_path):
         "id": np.array([2**31], dtype=np.int64)})
     with pytest.raises(ValueError, match="2\\^31"):
         write_usd(tmp_path / "wrap.usdc", [frame], fps=24.0, dim=3)
+
+
+@pytest.mark.skipif(not usd_available(), reason="usd-core not installed")
+def test_a_failed_export_leaves_no_empty_folder(tmp_path, monkeypatch):
+    import motes.io.export as export
+
+    out = tmp_path / "run"
+    run_scene(load_scene("bounce", ("simulation.frames=1",)), out)
+
+    def broken(*_args, **_kwargs):
+        raise ValueError("ids beyond 2^31")
+
+    monkeypatch.setattr(export, "write_usd", broken)
+    with pytest.raises(ValueError):
+        export_run(out, ("usd",))
+    assert not (out / "export").exists()

@@ -171,3 +171,18 @@ def test_real_scheduler_survives_a_killed_worker(tmp_path):
     for row in rows:
         positions = _positions(out / row["run_id"])
         assert len(positions) == 61 and all(np.all(np.isfinite(p)) for p in positions)
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    ({"plot": "bad"}, "expected X:Y"),
+    ({"plot": "count:polarization"}, "X must be a swept parameter"),
+    ({"scheduler": "tcp://127.0.0.1:1"}, "cannot reach the Dask scheduler"),
+])
+def test_a_sweep_that_cannot_run_is_refused_before_it_writes_anything(kwargs, message,
+                                                                       tmp_path):
+    from motes.sweeps.run import SweepError, sweep
+
+    out = tmp_path / "sweep"
+    with pytest.raises(SweepError, match=message):
+        sweep("vicsek", {"noise": [1.0, 2.0]}, out=out, overrides=SMALL, **kwargs)
+    assert not out.exists()

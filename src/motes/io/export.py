@@ -68,7 +68,18 @@ def export_run(out: Path, formats: tuple[str, ...],
     info = run_info(out)
     count, fps, dim = int(info["frame_count"]), float(info["fps"]), int(info["dim"])
     root = Path(out) / "export"
+    created = not root.exists()
     root.mkdir(exist_ok=True)
+    try:
+        return _export(out, root, formats, count, fps, dim, progress, props)
+    except BaseException:
+        if created and not any(root.iterdir()):
+            root.rmdir()  # a failed export leaves no empty folder behind
+        raise
+
+
+def _export(out: Path, root: Path, formats: tuple[str, ...], count: int, fps: float, dim: int,
+            progress: Callable[[str], None] | None, props: StageProps | None) -> list[Path]:
     models = sorted(read_frame(out, 0).models) if count else []
     written = []
     for kind in formats:

@@ -93,6 +93,16 @@ def sweep(scene: str | Path, params: Mapping[str, Sequence[Value] | str], *,
     specs = plan_runs(_axes(params), zipped=zipped, seeds=seeds, base_seed=loaded.scene.seed)
     for spec in specs:  # every run must validate before any starts
         parse_scene(scene_text, f"{origin} [run {spec.run_id}]", spec.overrides)
+    if plot is not None:  # checked now, not after every run
+        x, sep, y = plot.partition(":")
+        swept = list(specs[0].values) if specs else []
+        if not sep or not y:
+            raise SweepError(f"--plot {plot!r}: expected X:Y")
+        if x not in swept:
+            raise SweepError(f"--plot {plot!r}: X must be a swept parameter "
+                             f"({', '.join(swept)})")
+    if client is None and scheduler is not None:
+        _reach(scheduler)  # before anything is written into the sweep folder
     root = Path(out)
     root.mkdir(parents=True, exist_ok=True)
     _check_plan(root, specs, scene_text)
@@ -114,11 +124,20 @@ def sweep(scene: str | Path, params: Mapping[str, Sequence[Value] | str], *,
     keys = list(specs[0].values) if specs else []
     contact_sheet(root, rows, keys)
     if plot is not None:
-        x, sep, y = plot.partition(":")
-        if not sep:
-            raise SweepError(f"--plot {plot!r}: expected X:Y")
+        x, _, y = plot.partition(":")
         plot_sweep(root, rows, x, y)
     return rows
+
+
+def _reach(scheduler: str) -> None:
+    """Connect to a Dask scheduler once, or say it cannot be reached."""
+    from distributed import Client
+
+    try:
+        Client(scheduler, timeout="10s").close()
+    except (OSError, TimeoutError, ValueError) as error:
+        raise SweepError(f"cannot reach the Dask scheduler at {scheduler}: "
+                         f"{' '.join(str(error).split())}") from None
 
 
 def worker_environment() -> dict[str, Any]:
