@@ -189,3 +189,21 @@ def test_sigterm_stops_at_a_frame_boundary_with_a_checkpoint(tmp_path):
     done = int(run_info(out)["frame_count"]) - 1
     resume_run(out, frames=done + 2)  # the checkpoint is the last frame's
     assert int(run_info(out)["frame_count"]) == done + 3
+
+
+def test_ctrl_c_during_render_is_one_line_and_leaves_no_movie(tmp_path):
+    import signal
+
+    run_scene(load_scene("jelly"), tmp_path / "run", frames=40)
+    movie = tmp_path / "movie.mp4"
+    process = _motes("render", str(tmp_path / "run"), "-o", str(movie), "--width", "1920",
+                     "--height", "1080")
+    time.sleep(2.0)  # importing, then drawing frames (the whole movie takes about 4 s)
+    process.send_signal(signal.SIGINT)
+    _, error = process.communicate(timeout=60)
+    if process.returncode == 0:
+        pytest.skip("the movie was finished before the interrupt arrived")
+    assert process.returncode == 130
+    assert error.strip().splitlines() == [
+        "motes: error: interrupted; no movie written (the run is untouched)"]
+    assert not movie.exists() and not list(tmp_path.glob(".movie.partial*"))

@@ -160,8 +160,11 @@ def render_command(
             exposure=exposure, projection=projection, fov=fov)
         if movie is not None:
             writable_file(movie)
-        with output_lock(output):
-            path = render_run(output, settings, format.value, path=movie)
+        try:
+            with output_lock(output):
+                path = render_run(output, settings, format.value, path=movie)
+        except KeyboardInterrupt:
+            fail("interrupted; no movie written (the run is untouched)", code=130)
         typer.echo(f"wrote {path}")
 
 
@@ -178,9 +181,12 @@ def export_command(
     with user_errors():
         if not (output / "run.h5").exists():
             raise FileNotFoundError(f"{output}: no run.h5 (run a scene there first)")
-        with output_lock(output):
-            paths = export_run(output, tuple(f.strip() for f in format.split(",")
-                                             if f.strip()), props=stage_props(output))
+        try:
+            with output_lock(output):
+                paths = export_run(output, tuple(f.strip() for f in format.split(",")
+                                                 if f.strip()), props=stage_props(output))
+        except KeyboardInterrupt:
+            fail("interrupted; the export is left as it was before", code=130)
         for path in paths:
             typer.echo(f"wrote {path}")
 
