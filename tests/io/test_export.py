@@ -231,3 +231,21 @@ def test_a_failed_export_leaves_no_empty_folder(tmp_path, monkeypatch):
     with pytest.raises(ValueError):
         export_run(out, ("usd",))
     assert not (out / "export").exists()
+
+
+@pytest.mark.skipif(not usd_available(), reason="usd-core not installed")
+def test_usd_shows_the_scene_spheres(tmp_path):
+    from pxr import Usd, UsdGeom
+
+    from motes.app.cli.common import stage_props
+
+    out = tmp_path / "cloth"
+    run_scene(load_scene("cloth", ("simulation.frames=1",)), out)
+    export_run(out, ("usd",), props=stage_props(out))
+    stage = Usd.Stage.Open(str(out / "export" / "motes.usdc"))
+    spheres = np.asarray(run_info(out)["spheres"]).reshape(-1, 4)
+    assert len(spheres) == 1
+    sphere = UsdGeom.Sphere(stage.GetPrimAtPath("/motes/spheres/sphere_0"))
+    assert sphere.GetRadiusAttr().Get() == pytest.approx(spheres[0, 3])
+    world = sphere.ComputeLocalToWorldTransform(Usd.TimeCode.Default()).ExtractTranslation()
+    np.testing.assert_allclose(list(world), spheres[0, :3])

@@ -39,11 +39,15 @@ class StageProps:
         The scene's camera (m, m, unit vector, vertical degrees), as ``/motes/camera``.
     segments : ndarray, shape (s, 2, 3)
         Line segments (the tank's edges), as the linear curves ``/motes/tank``.
+    spheres : ndarray, shape (k, 4)
+        Static sphere colliders and obstacles (centre, radius), m, as
+        ``/motes/spheres/sphere_<k>``.
     """
 
     camera: tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64],
                   float] | None = None
     segments: NDArray[np.float64] = field(default_factory=lambda: np.zeros((0, 2, 3)))
+    spheres: NDArray[np.float64] = field(default_factory=lambda: np.zeros((0, 4)))
 
 
 class _PointsPrim:
@@ -127,6 +131,13 @@ def _props(stage: Any, props: StageProps) -> None:
                                        Gf.Vec3d(*map(float, target)),
                                        Gf.Vec3d(*map(float, up))).GetInverse()
         UsdGeom.Xformable(camera).AddTransformOp().Set(look)
+    if len(props.spheres):
+        UsdGeom.Scope.Define(stage, "/motes/spheres")
+        for k, (x, y, z, radius) in enumerate(np.asarray(props.spheres, dtype=np.float64)):
+            sphere = UsdGeom.Sphere.Define(stage, f"/motes/spheres/sphere_{k}")
+            sphere.CreateRadiusAttr(float(radius))
+            sphere.CreateExtentAttr([(-radius, -radius, -radius), (radius, radius, radius)])
+            UsdGeom.Xformable(sphere).AddTranslateOp().Set(Gf.Vec3d(x, y, z))
     if len(props.segments):
         tank = UsdGeom.BasisCurves.Define(stage, "/motes/tank")
         tank.CreateTypeAttr(UsdGeom.Tokens.linear)

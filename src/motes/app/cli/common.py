@@ -143,13 +143,14 @@ def stage_props(out: Path) -> Any:
     info = run_info(out)
     dim = int(info["dim"])
     segments = np.asarray(info.get("segments", np.zeros((0, 2, 3))), dtype=np.float64)
+    spheres = np.asarray(info.get("spheres", np.zeros((0, 4))), dtype=np.float64)
     if dim != 3:  # a 2-D run's orthographic view has no USD lens worth writing
-        return StageProps(segments=segments.reshape(-1, 2, 3))
+        return StageProps(segments=segments.reshape(-1, 2, 3), spheres=spheres.reshape(-1, 4))
     scene = parse_scene(str(info["scene"]), "run.h5").scene
     camera = make_camera(MovieSettings.from_scene(scene.render.model_dump(mode="json")),
                          np.asarray(info["bounds"], dtype=np.float64), dim)
     return StageProps(camera=(camera.position, camera.target, camera.up, camera.fov),
-                      segments=segments.reshape(-1, 2, 3))
+                      segments=segments.reshape(-1, 2, 3), spheres=spheres.reshape(-1, 4))
 
 
 def check_threads(threads: int | None) -> None:
