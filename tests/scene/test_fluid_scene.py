@@ -40,3 +40,21 @@ def test_resumed_fluid_run_continues_bit_for_bit(resumes_bit_for_bit):
 def test_bad_fluid_scenes_say_what_is_wrong(override, message):
     with pytest.raises(ValueError, match=message):
         load_scene("dam-break-2d", (override,))
+
+
+@pytest.mark.parametrize("change, key", [
+    (("upper = [0.146, 0.292]", "upper = [0.146, 9.0]"), "blocks[0]: reaches outside"),
+    (("min_step = 1e-06", "min_step = 1.0"), "simulation.min_step: exceeds"),
+])
+def test_cross_field_errors_name_their_key_and_line(change, key):
+    from motes.scene.load import SceneError, parse_scene
+    from motes.scene.toml_text import locate
+
+    text = load_scene("dam-break-2d").resolved_toml().replace(*change, 1)
+    with pytest.raises(SceneError) as caught:
+        parse_scene(text, "db.toml")
+    message = str(caught.value)
+    path = key.split(":")[0]
+    loc = tuple(int(p) if p.isdigit() else p for p in
+                path.replace("[", ".").replace("]", "").split("."))
+    assert message.startswith(f"db.toml:{locate(text, loc)}: {key}"), message

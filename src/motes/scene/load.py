@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 import tomllib
 from dataclasses import dataclass
 from importlib import resources
@@ -191,6 +192,29 @@ def _key_path(data: dict[str, Any], loc: tuple[str | int, ...]
     return tuple(kept), path + (f" ({tags[-1]})" if tags and path else "")
 
 
+_KEY_AT_START = re.compile(r"^([A-Za-z_]\w*)((?:\[\d+\]|\.[A-Za-z_]\w*)*)(:?\s+)(.*)$", re.S)
+
+
+def _named_key(data: dict[str, Any], message: str
+               ) -> tuple[tuple[str | int, ...], str] | None:
+    """A scene-level check's message that starts with the key it is about (``blocks[0]
+    reaches outside the container``, ``inflows[1].width must …``): that key's location,
+    if the scene has it, and the rest of the message — so the error names its line."""
+    match = _KEY_AT_START.match(message)
+    if match is None or match.group(1) not in data:
+        return None
+    loc: list[str | int] = [match.group(1)]
+    for part in re.findall(r"\[(\d+)\]|\.([A-Za-z_]\w*)", match.group(2)):
+        loc.append(int(part[0]) if part[0] else part[1])
+    item: Any = data
+    for part in loc:  # only keys the file (or its defaults) really has
+        try:
+            item = item[part]
+        except (KeyError, IndexError, TypeError):
+            return None
+    return tuple(loc), match.group(4)
+
+
 _FILE_KEYS = (("meshes", "path"), ("porous", "mesh"), ("blocks", "mesh"), ("bodies", "mesh"))
 """List tables whose entries name files (meshes), resolved against the scene's folder."""
 
@@ -236,12 +260,16 @@ def parse_scene(text: str, origin: str, overrides: tuple[str, ...] = (),
         first = error.errors()[0]
         raw_loc = tuple(first["loc"])
         cause = first.get("ctx", {}).get("error")
+        named = None
         if isinstance(cause, ItemError):  # a scene-level check that names its item
             raw_loc = raw_loc + cause.loc
-        loc, path = _key_path(data, raw_loc)
+        elif isinstance(cause, ValueError) and not raw_loc:
+            named = _named_key(data, str(cause))  # "blocks[0] reaches outside …"
+        loc, path = _key_path(data, raw_loc if named is None else named[0])
         line = locate(text, loc)
         where = f"{origin}:{line}" if line else origin
-        detail = str(cause) if isinstance(cause, ItemError) else _describe(dict(first))
+        detail = (str(cause) if isinstance(cause, ItemError) else named[1]
+                  if named is not None else _describe(dict(first)))
         if first["type"] == "extra_forbidden":
             allowed = _allowed_keys(model, loc)
             if allowed:
