@@ -164,3 +164,12 @@ def test_command_line_mistakes_are_one_line_not_a_box(args, expected, tmp_path):
     lines = result.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("motes: error: ") and expected in lines[0]
     assert "--help" in lines[0]
+
+
+def test_messages_keep_their_quotes_and_name_what_failed(tmp_path):
+    # A KeyError's message printed without the quotes str() adds, and none stripped from
+    # inside a message ('nope' stays 'nope').
+    result = _motes("run", "jelly", "--set", 'render.color_by="nope"', "-o",
+                    str(tmp_path / "out"), "--frames", "1", "--render", "none", cwd=tmp_path)
+    line = result.stderr.strip().splitlines()[-1]
+    assert "'nope'" in line and not line.endswith("'")

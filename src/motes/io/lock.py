@@ -16,13 +16,17 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
 
-__all__ = ["LOCK_NAME", "OutputBusyError", "output_lock"]
+__all__ = ["LOCK_NAME", "OutputBusyError", "OutputFolderError", "output_lock"]
 
 LOCK_NAME = ".motes.lock"
 """The lock file in an output folder (it stays; only the lock on it comes and goes)."""
 
 
-class OutputBusyError(OSError):
+class OutputFolderError(OSError):
+    """The output folder cannot be used (it cannot be created or written, or is held)."""
+
+
+class OutputBusyError(OutputFolderError):
     """Another process is writing into the output folder."""
 
 
@@ -37,8 +41,12 @@ def output_lock(out: Path) -> Iterator[None]:
     """
     out = Path(out)
     created = not out.exists()
-    out.mkdir(parents=True, exist_ok=True)
-    descriptor = os.open(out / LOCK_NAME, os.O_RDWR | os.O_CREAT, 0o644)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        descriptor = os.open(out / LOCK_NAME, os.O_RDWR | os.O_CREAT, 0o644)
+    except OSError as error:
+        raise OutputFolderError(f"cannot write into {out}: {error.strerror or error}"
+                                ) from None
     try:
         try:
             fcntl.flock(descriptor, fcntl.LOCK_EX | fcntl.LOCK_NB)

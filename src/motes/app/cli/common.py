@@ -47,7 +47,7 @@ SetOption = Annotated[
 @contextmanager
 def user_errors() -> Iterator[None]:
     """Turn the exceptions that mean "your input is wrong" into one line and exit code 2."""
-    from motes.io.lock import OutputBusyError
+    from motes.io.lock import OutputFolderError
     from motes.scene.load import SceneError
     from motes.world.simulation import SimulationError
 
@@ -55,17 +55,24 @@ def user_errors() -> Iterator[None]:
         yield
     except SceneError as error:
         fail(str(error))
-    except OutputBusyError as error:
+    except OutputFolderError as error:
         fail(str(error))
     except SimulationError as error:
         fail(str(error), code=1)
-    except (ValueError, KeyError, FileNotFoundError) as error:
-        fail(str(error).strip("'\""))
+    except KeyError as error:  # str() of a KeyError quotes its message: take the message
+        fail(str(error.args[0]) if error.args else "missing key")
+    except (ValueError, FileNotFoundError) as error:
+        fail(_one_line(str(error)))
     except OSError as error:
-        where = f" {error.filename}" if error.filename else ""
-        # One line: HDF5's errors carry their library's stack on the lines after.
-        detail = (error.strerror or str(error)).strip().splitlines() or ["I/O error"]
-        fail(f"cannot write{where}: {detail[0]}")
+        # A read or a write that failed, with the file it names; one line (HDF5's errors
+        # carry their library's stack on the lines after).
+        where = f"{error.filename}: " if error.filename else ""
+        fail(f"{where}{_one_line(error.strerror or str(error)) or 'input/output error'}")
+
+
+def _one_line(message: str) -> str:
+    lines = message.strip().splitlines()
+    return lines[0] if lines else ""
 
 
 def load(scene: str, overrides: list[str] | None, seed: int | None = None) -> Any:
