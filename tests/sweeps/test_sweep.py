@@ -186,3 +186,20 @@ def test_a_sweep_that_cannot_run_is_refused_before_it_writes_anything(kwargs, me
     with pytest.raises(SweepError, match=message):
         sweep("vicsek", {"noise": [1.0, 2.0]}, out=out, overrides=SMALL, **kwargs)
     assert not out.exists()
+
+
+def test_a_sweep_plan_too_big_to_run_is_refused_before_it_is_built():
+    import tracemalloc
+
+    from motes.sweeps.plan import MAX_RUNS, parse_axis, plan_runs
+
+    axes = [parse_axis("noise=0:1:10000"), parse_axis("count=1:1000:10000")]
+    tracemalloc.start()
+    with pytest.raises(ValueError, match="100,000,000 runs"):
+        plan_runs(axes)
+    peak = tracemalloc.get_traced_memory()[1]
+    tracemalloc.stop()
+    assert peak < 10 * 2**20  # refused from the counts, not after building 10⁸ specs
+    with pytest.raises(ValueError, match="count must be between"):
+        parse_axis(f"noise=0:1:{MAX_RUNS + 1}")
+    assert len(plan_runs([parse_axis("noise=0:1:10")], seeds=3)) == 30

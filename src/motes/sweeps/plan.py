@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import hashlib
 import itertools
+import math
 import re
 from dataclasses import dataclass
 from typing import Any
@@ -81,8 +82,8 @@ def parse_axis(text: str) -> tuple[str, list[Value]]:
         except ValueError:
             raise ValueError(f"--param {text!r}: start:stop:count needs two numbers and an "
                              "integer count") from None
-        if count < 1:
-            raise ValueError(f"--param {text!r}: count must be ≥ 1")
+        if not 1 <= count <= MAX_RUNS:
+            raise ValueError(f"--param {text!r}: count must be between 1 and {MAX_RUNS:,}")
         return key, [float(v) for v in np.linspace(start, stop, count)]
     values = [_parse_value(part.strip()) for part in spec.split(",") if part.strip()]
     if not values:
@@ -101,22 +102,32 @@ def _slug(values: dict[str, Value], seed: int) -> str:
     return text
 
 
+MAX_RUNS = 100_000
+"""Most runs a sweep may plan: its plan (and its folder of run folders) is built before any
+run starts, and a typo such as ``0:1:10000`` twice asked for 10⁸ (8 GB in 30 s)."""
+
+
 def plan_runs(axes: list[tuple[str, list[Value]]], *, zipped: bool = False, seeds: int = 1,
               base_seed: int = 0) -> list[RunSpec]:
     """Every run of a sweep: the product of the axes (or their zip) times ``seeds`` seeds.
 
-    Seeds are ``base_seed, base_seed + 1, …``; the seed varies fastest.
+    Seeds are ``base_seed, base_seed + 1, …``; the seed varies fastest. More than
+    :data:`MAX_RUNS` runs are refused before any is planned.
     """
     if seeds < 1:
         raise ValueError(f"--seeds must be ≥ 1, got {seeds}")
+    lengths = [len(values) for _, values in axes]
+    count = (min(lengths, default=1) if zipped else math.prod(lengths)) * seeds
+    if count > MAX_RUNS:
+        raise ValueError(f"the sweep has {count:,} runs, more than {MAX_RUNS:,}; sweep fewer "
+                         "values or seeds")
     keys = [key for key, _ in axes]
     if len(set(keys)) != len(keys):
         raise ValueError("a parameter is swept twice: " + ", ".join(
             sorted({k for k in keys if keys.count(k) > 1})))
     lists = [values for _, values in axes]
     if zipped:
-        lengths = {len(values) for values in lists}
-        if len(lengths) > 1:
+        if len({len(values) for values in lists}) > 1:
             raise ValueError("--zip needs every --param to have the same number of values, "
                              f"got {', '.join(str(len(v)) for v in lists)}")
         combos = list(zip(*lists, strict=True)) if lists else [()]
