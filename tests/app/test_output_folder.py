@@ -198,7 +198,11 @@ def test_ctrl_c_during_render_is_one_line_and_leaves_no_movie(tmp_path):
     movie = tmp_path / "movie.mp4"
     process = _motes("render", str(tmp_path / "run"), "-o", str(movie), "--width", "1920",
                      "--height", "1080")
-    time.sleep(2.0)  # importing, then drawing frames (the whole movie takes about 4 s)
+    deadline = time.monotonic() + 60
+    while not list(tmp_path.glob(".movie.partial*")):  # wait until it is drawing frames
+        if process.poll() is not None or time.monotonic() > deadline:
+            break
+        time.sleep(0.05)
     process.send_signal(signal.SIGINT)
     _, error = process.communicate(timeout=60)
     if process.returncode == 0:
