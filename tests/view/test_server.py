@@ -189,7 +189,8 @@ def test_five_query_fields_get_a_400_not_silence(viewer):
 
 @pytest.mark.parametrize("host, allowed", [
     ("localhost:{port}", True), ("127.0.0.1:{port}", True), ("LOCALHOST:{port}", True),
-    ("evil.example:{port}", False), ("evil.example", False), ("127.0.0.1:1", False),
+    ("[::1]:{port}", True), ("evil.example:{port}", False), ("evil.example", False),
+    ("127.0.0.1:1", False), ("[::1]:1", False),
     ("", False),
 ])
 def test_only_requests_naming_this_server_are_served(viewer, host, allowed):

@@ -137,8 +137,8 @@ class Soaking(Coupling):
         rotation, x = bodies.rotation(k), bodies.position[k]
         # The lattice's centre sits at the shape's centre, x + R·offset.
         shift = x + rotation @ bodies.offset[k] - rotation @ self._centres[pair]
-        body.place(rotation, shift, np.zeros_like(body.velocity))
-        arm = body.position - x
+        body.place(rotation, shift)
+        arm = body.position - x  # the samples' velocities, v + ω × r, from where they are
         omega = bodies.angular_velocity[k]
         spin = (omega * np.column_stack([-arm[:, 1], arm[:, 0]]) if bodies.dim == 2
                 else np.cross(omega, arm))

@@ -171,14 +171,15 @@ class PorousBody:
         np.add(self.rest_position, self.translation, out=self.position)
 
     def place(self, rotation: NDArray[np.float64], translation: NDArray[np.float64],
-              velocity: NDArray[np.float64]) -> None:
+              velocity: NDArray[np.float64] | None = None) -> None:
         """Put the body in the rigid frame ``x = R x_rest + t``, its samples moving at
-        ``velocity`` (n, dim), m/s."""
+        ``velocity`` (n, dim), m/s (None: :attr:`velocity` is the caller's to set)."""
         self.rotation = np.array(rotation, dtype=np.float64).reshape(self.dim, self.dim)
         self.translation = np.array(translation, dtype=np.float64).reshape(self.dim)
         np.matmul(self.rest_position, self.rotation.T, out=self.position)
         self.position += self.translation
-        self.velocity[...] = velocity
+        if velocity is not None:
+            self.velocity[...] = velocity
 
     def to_rest(self, points: NDArray[np.float64]) -> NDArray[np.float64]:
         """World points (m, dim) in the body's rest placement, ``Rᵀ (x − t)``."""

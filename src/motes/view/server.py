@@ -186,10 +186,15 @@ class _Handler(BaseHTTPRequestHandler):
         """Whether the request's ``Host`` names this server (DNS rebinding: a page from
         another site whose name resolves to 127.0.0.1 must not read the run)."""
         host = (self.headers.get("Host") or "").strip().lower()
-        name, _, port = host.rpartition(":") if not host.endswith("]") else (host, "", "")
+        if host.startswith("["):  # [v6 address] and maybe :port
+            name, _, rest = host[1:].partition("]")
+            port = rest.removeprefix(":")
+        elif host.count(":") == 1:
+            name, port = host.split(":")
+        else:  # no port (the scheme's default), or a bare name
+            name, port = host, ""
         if port and str(self.server.server_address[1]) != port:
             return False
-        name = name.strip("[]")
         bound = str(self.server.server_address[0])
         if name in ("localhost", "127.0.0.1", "::1", bound):
             return True
