@@ -62,6 +62,12 @@ def test_every_builtin_runs_three_frames_and_stays_physical(name):
     # Inside the container (or, for periodic boxes, wrapped into it).
     assert np.all(position >= lower - 1e-12)
     assert np.all(position <= upper + 1e-12)
+    if model == "fluid":
+        # That holds by construction: a fluid tank has a restitution-0 box behind its
+        # boundary samples (its only collider). The samples must hold the water on their
+        # own, so the net never fires.
+        assert len(system.colliders) <= 1
+        assert system.collider_contacts() == [0] * len(system.colliders), name
     final = system.kinetic_energy() + system.potential_energy()
     if ENERGY[name] == "emitting":
         # Emitters add particles (and energy): check births happened and lives are honoured.

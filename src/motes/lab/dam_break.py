@@ -21,8 +21,8 @@ from numpy.typing import NDArray
 
 from motes.lab.study import StudyTable
 
-__all__ = ["MARTIN_MOYCE", "DamBreakStudy", "FrontCurve", "front_curve", "martin_moyce",
-           "plot_study", "refinement_study", "run_dam_break", "study_json"]
+__all__ = ["KOSHIZUKA_OKA_MPS", "MARTIN_MOYCE", "DamBreakStudy", "FrontCurve", "front_curve",
+           "martin_moyce", "plot_study", "refinement_study", "run_dam_break", "study_json"]
 
 MARTIN_MOYCE: dict[str, tuple[tuple[float, ...], tuple[float, ...]]] = {
     "a = 2.25 in": ((0.832, 1.219, 1.997, 2.547, 3.345, 4.034),
@@ -31,6 +31,17 @@ MARTIN_MOYCE: dict[str, tuple[tuple[float, ...], tuple[float, ...]]] = {
                      (1.245, 1.443, 1.884, 2.689, 3.728, 4.528)),
 }
 """(T, Z) read from Martin & Moyce 1952, Fig. 3 (n² = 2)."""
+
+KOSHIZUKA_OKA_MPS: tuple[tuple[float, ...], tuple[float, ...]] = (
+    (0.000, 0.227, 0.416, 0.591, 0.778, 0.958, 1.095, 1.226, 1.381, 1.536, 1.684, 1.858,
+     2.043, 2.278, 2.451, 2.604, 2.752, 2.943),
+    (1.002, 1.019, 1.091, 1.205, 1.351, 1.512, 1.637, 1.771, 1.931, 2.100, 2.268, 2.480,
+     2.707, 3.004, 3.251, 3.481, 3.700, 3.997))
+"""(T, Z) of the MPS simulation of the same column (width L = 0.146 m, height 2L) in
+Koshizuka, S. & Oka, Y. (1996), "Moving-particle semi-implicit method for fragmentation
+of incompressible fluid", Nucl. Sci. Eng. 123, 421–434 (its surge-front figure), as
+tabulated in PySPH's ``examples/db_exp_data.py``: another particle method's front, which
+unlike the experiment has no gate to open."""
 
 WIDTH = 0.146
 """The column width a of the built-in ``dam-break-2d`` scene, m."""
@@ -55,8 +66,9 @@ class FrontCurve:
     Z: NDArray[np.float64]
     steps: int
     seconds: float
-    leaked: int = 0
-    """Particles found outside the tank in any frame."""
+    caught: int = 0
+    """Contacts the tank's safety-net box resolved: particles the boundary samples let
+    reach a wall (it should be none)."""
 
     def at(self, T: NDArray[np.float64]) -> NDArray[np.float64]:
         """Z interpolated at the given T."""
@@ -66,6 +78,12 @@ class FrontCurve:
         """``Z_sim / Z_measured − 1`` at every measured point with T ≤ ``until``."""
         T, Z = martin_moyce(until)
         return self.at(T) / Z - 1.0
+
+    def deviation_from_mps(self, until: float = 3.0) -> NDArray[np.float64]:
+        """``Z_sim / Z_MPS − 1`` at every point of Koshizuka & Oka's MPS curve, T ≤ ``until``."""
+        times, fronts = (np.array(v) for v in KOSHIZUKA_OKA_MPS)
+        keep = times <= until
+        return self.at(times[keep]) / fronts[keep] - 1.0
 
 
 def front_curve(resolution: int = 20, solver: str = "dfsph", until: float = 3.0,
@@ -87,20 +105,18 @@ def front_curve(resolution: int = 20, solver: str = "dfsph", until: float = 3.0,
     fluid = simulation.primary
     assert isinstance(fluid, ParticleModel)
     particles = fluid.particles
-    dim = particles.dim
-    lower, upper = built.bounds[0, :dim], built.bounds[1, :dim]
     scale = math.sqrt(2 * gravity / WIDTH)
-    T, Z, leaked = [0.0], [float(particles.position[:, 0].max()) / WIDTH], 0
+    T, Z = [0.0], [float(particles.position[:, 0].max()) / WIDTH]
     start = time.perf_counter()
     for _ in range(frames):
         simulation.advance_frame()
-        x = particles.position
-        leaked = max(leaked, int(np.count_nonzero(np.any((x < lower) | (x > upper), axis=1))))
         T.append(simulation.t * scale)
-        Z.append(float(x[:, 0].max()) / WIDTH)
+        Z.append(float(particles.position[:, 0].max()) / WIDTH)
+    # A fluid scene's only collider is the tank's safety net (scene/fluid/build.py).
+    caught = sum(fluid.system.collider_contacts())
     return FrontCurve(spacing=WIDTH / resolution, solver=solver, particles=particles.n,
                       T=np.array(T), Z=np.array(Z), steps=simulation.steps,
-                      seconds=time.perf_counter() - start, leaked=leaked)
+                      seconds=time.perf_counter() - start, caught=caught)
 
 
 def refinement_study(resolutions: Sequence[int] = (20, 40, 80), solver: str = "dfsph",
@@ -150,7 +166,7 @@ def study_json(curves: Sequence[FrontCurve], until: float = 3.0) -> dict[str, An
     return {"measured": {"T": T.tolist(), "Z": Z.tolist()},
             "runs": [{"solver": c.solver, "resolution": round(WIDTH / c.spacing),
                       "particles": c.particles, "steps": c.steps, "seconds": c.seconds,
-                      "leaked": c.leaked, "Z_at_measured_T": c.at(T).tolist(),
+                      "caught": c.caught, "Z_at_measured_T": c.at(T).tolist(),
                       "deviation": c.deviation(until).tolist()} for c in curves]}
 
 

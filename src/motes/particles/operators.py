@@ -73,14 +73,22 @@ class Collisions(Operator):
     Parameters
     ----------
     colliders : sequence of Collider
+
+    Attributes
+    ----------
+    contacts : list of int
+        Contacts each collider has resolved since this operator was made (a diagnostic,
+        not part of the state: a fluid tank's safety-net box should never fire).
     """
 
     def __init__(self, colliders: Sequence[Collider]) -> None:
         self.colliders = list(colliders)
+        self.contacts = [0] * len(self.colliders)
 
     def apply(self, particles: Particles, step: StepContext) -> bool:
         contacts = 0
-        for collider in self.colliders:
-            contacts += collider.apply(particles.position, particles.velocity,
-                                       step.resting_speed)
+        for k, collider in enumerate(self.colliders):
+            made = collider.apply(particles.position, particles.velocity, step.resting_speed)
+            self.contacts[k] += made
+            contacts += made
         return contacts > 0

@@ -95,6 +95,17 @@ class ParticleSystem:
                 raise TypeError(f"{force!r} has no accumulate(ctx, out) method")
         self.fused_plan: PointwisePlan | None = pointwise_plan(self.forces)
 
+    def collider_contacts(self) -> list[int]:
+        """Contacts each of :attr:`colliders` has resolved since the system was built."""
+        counts = [0] * len(self.colliders)
+        for operator in self.operators:
+            if isinstance(operator, Collisions):
+                for collider, made in zip(operator.colliders, operator.contacts, strict=True):
+                    for k, mine in enumerate(self.colliders):
+                        if mine is collider:
+                            counts[k] += made
+        return counts
+
     @property
     def dim(self) -> int:
         """Spatial dimension."""

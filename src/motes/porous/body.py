@@ -75,6 +75,9 @@ class PorousBody:
     reservoir : array_like of bool, shape (n,), optional
         Samples held saturated (a water table); the water they supply is counted in
         :attr:`supplied` so that the books still balance.
+    reservoir_head : float
+        Pressure of water ponded on the reservoir samples, Pa (≥ 0): they are held with
+        the buffered water whose head ψ is this (0: a water table at their centres).
     path : Keyframes, optional
         A kinematic body's translation from ``position`` over time (:meth:`move_to`);
         static without. The lattice moves rigidly, so its faces stay as they are.
@@ -109,6 +112,7 @@ class PorousBody:
     gravity: NDArray[np.float64]
     initial_saturation: ArrayLike = 0.0
     reservoir: NDArray[np.bool_] | None = None
+    reservoir_head: float = 0.0
     path: Keyframes | None = None
     carried: bool = False
     water: NDArray[np.float64] = field(init=False)
@@ -149,7 +153,16 @@ class PorousBody:
         self.drip = np.zeros(n)
         self.reservoir = (np.zeros(n, dtype=bool) if self.reservoir is None
                           else np.asarray(self.reservoir, dtype=bool).reshape(n))
+        if not self.reservoir_head >= 0:
+            raise ValueError(f"reservoir head must be ≥ 0 Pa, got {self.reservoir_head}")
+        g = float(np.linalg.norm(self.gravity))
+        if self.reservoir_head > 0 and g == 0:
+            raise ValueError("a ponded reservoir (reservoir_head > 0) needs gravity")
+        # ψ = |g| b / d^(dim−1) (buffer_head), solved for the buffer b.
+        self._held_buffer = (self.reservoir_head * self.spacing ** (dim - 1) / g
+                             if self.reservoir_head > 0 else 0.0)
         self.water[self.reservoir] = self.capacity
+        self.buffer[self.reservoir] = self._held_buffer
         self._seepage = self._seepage_faces()
         self._lateral = self._lateral_faces()
         self._scratch = np.empty(n), np.empty(n)
@@ -313,8 +326,8 @@ class PorousBody:
         held = self.reservoir
         if held is not None and held.any():
             self.supplied += float((self.capacity - self.water[held]).sum()
-                                   - self.buffer[held].sum())
-            self.water[held], self.buffer[held] = self.capacity, 0.0
+                                   + (self._held_buffer - self.buffer[held]).sum())
+            self.water[held], self.buffer[held] = self.capacity, self._held_buffer
 
     def _coalesce_drops(self) -> None:
         """Water on a seepage face runs into the biggest drop beside it.

@@ -10,6 +10,6 @@ app = typer.Typer(
     add_completion=False,
     pretty_exceptions_enable=False,
 )
-lab_app = typer.Typer(help="The integrator lab: convergence, stability and the rotation field.",
+lab_app = typer.Typer(help="The lab: integrator studies, the dam break and the validation suite.",
                       no_args_is_help=True)
 app.add_typer(lab_app, name="lab")

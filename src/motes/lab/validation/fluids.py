@@ -1,0 +1,198 @@
+"""SPH cases: hydrostatic pressure, the dam break against MPS and experiment, Archimedes.
+
+* A water column at rest presses on the floor with ρ g H (Pascal; any fluid-mechanics
+  text). The bottom row carries the floor's load, so its pressure is the floor's.
+* The 2-D dam break's surge front against Koshizuka & Oka's (1996) MPS solution of the same
+  column (±5 %), and against Martin & Moyce's (1952) experiment, which every particle and
+  grid method leads (its gate took time to open): that lead is a documented offset,
+  checked to stay within −5 % … +20 % (docs/sph.md has the refinement table).
+* A 2:1 slab of density ratio s floats at draft s·H (Archimedes; REFERENCES §7.3: the 2:1
+  slab is upright-stable where a cube at s = 0.5 is not).
+"""
+
+from __future__ import annotations
+
+import functools
+from typing import TYPE_CHECKING, ClassVar
+
+import numpy as np
+
+from motes.lab.validation.case import Figure, Outcome, Series, ValidationCase
+
+if TYPE_CHECKING:
+    from motes.lab.dam_break import FrontCurve
+
+__all__ = ["ArchimedesSlab", "DamBreakMPS", "DamBreakMartinMoyce", "Hydrostatic"]
+
+
+class Hydrostatic(ValidationCase):
+    """A 5 × 20 cm column at rest (DFSPH, 1 cm spacing): the bottom row's mean pressure."""
+
+    name = "hydrostatic"
+    title = "A column at rest presses on the floor with ρ g H"
+    reference = "hydrostatic pressure ρ g H at the floor"
+    source = "Pascal's law (e.g. Batchelor, An Introduction to Fluid Dynamics, §1.4)"
+    band: ClassVar[float] = 0.05
+    """Relative band on the late mean (the bottom row sits half a spacing above the floor
+    and carries its load; the free surface's thin neighbourhoods shift the pressure by a
+    fraction of a spacing's depth, 2.5 % of a 20-spacing column)."""
+    spacing, width, height, rest, g = 0.01, 0.05, 0.2, 1000.0, 9.81
+
+    def run(self, quick: bool) -> Outcome:
+        from motes.forces import Gravity
+        from motes.particles.system import ParticleSystem
+        from motes.sph import DFSPH, SPHFluid, SPHStepper, container_samples, fluid_block
+        from motes.state import Particles
+        from motes.world.simulation import Simulation
+
+        s, w, h = self.spacing, self.width, self.height
+        walls = container_samples([0.0, 0.0], [w, 2 * h], s)
+        probe = SPHFluid(spacing=s, dim=2)
+        fluid = SPHFluid(spacing=s, dim=2, rest_density=self.rest, viscosity=5e-3,
+                         boundary=walls, boundary_volume=np.full(len(walls), probe.lattice_volume))
+        block = fluid_block([0.0, 0.0], [w, h], s)
+        particles = Particles(2, capacity=len(block))
+        particles.add(block, None, fluid.particle_mass)
+        system = ParticleSystem(particles=particles, forces=[Gravity(acceleration=(0.0, -self.g))])
+        solver = DFSPH()
+        simulation = Simulation(system=system, method=SPHStepper(fluid, solver, max_step=2e-3),
+                                dt=1e-4, fps=20)
+        pressures: list[float] = []
+        solve = solver.density_solve
+
+        def recorded(hood, velocity, dt):  # type: ignore[no-untyped-def]
+            # Every step's solve, not only a frame's: DFSPH's single-step pressures scatter
+            # round ρgH (a loosely converged Lagrange multiplier); their mean is the check.
+            solve(hood, velocity, dt)
+            bottom = particles.position[:, 1] < s
+            pressures.append(float(solver.pressure[bottom].mean()))
+
+        solver.density_solve = recorded  # type: ignore[method-assign]
+        frames = 60 if quick else 200
+        times, starts = [], []
+        for _ in range(frames):
+            simulation.advance_frame()
+            times.append(simulation.t)
+            starts.append(len(pressures))
+        late = np.array(pressures[starts[frames // 2 - 1]:])
+        expected = self.rest * self.g * h
+        measured = float(late.mean())
+        per_frame = [np.mean(pressures[a:b]) / expected
+                     for a, b in zip([0, *starts[:-1]], starts, strict=True)]
+        return Outcome(
+            measured=measured, expected=expected, tolerance=f"±{self.band:.0%}",
+            passed=abs(measured / expected - 1) <= self.band,
+            summary=f"mean over {len(late)} steps of the last {frames // 40:g} s … "
+                    f"{frames / 20:g} s: {measured / expected - 1:+.2%}",
+            figure=Figure("t (s)", "bottom pressure / ρgH", [
+                Series.of("motes dfsph (frame means)", times, per_frame),
+                Series.of("ρ g H", [0, times[-1]], [1, 1], "dashed")]))
+
+
+@functools.lru_cache(maxsize=8)
+def _front(resolution: int, solver: str) -> FrontCurve:
+    from motes.lab.dam_break import front_curve
+
+    return front_curve(resolution=resolution, solver=solver, until=3.0)
+
+
+def _resolutions(quick: bool) -> tuple[int, ...]:
+    return (20,) if quick else (20, 40)
+
+
+class DamBreakMPS(ValidationCase):
+    name = "dam-break-mps"
+    title = "Dam break: the surge front follows the MPS solution of the same column"
+    reference = "Koshizuka & Oka's MPS surge front Z(T), T ≤ 3"
+    source = "Koshizuka & Oka, Nucl. Sci. Eng. 123 (1996) 421–434"
+    band: ClassVar[float] = 0.05
+    """Relative band at every MPS point (the issue's ±5 %; two particle methods at
+    comparable resolution)."""
+
+    def run(self, quick: bool) -> Outcome:
+        from motes.lab.dam_break import KOSHIZUKA_OKA_MPS
+
+        curves = [_front(r, s) for r in _resolutions(quick) for s in ("dfsph", "wcsph")]
+        worst = max(float(np.abs(c.deviation_from_mps()).max()) for c in curves)
+        return Outcome(
+            measured=worst, expected=0.0, tolerance=f"|Z/Z_MPS − 1| ≤ {self.band:.0%}",
+            passed=worst <= self.band, summary="worst deviation over both solvers at "
+                                               f"a/{'·'.join(map(str, _resolutions(quick)))}",
+            rows=[(f"{c.solver} a/{round(0.146 / c.spacing)}",
+                   f"worst {np.abs(c.deviation_from_mps()).max():.1%}, mean "
+                   f"{c.deviation_from_mps().mean():+.1%}") for c in curves],
+            figure=Figure("T = t √(2g/a)", "Z = front / a", [
+                Series.of("Koshizuka & Oka MPS", *KOSHIZUKA_OKA_MPS, "points"),
+                *(Series.of(f"motes {c.solver} a/{round(0.146 / c.spacing)}", c.T, c.Z)
+                  for c in curves)]))
+
+
+class DamBreakMartinMoyce(ValidationCase):
+    name = "dam-break-martin-moyce"
+    title = "Dam break against Martin & Moyce's experiment (a documented lead)"
+    reference = "Martin & Moyce's measured surge front Z(T), T ≤ 3"
+    source = "Martin & Moyce, Phil. Trans. R. Soc. A 244 (1952) 312–324, Fig. 3"
+    lower, upper = -0.05, 0.20
+    """The lead over the experiment every simulation shows (its gate opened in finite
+    time): no point more than 5 % behind or 20 % ahead (docs/sph.md)."""
+
+    def run(self, quick: bool) -> Outcome:
+        from motes.lab.dam_break import MARTIN_MOYCE
+
+        curves = [_front(r, s) for r in _resolutions(quick) for s in ("dfsph", "wcsph")]
+        deviations = np.concatenate([c.deviation() for c in curves])
+        return Outcome(
+            measured=float(deviations.mean()), expected=0.0,
+            tolerance=f"every point in {self.lower:+.0%} … {self.upper:+.0%}",
+            passed=bool(deviations.min() >= self.lower and deviations.max() <= self.upper),
+            summary=f"lead {deviations.min():+.1%} … {deviations.max():+.1%}",
+            figure=Figure("T = t √(2g/a)", "Z = front / a", [
+                *(Series.of(f"Martin & Moyce, {label}", T, Z, "points")
+                  for label, (T, Z) in MARTIN_MOYCE.items()),
+                *(Series.of(f"motes {c.solver} a/{round(0.146 / c.spacing)}", c.T, c.Z)
+                  for c in curves)]))
+
+
+class ArchimedesSlab(ValidationCase):
+    """``float-2d``: a 0.2 × 0.1 m slab (10 spacings tall) released on a 0.5 m pool."""
+
+    name = "archimedes-slab"
+    title = "A floating 2:1 slab settles at the Archimedes draft s·H"
+    reference = "draft = density ratio × height"
+    source = "Archimedes; REFERENCES §7.3 (2:1 slab upright-stable)"
+    band: ClassVar[float] = 0.05
+    """Relative band on the draft averaged over the bobbing (the issue's 5 % at H = 10
+    spacings)."""
+
+    def run(self, quick: bool) -> Outcome:
+        from motes.scene.build import build_scene
+        from motes.scene.load import load_scene
+
+        s, tank, width, height = 0.01, 1.0, 0.2, 0.1
+        ratios = (0.5,) if quick else (0.25, 0.5, 0.75)
+        frames = 90 if quick else 120
+        results, series = [], []
+        for ratio in ratios:
+            built = build_scene(load_scene("float-2d", (f"bodies[0].density={1000 * ratio}",))
+                                .scene)
+            world, slab = built.world, built.world.models["bodies"]
+            area = world.primary.particles.n * s**2  # type: ignore[attr-defined]
+            drafts, times = [], []
+            for _ in range(frames):
+                world.advance_frame()
+                angle = float(slab.orientation[0])  # type: ignore[attr-defined]
+                bottom = (slab.position[0, 1] - height / 2 * abs(np.cos(angle))  # type: ignore[attr-defined]
+                          - width / 2 * abs(np.sin(angle)))
+                # The water level from mass conservation (DFSPH keeps ρ0 to 1e-4), not
+                # from the rough free surface: d = (N s² − W y_b) / (W − w).
+                drafts.append((area - tank * bottom) / (tank - width))
+                times.append(world.t)
+            mean = float(np.mean(drafts[frames // 2:]))
+            results.append((ratio, mean / (ratio * height) - 1.0))
+            series.append(Series.of(f"motes, s = {ratio}", times, np.array(drafts) / height))
+            series.append(Series.of(f"s = {ratio}", [0, times[-1]], [ratio, ratio], "dashed"))
+        worst = max(abs(e) for _, e in results)
+        return Outcome(
+            measured=worst, expected=0.0, tolerance=f"|d/(sH) − 1| ≤ {self.band:.0%}",
+            passed=worst <= self.band, summary=", ".join(f"s = {r}: {e:+.1%}" for r, e in results),
+            figure=Figure("t (s)", "draft / H", series))

@@ -1,0 +1,104 @@
+"""``motes lab validation``: the quick suite passes with every case sourced; the suite
+reports failures, errors and skips for what they are; the similarity solution behind the
+sorptivity case agrees with an independent approximation."""
+
+from __future__ import annotations
+
+import json
+import re
+
+import pytest
+from typer.testing import CliRunner
+
+from motes.app.cli import app
+from motes.lab import validation
+from motes.lab.validation import CASES, Outcome, UnavailableError, ValidationCase
+from motes.lab.validation.imbibition import parlange_sorptivity, similarity_solution
+from motes.lab.validation.suite import run_suite
+
+runner = CliRunner()
+
+
+@pytest.mark.slow
+def test_the_quick_suite_passes_and_writes_its_report(tmp_path):
+    out = tmp_path / "report"
+    result = runner.invoke(app, ["lab", "validation", "--quick", "--json", "-o", str(out)])
+    data = json.loads(result.stdout[result.stdout.index("{"):])
+    failed = [c for c in data["cases"] if c["status"] in ("fail", "error")]
+    assert result.exit_code == 0, failed
+    assert len(data["cases"]) == len(CASES) >= 14
+    assert all(c["source"] and c["reference"] for c in data["cases"])
+    passed = [c["name"] for c in data["cases"] if c["status"] == "pass"]
+    assert len(passed) >= 14, data["counts"]
+    page = (out / "validation.md").read_text()
+    for case in data["cases"]:
+        assert f"| {case['name']} |" in page
+    figures = sorted(p.stem for p in (out / "validation").glob("*.png"))
+    assert len(figures) >= 14 and all(f"validation/{name}.png" in page for name in figures)
+
+
+def test_every_case_names_its_reference_and_source():
+    for name, case in CASES.items():
+        assert re.fullmatch(r"[a-z0-9]+(-[a-z0-9]+)*", name) and case.name == name
+        assert case.title and case.reference and case.source, name
+
+
+class _Passes(ValidationCase):
+    name, title, reference, source = "passes", "t", "r", "s"
+
+    def run(self, quick: bool) -> Outcome:
+        return Outcome(measured=1.0, expected=1.0, tolerance="±0", passed=True)
+
+
+class _Fails(_Passes):
+    name = "fails"
+
+    def run(self, quick: bool) -> Outcome:
+        return Outcome(measured=2.0, expected=1.0, tolerance="±0", passed=False)
+
+
+class _Raises(_Passes):
+    name = "raises"
+
+    def run(self, quick: bool) -> Outcome:
+        raise ZeroDivisionError("broken case")
+
+
+class _Missing(_Passes):
+    name = "missing"
+
+    def run(self, quick: bool) -> Outcome:
+        raise UnavailableError("no lmp here")
+
+
+def test_the_suite_tells_failures_errors_and_skips_apart():
+    suite = run_suite([_Passes, _Fails, _Raises, _Missing], quick=True)
+    assert [r.status for r in suite.results] == ["pass", "fail", "error", "skip"]
+    assert suite.counts() == {"pass": 1, "fail": 1, "error": 1, "skip": 1}
+    assert [r.case.name for r in suite.failed] == ["fails", "raises"]
+    assert "ZeroDivisionError: broken case" in suite.results[2].message
+
+
+def test_a_failing_case_exits_with_1_and_a_skipped_one_does_not(monkeypatch):
+    monkeypatch.setattr(validation, "CASES", {"fails": _Fails, "missing": _Missing,
+                                              "passes": _Passes})
+    assert runner.invoke(app, ["lab", "validation", "--case", "fails"]).exit_code == 1
+    result = runner.invoke(app, ["lab", "validation", "--case", "missing", "--case", "passes"])
+    assert result.exit_code == 0, result.output
+    assert "skipped: no lmp here" in result.output
+
+
+def test_an_unknown_case_is_one_line_and_exit_2():
+    result = runner.invoke(app, ["lab", "validation", "--case", "nope"])
+    assert result.exit_code == 2
+    assert "unknown --case nope" in result.output and "Traceback" not in result.output
+
+
+@pytest.mark.parametrize("n", [1, 2, 3, 4])
+def test_similarity_sorptivity_agrees_with_parlanges_approximation(n):
+    # Parlange (1975) is good to a few per cent for these diffusivities; the shooting solve
+    # must also put f(0) = 1 and keep f falling to the front.
+    solution = similarity_solution(n)
+    assert solution.integral == pytest.approx(parlange_sorptivity(n), rel=0.03)
+    assert solution.f[0] == pytest.approx(1.0, abs=1e-8)
+    assert all(a >= b for a, b in zip(solution.f, solution.f[1:], strict=False))
