@@ -149,7 +149,7 @@ def test_a_damaged_frame_is_an_error_not_other_numbers(tmp_path):
     data = bytearray(path.read_bytes())
     data[offset + 3] ^= 0x10
     path.write_bytes(bytes(data))
-    with pytest.raises(OSError):
+    with pytest.raises(OSError, match="filter returned failure"):  # Fletcher-32's check
         read_frame(tmp_path, 1)
 
 

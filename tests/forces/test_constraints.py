@@ -83,14 +83,16 @@ def test_twenty_link_rod_chain_drift_stays_below_1e_minus_6_over_ten_thousand_st
     assert lowest < -1.5  # the 2 m chain did swing down
 
 
+@pytest.mark.slow
 def test_frictionless_pendulum_conserves_energy_to_the_integrators_order():
-    """Energy error of the bead pendulum after 2 s shrinks toward 16× per halving of dt (RK4).
+    """Energy error of the bead pendulum after 2 s falls at RK4's fourth order.
 
-    Measured: 4.2e-8, 4.3e-9, 3.2e-10 at dt = 2, 1, 0.5 ms (ratios 9.9, 13.5; 14.8 at the next
-    halving): the feedback's own 100 rad/s dynamics slow the approach to fourth order.
+    The constraint feedback's own 100 rad/s dynamics keep dt = 2 ms out of the asymptotic
+    range (ratio 9.9 to 1 ms), so the order is fitted from 1, 0.5 and 0.25 ms: each halving
+    must give log₂(ratio) = 4 ± 0.3 (16× per halving; earlier measurements 13.5 and 14.8).
     """
     errors = []
-    for dt in (2e-3, 1e-3, 5e-4):
+    for dt in (1e-3, 5e-4, 2.5e-4):
         simulation, _ = _bead(dt)
         system = simulation.system
 
@@ -100,10 +102,9 @@ def test_frictionless_pendulum_conserves_energy_to_the_integrators_order():
         start = energy()
         simulation.run(duration=2.0)
         errors.append(abs(energy() - start))
-    assert errors[-1] < 1e-9
-    ratios = np.array(errors[:-1]) / np.array(errors[1:])
-    assert np.all(ratios > 8.0), ratios
-    assert ratios[-1] > 12.0, ratios
+    assert errors[-1] < 1e-10
+    orders = np.log2(np.array(errors[:-1]) / np.array(errors[1:]))
+    np.testing.assert_allclose(orders, 4.0, atol=0.3)
 
 
 def test_backward_euler_refuses_hard_constraints():

@@ -228,7 +228,7 @@ def test_a_failed_export_leaves_no_empty_folder(tmp_path, monkeypatch):
         raise ValueError("ids beyond 2^31")
 
     monkeypatch.setattr(export, "write_usd", broken)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match="ids beyond 2"):
         export_run(out, ("usd",))
     assert not (out / "export").exists()
 

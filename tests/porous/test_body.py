@@ -5,9 +5,13 @@
 * The same column upright: the rise stalls where the potential ``p_c + ρ_w g z`` is
   level, at ``z = p_e / (2 ρ_w g)`` for S = 0.5 with the linear retention curve; with
   Leverett's suction ``p_e ∝ √(φ/K)``, four times the permeability halves the height.
-* A saturated slab under gravity with a water table on top and a seepage face below
-  passes the Darcy flux ``q = K ρ_w g / μ`` (within 5 %).
-* Total water is conserved to round-off, and saturation stays in [0, 1], throughout.
+* A saturated slab of thickness L under a pond H deep, draining freely below, passes
+  Darcy's flux ``q = K ρ_w g (H + L) / (μ L)`` (within 2 %). (Without the pond the flux
+  is ``K ρ_w g / μ``, which is the seepage face's own formula, so the pond is what makes
+  it a check: the pressure must drive the water through the whole column.)
+* Total water is conserved to round-off, and the raw pore water never exceeds the pores'
+  room nor goes negative, buffers neither (:attr:`PorousBody.saturation` is clipped to
+  [0, 1], so checking it would prove nothing).
 """
 
 from __future__ import annotations
@@ -37,6 +41,12 @@ def _wetted_length(body: PorousBody) -> float:
     return float(np.count_nonzero((body.saturation >= 0.5) & ~body.reservoir) * SPACING)
 
 
+def _assert_water_in_range(body: PorousBody) -> None:
+    """Raw pore water in [0, capacity] and buffers ≥ 0 (not the clipped saturation)."""
+    assert np.all(body.water >= 0.0) and np.all(body.water <= body.capacity * (1 + 1e-12))
+    assert np.all(body.buffer >= 0.0) and np.all(body.drip >= 0.0)
+
+
 def _books(body: PorousBody, start: float) -> float:
     """Water in the body minus what it held at the start and what the table supplied."""
     return body.total_water() - start - body.supplied
@@ -59,7 +69,7 @@ def test_capillary_imbibition_follows_lucas_washburn():
     times, lengths = [], []
     for step in range(1, 2001):  # 20 s
         body.transport(0.01)
-        assert np.all((body.saturation >= 0) & (body.saturation <= 1))
+        _assert_water_in_range(body)
         if step % 25 == 0 and step * 0.01 >= 1.0:
             times.append(step * 0.01)
             lengths.append(_wetted_length(body))
@@ -78,7 +88,10 @@ def _stall_height(material: PorousMaterial, seconds: float) -> tuple[float, floa
 
 
 @pytest.mark.slow
-def test_capillary_rise_stalls_where_suction_balances_gravity():
+def test_capillary_rise_stalls_at_the_models_own_equilibrium():
+    """A discretisation check: the height is the continuum model's (its linear retention
+    curve's Jurin balance), so this shows the lattice reaches that model's equilibrium —
+    not that the model matches a measured rise."""
     fine = MATERIALS["sponge"]
     coarse = fine.with_(permeability=4 * fine.permeability)
     heights = {}
@@ -94,21 +107,30 @@ def test_capillary_rise_stalls_where_suction_balances_gravity():
     assert heights["fine"] / heights["coarse"] == pytest.approx(2.0, rel=0.15)
 
 
-def test_saturated_slab_passes_the_darcy_flux():
-    material = MATERIALS["sand"]
-    body = _column(20, material, upright=True, water_table="last")
+@pytest.mark.parametrize("pond_over_slab", [1.0, 4.0])
+def test_ponded_slab_passes_the_darcy_flux(pond_over_slab):
+    material, count = MATERIALS["sponge"], 8
+    length = (count - 0.5) * SPACING  # the held top row's centre to the bottom face
+    pond = pond_over_slab * length
+    position = np.zeros((count, 2))
+    position[:, 1] = np.arange(count) * SPACING
+    body = PorousBody(position=position, spacing=SPACING, material=material,
+                      gravity=(0.0, -G), reservoir=np.arange(count) == count - 1,
+                      reservoir_head=material.water_density * G * pond)
     body.water[:] = body.capacity  # saturated from the start
     start = body.total_water()
-    dt = 1.0
-    body.transport(200 * dt)  # reach the steady state
+    # Pressure above the pores' water is buffered head: it diffuses in over L²/(ρ g K d/μ).
+    relax = length**2 * material.water_viscosity / (
+        material.water_density * G * material.permeability * SPACING)
+    body.transport(4 * relax)
     dripped = body.drip.sum()
-    body.transport(100 * dt)
-    flux = (body.drip.sum() - dripped) / (100 * dt)  # kg/s through one sample's face
-    darcy = material.water_density * (material.permeability * material.water_density * G
-                                      / material.water_viscosity) * SPACING
-    assert flux == pytest.approx(darcy, rel=0.05)
-    assert np.all(body.saturation == 1.0)
-    assert abs(_books(body, start)) < 1e-9 * body.capacity
+    body.transport(relax)
+    flux = (body.drip.sum() - dripped) / relax  # kg/s (per metre) through the bottom face
+    darcy = material.water_density * SPACING * material.permeability * material.water_density \
+        * G * (pond + length) / (material.water_viscosity * length)
+    assert flux == pytest.approx(darcy, rel=0.02)
+    assert np.all(body.water == body.capacity)
+    assert abs(_books(body, start)) < 1e-9 * body.capacity * count
 
 
 def test_total_water_is_conserved_with_buffers_and_drops():
@@ -122,7 +144,6 @@ def test_total_water_is_conserved_with_buffers_and_drops():
     start = body.total_water()
     for _ in range(400):
         body.transport(0.005)
-        assert np.all((body.saturation >= 0) & (body.saturation <= 1))
-        assert np.all(body.water >= 0) and np.all(body.buffer >= 0)
+        _assert_water_in_range(body)
     assert body.drip.sum() > 0  # the bottom face dripped
     assert abs(body.total_water() - start) < 1e-12 * start

@@ -10,8 +10,10 @@ import pytest
 from plyfile import PlyData
 
 from motes.app.runner import run_scene
+from motes.coupling import Wetting
 from motes.io.export import export_run
 from motes.porous import MATERIALS, PorousBody
+from motes.scene.build import build_scene
 from motes.scene.fluid.porous import porous_models
 from motes.scene.load import load_scene
 
@@ -27,23 +29,27 @@ def _rows(out):
 
 
 @pytest.mark.parametrize("name", sorted(POROUS_SCENES))
-def test_water_books_balance_and_saturation_stays_in_range(tmp_path, name):
-    run_scene(load_scene(name, POROUS_SCENES[name]), tmp_path)
+def test_water_books_balance_and_pore_water_stays_in_range(tmp_path, name):
+    loaded = load_scene(name, POROUS_SCENES[name])
+    run_scene(loaded, tmp_path)
     rows = _rows(tmp_path)
     total = np.array([float(r["total_water"]) for r in rows])
     fed = np.array([float(r["fed_water"]) for r in rows])
-    parts = np.array([[float(r[k]) for k in ("free_water", "absorbed_water", "buffered_water")]
-                      for r in rows])
-    # Free + pore + buffered water is what there was plus what the tap fed in, to
-    # round-off.
-    np.testing.assert_allclose(parts.sum(axis=1), total, rtol=1e-12)
+    # All the water (free, in pores, buffered) is what there was plus what the tap fed in,
+    # to round-off.
     start = total[0] - fed[0]
     assert np.all(np.abs(total - fed - start) <= 1e-12 * total.max())
     assert int(rows[-1]["absorbed_particles"]) > 30
+    wetting = next(c for c in build_scene(loaded.scene).world.couplings
+                   if isinstance(c, Wetting))
+    capacity = np.concatenate([np.full(b.n, b.capacity) for b in wetting.bodies])
     with h5py.File(tmp_path / "run.h5") as file:
         for frame in file["frames"]:
-            saturation = file["frames"][frame]["models/porous/saturation"][()]
-            assert np.all((saturation >= 0.0) & (saturation <= 1.0))
+            # The raw pore water, not the saturation (which is clipped to [0, 1]).
+            models = file["frames"][frame]["models/porous"]
+            water, buffer = models["water"][()], models["buffer"][()]
+            assert np.all((water >= 0.0) & (water <= capacity * (1 + 1e-12))), frame
+            assert np.all(buffer >= 0.0), frame
         last = file["frames"][sorted(file["frames"])[-1]]
         assert last["models/porous/saturation"][()].max() > 0.5
     # Poured on top, the sponge's wet front sinks; the strip's climbs from the pool.

@@ -1,6 +1,7 @@
 """Kinematic obstacles (``motion`` on ``[[spheres]]``/``[[meshes]]``): a sunk cylinder
-displaces its area of water (Archimedes), and the towed one of ``tow`` moves on its
-keyframes, pushes the water along, keeps it out and resumes bit for bit."""
+displaces its area of water (Archimedes, with a known bias that refinement removes), and
+the towed one of ``tow`` moves on its keyframes, pushes the water along, keeps it out and
+resumes bit for bit."""
 
 from __future__ import annotations
 
@@ -17,28 +18,41 @@ from motes.scene.load import load_scene
 COARSE = ("fluid.spacing=0.01", "simulation.checkpoint_every=1000")
 
 
-@pytest.mark.slow
-def test_a_sunk_cylinder_raises_the_pool_by_its_area_over_the_width(tmp_path):
-    # A 0.5 m tank, a 14 cm pool, a cylinder of radius 5 cm lowered from above until its
-    # centre is 7 cm up (5 mm spacing). The samples are the cylinder's surface and the
-    # fluid keeps its own half spacing from it, as from the tank's walls, so the water
-    # around it rises by π (r + s/2)² / 0.5 m = 17.3 mm. (At 1 cm, a cylinder ten spacings
-    # across, it kept r + 1.3 s: coarse obstacles displace more.)
-    spacing, radius, width = 0.005, 0.05, 0.5
+def _sunk_cylinder_rise(out, spacing: float, radius: float) -> float:
+    """The pool's rise far from a cylinder lowered into it (``tow``, a 0.5 m tank, a 14 cm
+    pool, the centre stopping 7 cm up), averaged over 1 s from 0.7 s after it stopped."""
     run_scene(load_scene("tow", (f"fluid.spacing={spacing}", "simulation.checkpoint_every=1000",
                                  "container.upper=[0.5, 0.3]", "blocks.0.upper=[0.5, 0.14]",
                                  f"spheres.0.radius={radius}", "spheres.0.center=[0.25, 0.23]",
                                  "spheres.0.motion=[[0.1, [0.0, 0.0]], [0.8, [0.0, -0.16]]]",
-                                 "simulation.frames=75")), tmp_path)
+                                 "simulation.frames=75")), out)
     far_width = 0.2  # the columns x < 0.1 and x > 0.4
     levels = []
-    for index in range(45, 76):  # from 0.7 s after it stopped
-        position = read_frame(tmp_path, index).arrays["position"]
+    for index in range(45, 76):
+        position = read_frame(out, index).arrays["position"]
         far = (position[:, 0] < 0.1) | (position[:, 0] > 0.4)
         levels.append(np.count_nonzero(far) * spacing**2 / far_width)
-    rise = np.mean(levels) - 0.14
-    # Measured 17.0 mm; the tolerance is the slosh left in a 1 s average.
-    assert rise == pytest.approx(np.pi * (radius + 0.5 * spacing) ** 2 / width, rel=0.04)
+    return float(np.mean(levels) - 0.14)
+
+
+@pytest.mark.slow
+def test_a_sunk_cylinder_raises_the_pool_by_its_area_over_the_width_under_refinement(
+        tmp_path):
+    """Archimedes: a cylinder of radius r sunk in a tank of width W raises the water by
+    π r² / W. Known error: the fluid keeps half a spacing s off the samples on the
+    cylinder's surface (as it does off the tank's walls, whose samples sit on the wall), so
+    the cylinder displaces about π (r + s/2)²: a bias of (1 + s/2r)² − 1, 10.25 % at
+    s = r/10, that vanishes under refinement. Checked: at s = r/10 the rise is within that
+    bias above π r²/W (and not below it by more than the 1 s average's slosh, 2 %), and
+    halving s from r/5 at least halves the error (first-order convergence to Archimedes)."""
+    radius, width = 0.05, 0.5
+    truth = np.pi * radius**2 / width
+    errors = {}
+    for spacing in (0.01, 0.005):
+        errors[spacing] = _sunk_cylinder_rise(tmp_path / str(spacing), spacing, radius) / truth - 1
+    bias = (1 + 0.005 / (2 * radius)) ** 2 - 1
+    assert -0.02 <= errors[0.005] <= bias, errors
+    assert abs(errors[0.005]) <= 0.5 * abs(errors[0.01]), errors
 
 
 def test_the_towed_cylinder_follows_its_keys_and_pushes_the_water(tmp_path):

@@ -4,6 +4,14 @@ A 2-D drop minimises its perimeter at fixed area: from a square of side L (farth
 particle L/√2 from the centre) it tends to the circle of radius L/√π, 0.80 of that
 distance, and oscillates about it. The pair forces are antisymmetric, so without the
 (non-conservative at a free surface) viscosity the momentum stays zero to round-off.
+
+Why there is no Laplace-pressure or oscillation-period check (Rayleigh's ω² = 6σ/(ρR³) in
+2-D): Akinci et al.'s (2013) γ is the coefficient of a cohesion kernel and a curvature
+term, not the physical surface tension σ — the pressure jump it makes across a drop of
+radius R depends on the kernel's support h and the particle spacing, not only on γ/R. A
+physical check needs γ calibrated against σ first (or a continuum-surface-force model
+whose coefficient is σ); until then this test checks what the model promises — the drop
+rounds up and keeps its momentum — and claims nothing about σ.
 """
 
 from __future__ import annotations

@@ -85,8 +85,8 @@ class _StepZero(ValidationCase):
         theirs = PUBLISHED[self.atoms][0]
         same = sum(a == b for a, b in zip(ours, theirs, strict=True))
         return Outcome(
-            measured=float(ours[3]), expected=float(theirs[3]),
-            tolerance="every printed digit of Temp, E_pair, TotEng, Press",
+            measured=same, expected=len(theirs),
+            tolerance="columns equal to every printed digit (Temp, E_pair, TotEng, Press)",
             passed=same == len(theirs), summary=f"{self.atoms} atoms: {' '.join(ours)}",
             rows=[(column, f"motes {a}, LAMMPS {b}")
                   for column, a, b in zip(COLUMNS, ours, theirs, strict=True)])

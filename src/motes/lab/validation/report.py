@@ -94,8 +94,7 @@ def write_report(suite: SuiteResult, out: Path, command: str) -> Path:
              "analytic solution, a conservation law, a published measurement or another "
              "code's output. Tolerances are fixed in the cases (`src/motes/lab/validation/`) "
              "and say where they come from.", "",
-             f"Generated {today} by `{command}` ({'quick' if suite.quick else 'full'} suite): "
-             f"{table.notes[0]}.", "",
+             f"Generated {today} by `{command}`: {table.notes[0]}.", "",
              "| " + " | ".join(table.columns) + " |",
              "|" + "---|" * len(table.columns)]
     lines += ["| " + " | ".join(cell.replace("|", "\\|") for cell in row) + " |"
