@@ -54,10 +54,12 @@ def cell_sort(position, lower, cell_size, cells, periodic, box):
 
 @nb.njit(cache=True, inline="always")
 def _visit(p, sorted_position, cell_of_sorted, offsets, order, table, periodic, box, radius_sq,
-           out, count, write):
+           out, count, end, write):
     """Count (write=False) or store (write=True) the neighbours of the ``p``-th sorted particle.
 
     Positions are read in cell order, so each candidate cell is a contiguous block of memory.
+    A store never passes ``end`` (the row's end from the counting pass): a pair exactly at
+    the radius must not be counted once and stored twice.
     """
     dim = sorted_position.shape[1]
     found = 0
@@ -82,15 +84,23 @@ def _visit(p, sorted_position, cell_of_sorted, offsets, order, table, periodic, 
                 d2 = nearest_image(d2, box[2])
             if d0 * d0 + d1 * d1 + d2 * d2 < radius_sq:
                 if write:
+                    if count + found >= end:
+                        return found
                     out[count + found] = order[q]
                 found += 1
     return found
 
 
-@nb.njit(parallel=True, fastmath=True, cache=True)
+@nb.njit(parallel=True, fastmath=False, cache=True)
 def build_lists(position, cell_of, offsets, order, table, periodic, box, radius):
     """CSR neighbour lists ``(starts (n+1,), neighbours)`` by a counting pass and a filling
-    pass, with the nearest image taken per pair (works for any number of cells)."""
+    pass, with the nearest image taken per pair (works for any number of cells).
+
+    No fastmath: both passes must decide every pair alike, and with contraction or
+    reassociation a pair at exactly the radius (lattices have many) could be inside in
+    one pass and outside in the other — the filling pass then wrote past its row (another
+    particle's neighbours, or the heap). The store is also bounded by the row (``_visit``).
+    """
     n = position.shape[0]
     radius_sq = radius * radius
     sorted_position = np.empty_like(position)
@@ -102,12 +112,12 @@ def build_lists(position, cell_of, offsets, order, table, periodic, box, radius)
     dummy = np.empty(0, dtype=np.int64)
     for p in nb.prange(n):
         counts[order[p] + 1] = _visit(p, sorted_position, cell_of_sorted, offsets, order, table,
-                                      periodic, box, radius_sq, dummy, 0, False)
+                                      periodic, box, radius_sq, dummy, 0, 0, False)
     starts = np.cumsum(counts)
     neighbours = np.empty(starts[-1], dtype=np.int64)
     for p in nb.prange(n):
         _visit(p, sorted_position, cell_of_sorted, offsets, order, table, periodic, box,
-               radius_sq, neighbours, starts[order[p]], True)
+               radius_sq, neighbours, starts[order[p]], starts[order[p] + 1], True)
     return starts, neighbours
 
 
