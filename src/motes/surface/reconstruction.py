@@ -1,0 +1,182 @@
+"""Fluid particles to a surface mesh: splashsurf's pipeline, or anisotropic kernels.
+
+Both paths take the colour field ``c(x) = Σ_j V_j W_j(x)`` (``V_j = m/ρ_j``, ρ_j the
+particle's SPH density) and extract its iso-surface ``c = iso`` by marching cubes
+(Lorensen & Cline 1987), as splashsurf does (Löschner et al., "Weighted Laplacian
+smoothing for surface reconstruction of particle-based fluids", VMV 2023):
+
+* ``isotropic``: pysplashsurf's own reconstruction pipeline (spheres of support 2h);
+* ``anisotropic``: Yu & Turk's (2013) ellipsoids (:mod:`motes.surface.kernels`),
+  evaluated on a dense grid in Numba and handed to pysplashsurf's marching cubes — thin
+  sheets and flat pools stay flat, lone particles make small drops, not blobs.
+
+Either way the mesh comes back in canonical order (:meth:`SurfaceMesh.canonical`) with the
+particles' velocity interpolated onto its vertices.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from motes.surface import _kernels
+from motes.surface.kernels import NEIGHBOURHOOD, anisotropic_kernels
+from motes.surface.mesh import SurfaceMesh
+
+__all__ = ["KERNELS", "SurfaceSettings", "reconstruct"]
+
+KERNELS = ("anisotropic", "isotropic")
+
+
+@dataclass(frozen=True, kw_only=True)
+class SurfaceSettings:
+    """How to mesh a fluid.
+
+    Parameters
+    ----------
+    kernel : {"anisotropic", "isotropic"}
+    smoothing_length : float
+        h in particle radii (splashsurf's ``-l``; support 2h).
+    cube_size : float
+        Marching-cubes cell in particle radii (splashsurf's ``-c``); smaller is finer.
+    iso : float
+        Iso-value of the colour field (splashsurf's ``-t``).
+    smoothing_iterations : int
+        Weighted Laplacian smoothing of the isotropic mesh (Löschner et al. 2023: the
+        weights keep flat and thin parts from shrinking). The anisotropic field is smooth
+        already and is not smoothed. 5 keeps a resting block's volume to −1.7 %; 25 (a
+        common splashsurf setting) loses 4.3 %.
+    max_cells : int
+        Refuse a dense grid larger than this (the anisotropic path), instead of running
+        out of memory.
+    """
+
+    kernel: str = "anisotropic"
+    smoothing_length: float = 2.0
+    cube_size: float = 0.75
+    iso: float = 0.6
+    smoothing_iterations: int = 5
+    max_cells: int = 200_000_000
+
+    def __post_init__(self) -> None:
+        if self.kernel not in KERNELS:
+            raise ValueError(f"surface kernel must be one of {', '.join(KERNELS)}, "
+                             f"got {self.kernel!r}")
+        if not 0.5 <= self.smoothing_length <= 8.0:
+            raise ValueError(f"smoothing_length must be in [0.5, 8] particle radii, got "
+                             f"{self.smoothing_length}")
+        if not 0.1 <= self.cube_size <= 4.0:
+            raise ValueError(f"cube_size must be in [0.1, 4] particle radii, got "
+                             f"{self.cube_size}")
+        if not 0.0 < self.iso < 1.0:
+            raise ValueError(f"iso must be in (0, 1), got {self.iso}")
+        if not 0 <= self.smoothing_iterations <= 1000:
+            raise ValueError(f"smoothing_iterations must be in [0, 1000], got "
+                             f"{self.smoothing_iterations}")
+
+
+def _neighbours(position: NDArray[np.float64], radius: float
+                ) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+    from motes.neighbors import NeighborSearch
+
+    lists = NeighborSearch().build(position, radius)
+    count = int(lists.starts[-1])
+    return lists.starts.copy(), lists.indices[:count].copy()
+
+
+def reconstruct(position: NDArray[np.float64], spacing: float, settings: SurfaceSettings,
+                velocity: NDArray[np.float64] | None = None, rest_density: float = 1000.0,
+                ) -> SurfaceMesh:
+    """The surface of 3-D fluid particles on a lattice of ``spacing`` (m), canonical.
+
+    Parameters
+    ----------
+    position : ndarray, shape (n, 3)
+    spacing : float
+        The fluid's particle spacing s, m (particle radius s/2, volume s³).
+    settings : SurfaceSettings
+    velocity : ndarray, shape (n, 3), optional
+        Interpolated onto the vertices as ``velocity``.
+    """
+    x = np.ascontiguousarray(position, dtype=np.float64)
+    if x.ndim != 2 or x.shape[1] != 3:
+        raise ValueError(f"surfaces are for 3-D fluids; positions have shape {x.shape}")
+    if len(x) == 0:
+        return SurfaceMesh.empty()
+    radius = 0.5 * spacing
+    h = settings.smoothing_length * radius
+    mass = rest_density * spacing**3
+    # Lists complete to the anisotropy's neighbourhood; the density's kernel ends at 2h.
+    starts, indices = _neighbours(x, (NEIGHBOURHOOD if settings.kernel == "anisotropic"
+                                      else 2.0) * h)
+    density = np.empty(len(x))
+    _kernels.densities(x, starts, indices, h, mass, density)
+    if settings.kernel == "isotropic":
+        mesh = _splashsurf(x, radius, settings, rest_density)
+    else:
+        mesh = _anisotropic(x, h, radius * settings.cube_size, settings.iso, starts, indices,
+                            mass / density, spacing**3, settings.max_cells)
+    attributes = {}
+    if velocity is not None and len(mesh.vertices):
+        import pysplashsurf
+
+        interpolator = pysplashsurf.SphInterpolator(x, density, mass, 2.0 * h)
+        attributes["velocity"] = np.asarray(interpolator.interpolate_quantity(
+            np.ascontiguousarray(velocity, dtype=np.float64), mesh.vertices,
+            first_order_correction=True), dtype=np.float64)
+    return SurfaceMesh(mesh.vertices, mesh.triangles, attributes).canonical()
+
+
+def _splashsurf(x: NDArray[np.float64], radius: float, settings: SurfaceSettings,
+                rest_density: float) -> SurfaceMesh:
+    import pysplashsurf
+
+    # One thread: its patches run in parallel otherwise, and the order in which they meet
+    # changes the last bits of the vertices — this keeps reruns byte-identical.
+    result = pysplashsurf.reconstruction_pipeline(
+        x, particle_radius=radius, rest_density=rest_density,
+        smoothing_length=settings.smoothing_length, cube_size=settings.cube_size,
+        iso_surface_threshold=settings.iso, multi_threading=False, mesh_cleanup=True,
+        mesh_smoothing_weights=True,
+        mesh_smoothing_iters=settings.smoothing_iterations or None)
+    mesh = result[0].mesh if isinstance(result, tuple) else result.mesh
+    return _copied(mesh)
+
+
+def _anisotropic(x: NDArray[np.float64], h: float, cell: float, iso: float,
+                 starts: NDArray[np.int64], indices: NDArray[np.int64],
+                 volume: NDArray[np.float64], rest_volume: float, max_cells: int
+                 ) -> SurfaceMesh:
+    import pysplashsurf
+
+    kernels = anisotropic_kernels(x, h, starts, indices)
+    # A sparse particle's SPH density is low, so m/ρ would swell its small sphere back into
+    # a blob: it keeps its rest volume (a lone particle then falls below the iso-value and
+    # is spray, not surface).
+    volume = np.where(kernels.sparse, np.minimum(volume, rest_volume), volume)
+    lower = (kernels.centre - kernels.reach[:, None]).min(axis=0) - 2 * cell
+    upper = (kernels.centre + kernels.reach[:, None]).max(axis=0) + 2 * cell
+    shape = np.ceil((upper - lower) / cell).astype(np.int64) + 1
+    if int(np.prod(shape)) > max_cells:
+        raise ValueError(f"the fluid's surface grid would have {int(np.prod(shape)):,} cells "
+                         f"(over {max_cells:,}): use a larger cube_size")
+    zmin = kernels.centre[:, 2] - kernels.reach
+    zmax = kernels.centre[:, 2] + kernels.reach
+    order = np.argsort(zmin, kind="stable")
+    field = np.zeros(tuple(shape), dtype=np.float64)
+    _kernels.colour_field(kernels.centre, kernels.transform, kernels.determinant, volume,
+                          order, zmin, zmax, lower, cell, shape, field)
+    mesh = pysplashsurf.marching_cubes(field, iso_surface_threshold=iso, cube_size=cell,
+                                       translation=lower)
+    mesh = mesh[0] if isinstance(mesh, tuple) else mesh
+    return _copied(mesh.mesh if hasattr(mesh, "mesh") else mesh)
+
+
+def _copied(mesh: object) -> SurfaceMesh:
+    """Own copies of a pysplashsurf mesh's arrays: its ``vertices`` and ``triangles`` are
+    views of memory the mesh object frees with itself (reading them later corrupted the
+    heap)."""
+    return SurfaceMesh(np.array(mesh.vertices, dtype=np.float64, copy=True),  # type: ignore[attr-defined]
+                       np.array(mesh.triangles, dtype=np.int64, copy=True))  # type: ignore[attr-defined]
