@@ -23,7 +23,8 @@ S, TANK, WIDTH, HEIGHT = 0.01, 1.0, 0.2, 0.1
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("ratio", [0.25, 0.5, 0.75])
+# s = 0.5 runs in CI as the validation suite's archimedes-slab case (tests/lab).
+@pytest.mark.parametrize("ratio", [0.25, 0.75])
 def test_a_floating_slab_settles_at_the_archimedes_draft(ratio):
     built = build_scene(load_scene("float-2d", (f"bodies[0].density={1000 * ratio}",)).scene)
     world, slab = built.world, built.world.models["bodies"]

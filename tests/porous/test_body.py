@@ -107,7 +107,8 @@ def test_capillary_rise_stalls_at_the_models_own_equilibrium():
     assert heights["fine"] / heights["coarse"] == pytest.approx(2.0, rel=0.15)
 
 
-@pytest.mark.parametrize("pond_over_slab", [1.0, 4.0])
+# H = L here; the validation suite's ponded-darcy case (tests/lab) also runs H = 4 L.
+@pytest.mark.parametrize("pond_over_slab", [1.0])
 def test_ponded_slab_passes_the_darcy_flux(pond_over_slab):
     material, count = MATERIALS["sponge"], 8
     length = (count - 0.5) * SPACING  # the held top row's centre to the bottom face
