@@ -41,7 +41,12 @@ def lab_validation(
     from motes.lab.validation.suite import run_suite
 
     chosen = [CASES[name] for name in only] if only else list(CASES.values())
-    suite = run_suite(chosen, quick, _progress(len(chosen), as_json))
+    progress, stop = _progress(len(chosen), as_json)
+    try:
+        suite = run_suite(chosen, quick, progress)
+    finally:
+        if stop is not None:
+            stop()
     if out is not None:
         command = "motes lab validation" + (" --quick" if quick else "") + f" -o {out}"
         write_report(suite, out, command)
@@ -68,13 +73,26 @@ def lab_validation(
 
 
 def _progress(total: int, quiet: bool):  # type: ignore[no-untyped-def]
-    """Before each case: a line on stderr (``[3/20] rk4-order``)."""
+    """Before each case: a rich bar on a terminal, a line on stderr elsewhere
+    (``[3/20] rk4-order``), nothing with ``--json`` off a terminal."""
     from rich.console import Console
 
     console = Console(stderr=True)
+    if console.is_terminal:
+        from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn
+
+        bar = Progress(TextColumn("validation"), BarColumn(), MofNCompleteColumn(),
+                       TextColumn("{task.description}"), console=console, transient=True)
+        task = bar.add_task("", total=total)
+        bar.start()
+
+        def advance(name: str, index: int) -> None:
+            bar.update(task, completed=index, description=name)
+
+        return advance, bar.stop
 
     def show(name: str, index: int) -> None:
-        if not quiet or console.is_terminal:
+        if not quiet:
             console.print(f"[{index + 1}/{total}] {name}", highlight=False)
 
-    return show
+    return show, None
