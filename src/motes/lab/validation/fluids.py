@@ -82,7 +82,7 @@ class Hydrostatic(ValidationCase):
         return Outcome(
             measured=measured, expected=expected, tolerance=f"±{self.band:.0%}",
             passed=abs(measured / expected - 1) <= self.band,
-            summary=f"mean over {len(late)} steps of the last {frames // 40:g} s … "
+            summary=f"mean over {len(late)} steps from {frames / 40:g} s to "
                     f"{frames / 20:g} s: {measured / expected - 1:+.2%}",
             figure=Figure("t (s)", "bottom pressure / ρgH", [
                 Series.of("motes dfsph (frame means)", times, per_frame),
