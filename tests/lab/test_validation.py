@@ -20,6 +20,7 @@ runner = CliRunner()
 
 
 @pytest.mark.slow
+@pytest.mark.ci
 def test_the_quick_suite_passes_and_writes_its_report(tmp_path):
     out = tmp_path / "report"
     result = runner.invoke(app, ["lab", "validation", "--quick", "--json", "-o", str(out)])

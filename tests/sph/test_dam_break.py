@@ -11,7 +11,7 @@ for both pressure solvers, and its walls without their safety net.
   boundary samples (a safety net for a lone particle too fast for the pressure), so
   counting particles outside the tank cannot fail. Instead the net's own contacts are
   counted: the boundary samples must hold every particle, so it never fires. DFSPH holds
-  (0 at a/20); WCSPH does not yet (914 contacts at a/20, 2,342 at a/40): the surge's tip
+  (0 at a/20); WCSPH does not yet (~1,000 contacts at a/20, 2,342 at a/40): the surge's tip
   particles have too few neighbours, their density is clamped to ρ0, so their pressure —
   and with it the boundary's push (Akinci et al. 2012 mirror the particle's own pressure)
   — is zero and gravity takes them to the floor's plane. A strict xfail until fixed.

@@ -112,8 +112,9 @@ class PondedSlab(ValidationCase):
         # Pore pressure above the pores' own water is stored as buffered water (its head),
         # so the pressure diffuses in with D_p = ρ g K d / μ: run 4 of its times L²/D_p.
         relax = length**2 / (m.water_density * G * m.permeability * SPACING / m.water_viscosity)
-        ponds = (length, 4 * length) if quick else (0.0, 0.5 * length, length, 2 * length,
-                                                     4 * length)
+        # Quick: H = 4 L only (tests/porous runs H = L).
+        ponds = (4 * length,) if quick else (0.0, 0.5 * length, length, 2 * length,
+                                             4 * length)
         rows, measured_q, expected_q = [], [], []
         for pond in ponds:
             body = _column(self.count, "sponge", upright=True, table="last",

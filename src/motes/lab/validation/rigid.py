@@ -62,7 +62,9 @@ class TorqueFreeTumbling(ValidationCase):
         drift = np.array(drifts)
         orders = np.log2(drift[:-1] / drift[1:])
         flips = []
-        for axis in range(3):
+        # The flip takes 30 s of 1 ms steps per axis; the quick suite checks the drift only
+        # (tests/rigid runs the flips in CI).
+        for axis in () if quick else range(3):
             spin = np.full(3, 1e-3)
             spin[axis] = 2.0
             bodies, world = self._top(spin, 1e-3, 0.1)
@@ -73,11 +75,13 @@ class TorqueFreeTumbling(ValidationCase):
                               @ bodies.angular_velocity[0])
                 along.append(body_frame[axis] / 2.0)
             flips.append(bool(min(along) < -0.9))
-        ok = bool(np.all(np.abs(orders - 1.0) <= self.band) and flips == [False, True, False])
+        ok = bool(np.all(np.abs(orders - 1.0) <= self.band)
+                  and (quick or flips == [False, True, False]))
         return Outcome(
             measured=float(orders.mean()), expected=1.0,
             tolerance=f"drift order 1 ± {self.band}; only the middle axis flips",
-            passed=ok, summary=f"10 s at dt = 4, 2, 1 ms; flips about axes 1, 2, 3: {flips}",
+            passed=ok, summary=f"10 s at dt = 4, 2, 1 ms; flips about axes 1, 2, 3: "
+                               f"{flips if flips else 'not run (quick)'}",
             rows=[("energy drift at 1 ms", f"{drift[-1, 0]:.2e}"),
                   ("angular momentum drift at 1 ms", f"{drift[-1, 1]:.2e}"),
                   ("fitted orders (E, L)", ", ".join(f"{o:.2f}" for o in orders.ravel()))],
