@@ -31,6 +31,7 @@ def test_step_zero_matches_a_lammps_run_to_every_printed_digit():
 
 
 @needs_lmp
+@pytest.mark.slow  # in CI as the validation suite's lj-step100-lammps case (tests/lab)
 def test_later_steps_agree_statistically_over_seeds():
     """Temperature, potential and total energy and pressure after 100 steps (4000 atoms),
     4 seeds each: means within 4 standard errors (or a tiny margin for etotal)."""

@@ -38,7 +38,6 @@ def _rows(path: Path) -> list[dict[str, str]]:
 
 
 @pytest.mark.slow
-@pytest.mark.ci
 def test_twelve_runs_on_two_workers_equal_serial_runs_bit_for_bit(tmp_path):
     from distributed import Client, LocalCluster
 
