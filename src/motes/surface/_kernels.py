@@ -48,47 +48,32 @@ def weighted_moments(position, starts, indices, radius, mean, covariance, count)
     ``count`` the neighbours within ``r`` (self excluded).
     """
     for i in nb.prange(position.shape[0]):
+        # One pass over offsets d = x_j − x_i (self: d = 0, w = 1): with m = Σ w d / Σ w,
+        # x̄ = x_i + m and C = Σ w d dᵀ / Σ w − m mᵀ.
         total = 1.0
-        mx, my, mz = position[i, 0], position[i, 1], position[i, 2]
+        first = np.zeros(3)
+        second = np.zeros((3, 3))
+        d = np.empty(3)
         found = 0
         for k in range(starts[i], starts[i + 1]):
             j = indices[k]
-            dx = position[j, 0] - position[i, 0]
-            dy = position[j, 1] - position[i, 1]
-            dz = position[j, 2] - position[i, 2]
-            r = math.sqrt(dx * dx + dy * dy + dz * dz)
+            for a in range(3):
+                d[a] = position[j, a] - position[i, a]
+            r = math.sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2])
             if r < radius:
                 w = 1.0 - (r / radius) ** 3
                 total += w
-                mx += w * position[j, 0]
-                my += w * position[j, 1]
-                mz += w * position[j, 2]
-                found += 1
-        mx /= total
-        my /= total
-        mz /= total
-        mean[i, 0], mean[i, 1], mean[i, 2] = mx, my, mz
-        c = np.zeros((3, 3))
-        d = np.empty(3)
-        d[0], d[1], d[2] = position[i, 0] - mx, position[i, 1] - my, position[i, 2] - mz
-        for a in range(3):
-            for b in range(3):
-                c[a, b] = d[a] * d[b]
-        for k in range(starts[i], starts[i + 1]):
-            j = indices[k]
-            dx = position[j, 0] - position[i, 0]
-            dy = position[j, 1] - position[i, 1]
-            dz = position[j, 2] - position[i, 2]
-            r = math.sqrt(dx * dx + dy * dy + dz * dz)
-            if r < radius:
-                w = 1.0 - (r / radius) ** 3
-                d[0], d[1], d[2] = position[j, 0] - mx, position[j, 1] - my, position[j, 2] - mz
                 for a in range(3):
+                    first[a] += w * d[a]
                     for b in range(3):
-                        c[a, b] += w * d[a] * d[b]
+                        second[a, b] += w * d[a] * d[b]
+                found += 1
+        for a in range(3):
+            mean[i, a] = position[i, a] + first[a] / total
         for a in range(3):
             for b in range(3):
-                covariance[i, a, b] = c[a, b] / total
+                covariance[i, a, b] = (second[a, b] / total
+                                       - (first[a] / total) * (first[b] / total))
         count[i] = found
 
 

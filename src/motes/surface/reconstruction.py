@@ -82,8 +82,7 @@ def _neighbours(position: NDArray[np.float64], radius: float
     from motes.neighbors import NeighborSearch
 
     lists = NeighborSearch().build(position, radius)
-    count = int(lists.starts[-1])
-    return lists.starts.copy(), lists.indices[:count].copy()
+    return lists.starts, lists.indices
 
 
 def reconstruct(position: NDArray[np.float64], spacing: float, settings: SurfaceSettings,
@@ -175,8 +174,7 @@ def _anisotropic(x: NDArray[np.float64], h: float, cell: float, iso: float,
 
 
 def _copied(mesh: object) -> SurfaceMesh:
-    """Own copies of a pysplashsurf mesh's arrays: its ``vertices`` and ``triangles`` are
-    views of memory the mesh object frees with itself (reading them later corrupted the
-    heap)."""
+    """Own copies of a pysplashsurf mesh's arrays, so the record does not depend on the
+    lifetime of the extension object that holds them."""
     return SurfaceMesh(np.array(mesh.vertices, dtype=np.float64, copy=True),  # type: ignore[attr-defined]
                        np.array(mesh.triangles, dtype=np.int64, copy=True))  # type: ignore[attr-defined]
