@@ -34,6 +34,22 @@ class ClothGrid:
         nx, ny = self.counts
         return (i % nx) * ny + (j % ny)
 
+    def dual_cells(self, spacing: float) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """The sheet's dual cells: the width of the face each structural spring crosses,
+        shape (s,), m, and each node's area, shape (nx·ny,), m².
+
+        A node's cell reaches half-way to its neighbours, so edge and corner nodes own a
+        half and a quarter cell, and an edge along the sheet's border crosses a face half
+        as wide (what a porous sheet's water flows through: :mod:`motes.porous.sheet`).
+        """
+        nx, ny = self.counts
+        share = [np.where((np.arange(c) == 0) | (np.arange(c) == c - 1), 0.5, 1.0)
+                 for c in (nx, ny)]
+        area = (spacing * spacing * np.outer(share[0], share[1])).ravel()
+        across_i = np.broadcast_to(share[1], (nx - 1, ny)).ravel()  # springs (i, j)–(i+1, j)
+        across_j = np.broadcast_to(share[0][:, None], (nx, ny - 1)).ravel()
+        return spacing * np.concatenate([across_i, across_j]), area
+
 
 def _pairs(index: NDArray[np.int64], di: int, dj: int) -> NDArray[np.int64]:
     nx, ny = index.shape

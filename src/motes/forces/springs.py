@@ -80,6 +80,18 @@ class DampedSprings:
         return cls(pairs=index, rest_length=rest, stiffness=stiffness, damping=damping)
 
     @property
+    def stiffness_now(self) -> NDArray[np.float64]:
+        """``k_s`` of every spring now, shape (m,), N/m; read-only view."""
+        view = self._ks.view()
+        view.flags.writeable = False
+        return view
+
+    def set_stiffness(self, stiffness: ArrayLike) -> None:
+        """Change ``k_s`` in place, shape (m,) or scalar, N/m (a cloth weakening as it
+        wets: :class:`motes.coupling.WetCloth`)."""
+        self._ks[...] = _per_spring(stiffness, self.count, "stiffness")
+
+    @property
     def index_pairs(self) -> NDArray[np.int64]:
         """Particle indices of every spring, shape (m, 2); read-only view."""
         view = self._pairs.view()
