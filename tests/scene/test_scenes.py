@@ -6,7 +6,7 @@ import re
 import numpy as np
 import pytest
 
-from motes.coupling import Soaking, Wetting
+from motes.coupling import Soaking, WetCloth, Wetting
 from motes.rigid import KinematicObstacles
 from motes.scene import builtin_scenes, load_scene, parse_scene
 from motes.scene.build import build_scene
@@ -41,7 +41,7 @@ ENERGY = {"bounce": "dissipated", "jelly": "dissipated", "droplets": "conserved"
           "wicking": "dissipated", "faucet": "fed",
           "soak": "dissipated", "dunk": "driven", "ring-drop": "cohesive",
           "tow": "driven", "float-2d": "coupled", "floating-objects": "coupled",
-          "sponge-drop": "soaking"}
+          "sponge-drop": "soaking", "towel": "wet-cloth"}
 """What each built-in scene does with its total energy (a new scene must say)."""
 
 
@@ -53,6 +53,7 @@ def test_every_builtin_runs_three_frames_and_stays_physical(name):
     energy = system.kinetic_energy() + system.potential_energy()
     wetting = [c for c in built.world.couplings if isinstance(c, Wetting)]
     water = wetting[0].water()["total_water"] if wetting else None
+    fluid_at_start = system.particles.mass.sum()
     start_total = sum(m.kinetic_energy() + m.potential_energy()
                       for m in built.world.models.values())
     built.world.run(frames=built.frames)
@@ -119,6 +120,19 @@ def test_every_builtin_runs_three_frames_and_stays_physical(name):
             held = soaking.porous.bodies[j].total_water()
             weight = soaking.bodies.mass_of[k]
             assert abs(weight - soaking.dry_mass(pair) - held) <= 1e-12 * weight
+    elif ENERGY[name] == "wet-cloth":
+        # A porous cloth takes water from the pool (surface energy again): free water
+        # plus what the cloth holds is the water at the start, and every node weighs its
+        # dry mass plus its water and drop.
+        cloth = next(c for c in built.world.couplings if isinstance(c, WetCloth))
+        free = system.particles.mass.sum()
+        held = sum(sheet.total_water() for sheet in cloth.water.sheets)
+        assert abs(free + held - fluid_at_start) <= 1e-12 * fluid_at_start
+        nodes = cloth.cloth.particles
+        for wet, sheet in zip(cloth.sheets, cloth.water.sheets, strict=True):
+            mass = nodes.mass[wet.first:wet.first + sheet.n]
+            np.testing.assert_allclose(mass - wet.dry_mass, sheet.water + sheet.drip,
+                                       rtol=0, atol=1e-12 * mass.max())
     elif ENERGY[name] == "fed":
         # A tap feeds fluid in (the water books are checked in tests/porous).
         assert system.particles.n > 0

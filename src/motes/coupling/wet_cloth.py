@@ -8,12 +8,13 @@ first + n − 1``):
    are placed at the cloth's nodes, moving with them, so gravity's pull along the sheet
    follows the cloth as it hangs, swings and drapes.
 2. **Mass and momentum follow the water** (exchange, after both stepped): each node
-   weighs ``m_i = m_dry,i + w_i``, so a wet towel hangs lower and swings slower. Water
-   that moved along the sheet brought its donor's momentum and water that dripped took
-   its node's, so a node's velocity becomes ``v_i' = (m_i v_i + Δp_i) / m_i'`` and the
-   cloth's momentum is that of its water's moves (to round-off; the water tables' supply
-   arrives with its node's velocity, and a pinned node keeps its own: its rail takes the
-   rest).
+   weighs ``m_i = m_dry,i + w_i + b_i`` with its water and the drop hanging from it, so
+   a wet towel hangs lower and swings slower. Water that moved along the sheet brought
+   its donor's momentum (water absorbed from a fluid brings its own, a drop that falls
+   takes its node's: :class:`motes.coupling.ClothWetting`), so a node's velocity
+   becomes ``v_i' = (m_i v_i + Δp_i) / m_i'`` and the cloth's momentum changes by what
+   its water brought and took (to round-off; the water tables' supply arrives with its
+   node's velocity, and a pinned node keeps its own: its rail takes the rest).
 3. **Wet cloth looks and feels wet**: the nodes' colour darkens as ``c_dry (1 − a S)``
    (a water film lowers diffuse reflectance), and with a ``wet_stiffness`` factor f < 1
    each spring weakens to ``k (1 − (1 − f) S̄)`` with the mean saturation S̄ of its ends.
@@ -118,7 +119,7 @@ class WetCloth(Coupling):
         particles = self.cloth.particles
         pinned = self.cloth.system.pinned
         for wet, sheet, nodes in self._pairs():
-            mass = wet.dry_mass + sheet.water
+            mass = wet.dry_mass + sheet.water + sheet.drip
             momentum = particles.mass[nodes, None] * particles.velocity[nodes]
             momentum += sheet.take_momentum()
             velocity = momentum / mass[:, None]
@@ -135,7 +136,7 @@ class WetCloth(Coupling):
         particles = self.cloth.particles
         colors = particles.field("color") if "color" in particles.field_names else None
         for k, (wet, sheet, nodes) in enumerate(self._pairs()):
-            particles.mass[nodes] = wet.dry_mass + sheet.water
+            particles.mass[nodes] = wet.dry_mass + sheet.water + sheet.drip
             saturation = sheet.saturation
             if colors is not None:
                 colors[nodes] = wet.dry_color * (1.0 - wet.darkening * saturation)[:, None]

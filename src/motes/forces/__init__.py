@@ -1,5 +1,6 @@
 """Forces: unary fields, n-ary springs, user callables; one protocol for all."""
 
+from motes.forces.applied import AppliedLoads
 from motes.forces.base import ConservativeForce, Force, ForceContext
 from motes.forces.fields import (
     Attractor,
@@ -15,6 +16,7 @@ from motes.forces.springs import DampedSprings
 from motes.forces.user import CallableForce
 
 __all__ = [
+    "AppliedLoads",
     "Attractor",
     "Buoyancy",
     "CallableForce",

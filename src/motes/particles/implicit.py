@@ -22,6 +22,23 @@ if TYPE_CHECKING:
 __all__ = ["implicit_euler_step"]
 
 
+def _inertia(particles: Any) -> sp.csr_matrix:
+    """M of the solve, (n·d, n·d): ``m_i I`` per particle, plus ``m_a,i a_i a_iᵀ`` where
+    the particles have the ``added_mass`` m_a (kg) and unit ``added_axis`` a (n, d)
+    fields — fluid that moves with a particle along an axis only (a sheet's normal:
+    :class:`motes.coupling.ClothFluid`). Forces see the masses alone."""
+    n, d = particles.n, particles.dim
+    matrix = sp.diags(np.repeat(particles.mass, d), format="csr")
+    if "added_mass" not in particles.field_names:
+        return matrix
+    added, axis = particles.field("added_mass"), particles.field("added_axis")
+    block = added[:, None, None] * axis[:, :, None] * axis[:, None, :]  # (n, d, d)
+    rows = (np.arange(n)[:, None, None] * d + np.arange(d)[None, :, None]).repeat(d, axis=2)
+    cols = rows.transpose(0, 2, 1)
+    extra = sp.csr_matrix((block.ravel(), (rows.ravel(), cols.ravel())), shape=matrix.shape)
+    return (matrix + extra).tocsr()
+
+
 def implicit_euler_step(system: ParticleSystem, t: float, y: NDArray[np.float64], dt: float,
                         out: NDArray[np.float64], tolerance: float,
                         guess: NDArray[np.float64] | None = None) -> CGResult:
@@ -31,10 +48,12 @@ def implicit_euler_step(system: ParticleSystem, t: float, y: NDArray[np.float64]
     starts the solve (the last step's Δv).
 
     ``(M − h D − h² K) Δv = h (f₀ + h K v₀)``, ``v₁ = v₀ + Δv``, ``x₁ = x₀ + h v₁``, with
-    ``K = ∂f/∂x`` and ``D = ∂f/∂v``: analytic (and made definite) for forces that are
-    :class:`~motes.forces.jacobians.DifferentiableForce`, finite-difference directional
-    derivatives for the others. Solved by :func:`motes.linalg.filtered_cg` with a Jacobi
-    preconditioner and the pinned particles filtered out (their velocity does not change).
+    ``K = ∂f/∂x`` and ``D = ∂f/∂v`` (M holds, beside the masses, the fluid a particle
+    drags along where a coupling says so: :func:`_inertia`): analytic (and made definite)
+    for forces that are :class:`~motes.forces.jacobians.DifferentiableForce`,
+    finite-difference directional derivatives for the others. Solved by
+    :func:`motes.linalg.filtered_cg` with a Jacobi preconditioner and the pinned particles
+    filtered out (their velocity does not change).
     """
     if system.constraints is not None:
         raise ValueError("backward_euler does not handle hard constraints; use an "
@@ -62,7 +81,7 @@ def implicit_euler_step(system: ParticleSystem, t: float, y: NDArray[np.float64]
             others.append(force)
             base += single
     f0_flat = f0.reshape(-1)
-    mass = np.repeat(system.particles.mass, d)
+    inertia = _inertia(system.particles)
     epsilon = np.sqrt(np.finfo(float).eps) * (1.0 + float(np.linalg.norm(x0)))
 
     def other_derivative(dx: NDArray[np.float64], dv: NDArray[np.float64]
@@ -80,7 +99,7 @@ def implicit_euler_step(system: ParticleSystem, t: float, y: NDArray[np.float64]
         return np.asarray((total - base).reshape(-1) / step)
 
     def apply(p: NDArray[np.float64]) -> NDArray[np.float64]:
-        result = mass * p
+        result = inertia @ p
         if damping is not None:
             result -= dt * (damping @ p)
         if stiffness is not None:
@@ -94,7 +113,7 @@ def implicit_euler_step(system: ParticleSystem, t: float, y: NDArray[np.float64]
         rhs += dt * dt * (stiffness @ v0)
     if others:
         rhs += dt * dt * other_derivative(v0, np.zeros(size))
-    diagonal = mass.copy()
+    diagonal = inertia.diagonal().copy()
     if damping is not None:
         diagonal -= dt * damping.diagonal()
     if stiffness is not None:
@@ -104,7 +123,7 @@ def implicit_euler_step(system: ParticleSystem, t: float, y: NDArray[np.float64]
     operator: Any = apply
     if not others:
         # Every force has a Jacobian: assemble A once and let the compiled CG run.
-        matrix = sp.diags(mass, format="csr")
+        matrix = inertia
         if damping is not None:
             matrix = matrix - dt * damping
         if stiffness is not None:

@@ -111,10 +111,7 @@ def sheet_transport(steps, dt, water, drip, capacity, area, elevation, velocity,
                 rate = density * mobility * (density * gravity + head[i] / thickness) * area[i]
                 seep = min(rate * dt, w)
                 w -= seep
-                drip[i] += seep
-                momentum[i, 0] -= seep * velocity[i, 0]
-                momentum[i, 1] -= seep * velocity[i, 1]
-                momentum[i, 2] -= seep * velocity[i, 2]
+                drip[i] += seep  # still on the node: it leaves when a drop falls
             w = max(w, 0.0)
             if reservoir[i]:
                 supplied[i] += capacity[i] - w

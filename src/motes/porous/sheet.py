@@ -24,9 +24,10 @@ lattice). Water keeps its momentum as it moves: each flux carries its donor's ve
 Where water leaves: a saturated node with no edge neighbour below it along gravity (the
 lowest points of a hanging or draped sheet) seeps at gravity's Darcy rate ``ρ_w (K/μ)
 (ρ_w |g| + ψ_i / h) A_i`` into its drip store, which a coupling to a fluid lets fall as
-drops. Patkar & Chaudhuri (2013, *Wetting of porous solids*) diffuse water between cloth
-particles in the same spirit; the fluxes here are Darcy's, so a measured permeability
-and suction give the rise's speed and height.
+drops (a drop hangs on its node, and weighs on it, until it falls). Patkar & Chaudhuri
+(2013, *Wetting of porous solids*) diffuse water between cloth particles in the same
+spirit; the fluxes here are Darcy's, so a measured permeability and suction give the
+rise's speed and height.
 """
 
 from __future__ import annotations
@@ -90,11 +91,11 @@ class PorousSheet:
         The nodes now, m (a coupling moves them with the cloth: :meth:`place`).
     edges : array_like of int, shape (e, 2)
         Node pairs water flows between (a cloth's structural edges).
-    rest_length : array_like, shape (e,)
-        ℓ of each edge, m.
-    width : array_like, shape (e,)
+    rest_length : ndarray, shape (e,)
+        ℓ of each edge, m (a scalar is taken for every edge).
+    width : ndarray, shape (e,)
         Width w of the dual face each edge crosses, m.
-    area : array_like, shape (n,)
+    area : ndarray, shape (n,)
         Area A of each node's dual patch, m².
     thickness : float
         h, m.

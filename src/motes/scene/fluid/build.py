@@ -13,7 +13,15 @@ from numpy.typing import NDArray
 from scipy.spatial import cKDTree
 
 from motes.contact.colliders import Box
-from motes.coupling import RigidFluid, Soaking, SolidBoundary, Wetting
+from motes.coupling import (
+    ClothFluid,
+    ClothWetting,
+    RigidFluid,
+    Soaking,
+    SolidBoundary,
+    WetCloth,
+    Wetting,
+)
 from motes.forces import Gravity
 from motes.geometry.keyframes import Keyframes
 from motes.geometry.mesh import lattice_inside, load_mesh
@@ -24,6 +32,7 @@ from motes.porous.model import PorousModel
 from motes.rigid import KinematicObstacles
 from motes.scene.built import BuiltScene, box_edges
 from motes.scene.fluid.bodies import SceneBodies, scene_bodies
+from motes.scene.fluid.cloth import SceneCloth, cloth_columns, cloth_volumes, scene_cloth
 from motes.scene.fluid.porous import porous_bodies, porous_columns
 from motes.scene.fluid.schema import FluidBlockSpec, FluidScene
 from motes.sph import (
@@ -85,11 +94,11 @@ class _Mover:
 
 
 def _boundary(scene: FluidScene, lattice_volume: float, bodies: list[PorousBody],
-              rigid: SceneBodies | None
+              rigid: SceneBodies | None, cloth: SceneCloth | None
               ) -> tuple[NDArray[np.float64], NDArray[np.float64], list[_Mover]]:
     """Samples and volumes: the tank's lattice walls and porous bodies are frozen fluid
-    (of their own lattice), obstacles and rigid bodies Akinci's (rigid bodies' last); and
-    the obstacles that move."""
+    (of their own lattice), obstacles, rigid bodies and cloth Akinci's (rigid bodies',
+    then the cloth's, last); and the obstacles that move."""
     spacing, dim = scene.fluid.spacing, scene.dim
     samples, volumes = [np.zeros((0, dim))], [np.zeros(0)]
     if scene.container is not None:
@@ -116,6 +125,9 @@ def _boundary(scene: FluidScene, lattice_volume: float, bodies: list[PorousBody]
     if rigid is not None:
         samples += rigid.placed()
         volumes += rigid.volumes
+    if cloth is not None:
+        samples += [placed[:, :dim] for placed in cloth.placed()]
+        volumes += cloth_volumes(cloth, 2.0 * spacing)
     return np.concatenate(samples), np.concatenate(volumes), movers
 
 
@@ -137,7 +149,8 @@ def _block_lattice(scene: FluidScene, spec: FluidBlockSpec) -> NDArray[np.float6
 
 def _front_row(fluid: FluidModel, axis: int | None, wetting: Wetting | None = None,
                scene: FluidScene | None = None, inflows: list[Inflow] | None = None,
-               outflows: list[Outflow] | None = None, rigid: Model | None = None
+               outflows: list[Outflow] | None = None, rigid: Model | None = None,
+               cloth: SceneCloth | None = None
                ) -> Callable[[World], dict[str, float | int]]:
     def row(world: World) -> dict[str, float | int]:
         values: dict[str, float | int] = {
@@ -156,11 +169,39 @@ def _front_row(fluid: FluidModel, axis: int | None, wetting: Wetting | None = No
             values["dripped_particles"] = wetting.dripped
         if rigid is not None:
             values.update(rigid.diagnostics(world.t))
+        if cloth is not None:
+            columns = cloth_columns(cloth)
+            values.update(columns)
+            if "cloth_water" in columns:  # the cloth's water joins the books
+                free = float(fluid.particles.mass.sum())
+                values["free_water"] = free
+                values["absorbed_water"] = (float(values.get("absorbed_water", 0.0))
+                                            + columns["cloth_water"])
+                values["total_water"] = (free + float(values["absorbed_water"])
+                                         + float(values.get("buffered_water", 0.0)))
         if outflows:
             # Water drained so far: total + drained − fed is the water at the start.
             values["drained_water"] = sum(o.drained_mass for o in outflows)
         return values
     return row
+
+
+def _cloth_couplings(water: FluidModel, cloth: SceneCloth, first: int,
+                     models: list[Model]) -> list[Coupling]:
+    """The cloth's models added to ``models``, and its couplings: the fluid's forces on
+    its samples (which start at ``first`` among the fluid's), and for porous cloth the
+    water soaking in and dripping out, and its weight on the nodes."""
+    models.append(cloth.model)
+    starts = list(first + np.cumsum([0, *[len(s) for s in cloth.samples[:-1]]]))
+    sheets = list(zip(cloth.samples, starts, cloth.widths, strict=True))
+    couplings: list[Coupling] = [ClothFluid(water, cloth.model, cloth.loads, sheets)]
+    if cloth.water is not None:
+        models.append(cloth.water)
+        porous = [(cloth.samples[k], cloth.firsts[k]) for k in cloth.porous]
+        couplings.append(ClothWetting(fluid=water, cloth=cloth.model, water=cloth.water,
+                                      sheets=porous))
+        couplings.append(WetCloth(cloth=cloth.model, water=cloth.water, sheets=cloth.wet))
+    return couplings
 
 
 def _outside(points: NDArray[np.float64], bodies: list[PorousBody], scene: FluidScene,
@@ -204,8 +245,9 @@ def build_fluid_scene(scene: FluidScene) -> BuiltScene:
     lattice = SPHFluid(spacing=settings.spacing, dim=dim).lattice_volume
     bodies = porous_bodies(scene, gravity)
     rigid = scene_bodies(scene, gravity, bodies)
+    cloth = scene_cloth(scene, gravity)
     lattices = [_block_lattice(scene, spec) for spec in scene.blocks]
-    samples, volumes, movers = _boundary(scene, lattice, bodies, rigid)
+    samples, volumes, movers = _boundary(scene, lattice, bodies, rigid, cloth)
     pressure = _solver(scene, gravity, lattices)
     fluid = SPHFluid(spacing=settings.spacing, dim=dim, rest_density=settings.rest_density,
                      viscosity=settings.viscosity,
@@ -213,6 +255,8 @@ def build_fluid_scene(scene: FluidScene) -> BuiltScene:
                      surface_tension=settings.surface_tension,
                      boundary=samples, boundary_volume=volumes)
     blocks = [_outside(lattice, bodies, scene, rigid) for lattice in lattices]
+    if cloth is not None:
+        blocks = [block[cloth.keep(block, settings.spacing)] for block in blocks]
     count = sum(len(b) for b in blocks)
     particles = Particles(dim, capacity=max(count, 1), fields={
         "color": FieldSpec(shape=(3,), default=0.8),
@@ -256,7 +300,9 @@ def build_fluid_scene(scene: FluidScene) -> BuiltScene:
         models.append(obstacles)
         solids.append((obstacles.boundary_samples, [m.start for m in movers]))
     porous = PorousModel(bodies) if bodies else None
-    first_rigid = len(samples) - (0 if rigid is None else sum(len(r) for r in rigid.samples))
+    cloth_samples = 0 if cloth is None else sum(len(c) for c in cloth.samples)
+    first_cloth = len(samples) - cloth_samples
+    first_rigid = first_cloth - (0 if rigid is None else sum(len(r) for r in rigid.samples))
     first_body = first_rigid - sum(body.n for body in bodies)
     porous_starts = list(first_body + np.cumsum([0, *[b.n for b in bodies[:-1]]]))
     if porous is not None:
@@ -284,6 +330,8 @@ def build_fluid_scene(scene: FluidScene) -> BuiltScene:
         wetting = Wetting(fluid=fluid, particles=particles, porous=porous, seed=scene.seed,
                           first=first_body)
         couplings.append(wetting)
+    if cloth is not None:
+        couplings += _cloth_couplings(water, cloth, first_cloth, models)
     world = World(models, couplings, fps=run.fps)
     if scene.container is not None:
         bounds = np.zeros((2, 3))
@@ -310,4 +358,4 @@ def build_fluid_scene(scene: FluidScene) -> BuiltScene:
                       segments=_tank_edges(scene),
                       frames=run.frames, checkpoint_every=run.checkpoint_every,
                       observables=_front_row(water, axis, wetting, scene, inflows, outflows,
-                                             rigid.model if rigid is not None else None))
+                                             rigid.model if rigid is not None else None, cloth))

@@ -17,6 +17,7 @@ from motes.scene.common import (
     Vector,
 )
 from motes.scene.fluid.body_spec import BodySpec
+from motes.scene.fluid.cloth_spec import ClothSpec
 from motes.scene.fluid.limits import box_count, check_cost, check_overlaps
 
 if TYPE_CHECKING:
@@ -248,6 +249,8 @@ class FluidScene(SceneBase):
     """Porous solids wetted by the fluid."""
     bodies: list[BodySpec] = Field(default_factory=list)
     """Rigid bodies: they float, sink and collide, pushed by the water as they push it."""
+    cloth: list[ClothSpec] = Field(default_factory=list)
+    """Cloth the water pushes and that pushes it, optionally porous (3-D)."""
     front_axis: Literal["x", "y", "z"] | None = None
     """Write the surge front (largest coordinate of any particle along this axis) as the
     ``front`` column of diagnostics.csv."""
@@ -316,6 +319,13 @@ class FluidScene(SceneBase):
                 raise ValueError(f"outflows[{k}]: upper must exceed lower on every axis")
         if self.meshes and self.dim != 3:
             raise ValueError("meshes need dim = 3")
+        for k, sheet in enumerate(self.cloth):
+            if self.dim != 3:
+                raise ValueError(f"cloth[{k}]: cloth needs dim = 3")
+            try:
+                sheet.check(self.fluid.spacing)
+            except ValueError as error:
+                raise ValueError(f"cloth[{k}].{error}") from None
         names = [body.name for body in self.bodies]
         for k, body in enumerate(self.bodies):
             where = f"bodies[{k}]"
