@@ -129,6 +129,7 @@ def test_a_drop_leaves_with_its_sample_velocity_and_takes_its_momentum():
                                                                     abs=1e-12)
 
 
+@pytest.mark.slow  # 26 s in CI; the scene tests check its books and weight every frame
 def test_sponge_drop_soaks_grows_heavy_and_keeps_its_books():
     built = build_scene(load_scene("sponge-drop", ("simulation.frames=60",)).scene)
     world = built.world

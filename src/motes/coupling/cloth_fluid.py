@@ -20,10 +20,12 @@ of thickness d (to the particles' own half-spacings) that holds no fluid, and th
 fluid's pressure round that slab buoys it up by ``ρ0 g V`` — for a towel of 0.4 kg/m² in
 water of spacing 1.5 cm, 37 times its weight (a real towel displaces its 3 mm). So each
 sample, standing for an area ``A_s`` of the sheet, also carries the weight of the water
-its slab holds, ``ρ0 χ_s d A_s g``, ``χ_s`` its share under water: the fluid's kernel
-sum at the sample ``Σ_f V_f W(x_s − x_f)`` over that of fluid resting a spacing off
-both faces of a plane, at most 1. The slab's buoyancy and this weight cancel in still
-water, and the sheet feels the water's motion: the pressure differences across it.
+its slab holds, ``ρ0 χ_s d A_s g``, ``χ_s`` its share under water on both faces (only
+fluid all round buoys the slab; water lying on a sheet presses it down and no more):
+the smaller of the fluid's kernel sums ``Σ_f V_f W(x_s − x_f)`` from either face, over
+that of fluid resting a spacing off one face of a plane, at most 1. The slab's buoyancy
+and this weight cancel in still water, and the sheet feels the water's motion: the
+pressure differences across it.
 
 **The water a sheet drags along.** A towel is some forty times lighter than the layer of
 water on either face of it, and a partitioned coupling that hands such a light solid the
@@ -31,9 +33,10 @@ fluid's force of the last step is unstable (the added-mass instability of explic
 fluid–structure coupling: Causin, Gerbeau & Nobile 2005). A plate of width b moving
 normal to itself carries the added mass ``ρ π b / 4`` per area of the water around it
 (potential flow past a flat plate: Newman, *Marine Hydrodynamics*, 1977, §4.13), so each
-node's implicit step counts, beside its mass, ``ρ0 χ_s (π b / 4) A_s`` of its samples
-along its normal (the ``added_mass`` and ``added_axis`` fields, which the forces do not
-see; b the sheet's shorter side). Statics are unchanged (a towel hangs and sags as it
+node's implicit step counts, beside its mass, ``ρ0 ω_s (π b / 4) A_s`` of its samples
+along its normal (ω_s the mean of the two faces' shares: half for water on one face; b
+the sheet's shorter side; the ``added_mass`` and ``added_axis`` fields, which the forces
+do not see). Statics are unchanged (a towel hangs and sags as it
 would), motion along the sheet is not slowed, and the fluid's own inertia — which the
 pressure solve already has — is counted a second time for the sheet's normal motion:
 it answers a push more slowly than it should, and fluid plus cloth do not keep their
@@ -104,20 +107,28 @@ class ClothFluid(Coupling):
         if gravity:
             self._gravity[: sph.dim] = np.asarray(gravity[0].acceleration)
 
-    def _immersed(self, start: int, count: int) -> NDArray[np.float64]:
-        """χ of samples ``start … start + count − 1`` in the last step, (count,)."""
+    def _immersed(self, start: int, normal: NDArray[np.float64]
+                  ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """The fluid round samples ``start …`` (normals (s, 3)) in the last step: χ, the
+        share of them under water on both faces (what buoys a slab), and the share wetted
+        on either, each in [0, 1], (s,)."""
         hood = self.fluid.fluid.neighbourhood
         assert hood is not None
-        n = hood.n
+        n, count = hood.n, normal.shape[0]
         owner = np.repeat(np.arange(n), np.diff(hood.starts[: n + 1]))
         other = hood.indices[: owner.size]
         mine = (other >= n + start) & (other < n + start + count)
-        i, b = owner[mine], other[mine]
-        r = np.linalg.norm(hood.position[i] - hood.position[b], axis=1)
-        volume = hood.mass[i] / hood.density[i]
-        fill = np.bincount(b - n - start, minlength=count,
-                           weights=volume * KERNELS["cubic"].value(r, hood.support, 3))
-        return np.asarray(np.minimum(fill / self._full, 1.0))
+        i, b = owner[mine], other[mine] - n - start
+        offset = hood.position[i] - hood.position[b + n + start]
+        weight = (hood.mass[i] / hood.density[i]
+                  * KERNELS["cubic"].value(np.linalg.norm(offset, axis=1), hood.support, 3))
+        above = np.einsum("pd,pd->p", offset, normal[b]) > 0
+        # Each face's fill against half of a fully immersed sample's.
+        faces = [np.bincount(b[side], weights=weight[side], minlength=count)
+                 / (0.5 * self._full) for side in (above, ~above)]
+        both = np.minimum(np.minimum(faces[0], faces[1]), 1.0)
+        either = np.minimum(0.5 * (faces[0] + faces[1]), 1.0)
+        return np.asarray(both), np.asarray(either)
 
     def publish(self, t: float) -> None:
         particles, fluid = self.cloth.particles, self.fluid.fluid
@@ -138,15 +149,16 @@ class ClothFluid(Coupling):
         added, axis = np.zeros(count), np.zeros((count, 3))
         position = self.cloth.particles.position
         for samples, start, width in self.sheets:
-            immersed = self._immersed(start, len(samples))
-            slab = rest * spacing * samples.area * immersed
             normal = samples.normals(position)
+            immersed, wetted = self._immersed(start, normal)
+            slab = rest * spacing * samples.area * immersed
             # Pressure pushes a thin sheet along its normal: the in-plane part is the
             # slab's, as is the buoyancy its weight cancels.
             push = np.einsum("sd,sd->s", forces[start:start + len(samples)], normal)
             push += slab * (normal @ self._gravity)
             total += samples.spread(push[:, None] * normal, count)
-            drag = rest * immersed * (np.pi * width / 4.0) * samples.area
+            # Water on one face only drags half as much as on both.
+            drag = rest * wetted * (np.pi * width / 4.0) * samples.area
             added += samples.spread(drag[:, None], count)[:, 0]
             # Node normals: the samples' own, weighted by the water they drag.
             axis += samples.spread(drag[:, None] * normal, count)

@@ -15,13 +15,16 @@ transport stepped to t), for each porous cloth:
    ``p̄_i ≥ 0`` of the touching fluid (Darcy 1856; Bear 1972, §5) — so a cloth held
    under deep water soaks faster than one touched by a film, and a saturated one takes
    none. What a node is owed, ``q_i Δt`` accumulated (never more than its touching
-   particles hold), is paid in whole particles, nearest first: each particle's mass
-   joins the node's water and its momentum the node's (the wet cloth coupling gives it
-   to the node), and the particle is removed.
+   particles hold, nor than the free pores of its patch — itself and its edge
+   neighbours — hold), is paid in whole particles, nearest first: each particle's mass
+   and momentum go to the patch's nodes in proportion to their free pores (a fluid
+   particle may outweigh one node's pores; the wet cloth coupling gives the nodes the
+   momentum), and the particle is removed.
 2. **Dripping.** A node whose drop (:attr:`PorousSheet.drip`) holds one particle's mass
    lets a particle go one spacing below it, with the node's velocity, taking that
-   momentum from the node — unless fluid is already there (a node under water does not
-   drip: its drop returns to the pores).
+   momentum from the node — unless fluid, a wall, a solid or cloth is already there (a
+   node under water or resting on something does not drip: its drop returns to the
+   pores).
 
 Water — free (fluid particles) and held (pores and drops) — is conserved exactly.
 """
@@ -133,7 +136,14 @@ class ClothWetting(Coupling):
         rate[sheet.saturation >= 1.0] = 0.0
         owed += rate * dt
         np.minimum(owed, count * drop, out=owed)  # never more than the touching water
-        wanted = np.floor(owed / drop + 1e-9).astype(np.int64)
+        # Into the node's patch (itself and its edge neighbours), in proportion to their
+        # free pores: a fluid particle may outweigh one node's pores.
+        patch = np.column_stack([np.arange(sheet.n), sheet.neighbours])
+        listed = patch >= 0
+        free = np.where(listed, np.maximum(sheet.capacity - sheet.water, 0.0)[
+            np.maximum(patch, 0)], 0.0)
+        room = free.sum(axis=1)
+        wanted = np.floor(np.minimum(owed, room) / drop + 1e-9).astype(np.int64)
         # Nearest first: rank each node's touching particles by distance.
         order = np.lexsort((touching, distance, node))
         node_sorted = node[order]
@@ -144,8 +154,13 @@ class ClothWetting(Coupling):
             return False
         taken, into = touching[chosen], node[chosen]
         mass = particles.mass[taken]
-        sheet.receive(into, mass)
-        np.add.at(sheet.momentum_in, into, mass[:, None] * particles.velocity[taken])
+        momentum = mass[:, None] * particles.velocity[taken]
+        share = free[into] / room[into][:, None]  # (taken, 1 + k): each patch node's part
+        targets = np.maximum(patch[into], 0)
+        np.add.at(sheet.water, targets.ravel(), (share * mass[:, None]).ravel())
+        for axis in range(3):
+            np.add.at(sheet.momentum_in[:, axis], targets.ravel(),
+                      (share * momentum[:, axis:axis + 1]).ravel())
         np.subtract.at(owed, into, mass)
         np.maximum(owed, 0.0, out=owed)
         dead = np.zeros(particles.n, dtype=bool)
@@ -164,14 +179,19 @@ class ClothWetting(Coupling):
         particles = self.fluid.particles
         outlets = sheet.position[ready] + down * self.spacing
         dim = particles.dim
+        # Under water, or against a wall, a ball or cloth: the drop goes back to the pores.
+        walls = self.fluid.fluid.boundary_samples
+        distance, _ = cKDTree(walls).query(outlets[:, :dim],
+                                           distance_upper_bound=0.9 * self.spacing)
+        blocked = np.isfinite(distance)
         if particles.n:
             distance, _ = cKDTree(particles.position).query(
                 outlets[:, :dim], distance_upper_bound=self.spacing)
-            blocked = np.isfinite(distance)
-            if blocked.any():  # under water: the drop goes back into the pores
-                sheet.water[ready[blocked]] += sheet.drip[ready[blocked]]
-                sheet.drip[ready[blocked]] = 0.0
-                ready, outlets = ready[~blocked], outlets[~blocked]
+            blocked |= np.isfinite(distance)
+        if blocked.any():
+            sheet.water[ready[blocked]] += sheet.drip[ready[blocked]]
+            sheet.drip[ready[blocked]] = 0.0
+            ready, outlets = ready[~blocked], outlets[~blocked]
         if ready.size == 0:
             return False
         sheet.drip[ready] -= drop

@@ -78,7 +78,10 @@ class SceneCloth:
 
 
 def _colliders(scene: FluidScene, friction: float) -> list[Box | Sphere]:
-    """The tank and the solid spheres, which the nodes stay out of."""
+    """The tank (its samples lie beyond its inner faces) and the solid spheres, which the
+    nodes stay a fluid spacing off (their samples lie on the surface: a cloth lying on
+    them would trap fluid between two boundaries)."""
+    gap = scene.fluid.spacing
     found: list[Box | Sphere] = []
     if scene.container is not None:
         upper = list(scene.container.upper)
@@ -86,8 +89,8 @@ def _colliders(scene: FluidScene, friction: float) -> list[Box | Sphere]:
             upper[-1] = 1e30
         found.append(Box(lower=scene.container.lower, upper=upper, restitution=0.0,
                          friction=friction))
-    found += [Sphere(center=s.center, radius=s.radius, restitution=0.0, friction=friction)
-              for s in scene.spheres if s.motion is None]
+    found += [Sphere(center=s.center, radius=s.radius + gap, restitution=0.0,
+                     friction=friction) for s in scene.spheres if s.motion is None]
     return found
 
 
