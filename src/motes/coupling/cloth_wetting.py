@@ -15,10 +15,10 @@ transport stepped to t), for each porous cloth:
    ``p̄_i ≥ 0`` of the touching fluid (Darcy 1856; Bear 1972, §5) — so a cloth held
    under deep water soaks faster than one touched by a film, and a saturated one takes
    none. What a node is owed, ``q_i Δt`` accumulated (never more than its touching
-   particles hold, nor than the free pores of its patch — itself and its edge
-   neighbours — hold), is paid in whole particles, nearest first: each particle's mass
-   and momentum go to the patch's nodes in proportion to their free pores (a fluid
-   particle may outweigh one node's pores; the wet cloth coupling gives the nodes the
+   particles hold), is paid in whole particles, nearest first: each particle's mass and
+   momentum go to the node's patch — itself and its edge neighbours — in proportion to
+   their free pores as far as those go, the rest staying on the node as a film (a fluid
+   particle may outweigh a node's pores; the wet cloth coupling gives the nodes the
    momentum), and the particle is removed.
 2. **Dripping.** A node whose drop (:attr:`PorousSheet.drip`) holds one particle's mass
    lets a particle go one spacing below it, with the node's velocity, taking that
@@ -136,14 +136,7 @@ class ClothWetting(Coupling):
         rate[sheet.saturation >= 1.0] = 0.0
         owed += rate * dt
         np.minimum(owed, count * drop, out=owed)  # never more than the touching water
-        # Into the node's patch (itself and its edge neighbours), in proportion to their
-        # free pores: a fluid particle may outweigh one node's pores.
-        patch = np.column_stack([np.arange(sheet.n), sheet.neighbours])
-        listed = patch >= 0
-        free = np.where(listed, np.maximum(sheet.capacity - sheet.water, 0.0)[
-            np.maximum(patch, 0)], 0.0)
-        room = free.sum(axis=1)
-        wanted = np.floor(np.minimum(owed, room) / drop + 1e-9).astype(np.int64)
+        wanted = np.floor(owed / drop + 1e-9).astype(np.int64)
         # Nearest first: rank each node's touching particles by distance.
         order = np.lexsort((touching, distance, node))
         node_sorted = node[order]
@@ -154,13 +147,7 @@ class ClothWetting(Coupling):
             return False
         taken, into = touching[chosen], node[chosen]
         mass = particles.mass[taken]
-        momentum = mass[:, None] * particles.velocity[taken]
-        share = free[into] / room[into][:, None]  # (taken, 1 + k): each patch node's part
-        targets = np.maximum(patch[into], 0)
-        np.add.at(sheet.water, targets.ravel(), (share * mass[:, None]).ravel())
-        for axis in range(3):
-            np.add.at(sheet.momentum_in[:, axis], targets.ravel(),
-                      (share * momentum[:, axis:axis + 1]).ravel())
+        self._deposit(sheet, into, mass, mass[:, None] * particles.velocity[taken])
         np.subtract.at(owed, into, mass)
         np.maximum(owed, 0.0, out=owed)
         dead = np.zeros(particles.n, dtype=bool)
@@ -168,6 +155,32 @@ class ClothWetting(Coupling):
         particles.remove(dead)
         self.absorbed += int(taken.size)
         return True
+
+    @staticmethod
+    def _deposit(sheet: PorousSheet, into: NDArray[np.int64], mass: NDArray[np.float64],
+                 momentum: NDArray[np.float64]) -> None:
+        """Absorbed water (mass (k,), momentum (k, 3)) into the patches of nodes ``into``:
+        each node and its edge neighbours take it in proportion to their free pores, as
+        far as those go; the rest stays on the node as a film (a fluid particle may
+        outweigh a node's pores), which the sheet's transport spreads on."""
+        n = sheet.n
+        total = np.bincount(into, weights=mass, minlength=n)
+        carried = np.column_stack([np.bincount(into, weights=momentum[:, axis],
+                                               minlength=n) for axis in range(3)])
+        patch = np.column_stack([np.arange(n), sheet.neighbours])
+        free = np.where(patch >= 0, np.maximum(sheet.capacity - sheet.water, 0.0)[
+            np.maximum(patch, 0)], 0.0)
+        room = free.sum(axis=1)
+        spread = np.minimum(total, room)
+        share = np.divide(free, room[:, None], out=np.zeros_like(free),
+                          where=room[:, None] > 0)
+        part = share * np.divide(spread, total, out=np.zeros(n), where=total > 0)[:, None]
+        part[:, 0] += np.divide(total - spread, total, out=np.zeros(n), where=total > 0)
+        targets = np.maximum(patch, 0).ravel()
+        np.add.at(sheet.water, targets, (part * total[:, None]).ravel())
+        for axis in range(3):
+            np.add.at(sheet.momentum_in[:, axis], targets,
+                      (part * carried[:, axis:axis + 1]).ravel())
 
     def _drip(self, sheet: PorousSheet) -> bool:
         drop = self.fluid.fluid.particle_mass
