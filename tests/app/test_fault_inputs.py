@@ -94,6 +94,7 @@ def test_overlapping_fluid_blocks_are_refused(tmp_path):
     _refused(result, seconds, "overlaps blocks[0]", out)
 
 
+@pytest.mark.slow  # 20 s in CI
 @pytest.mark.parametrize("scene, assignments, blown", [
     ("lj-melt", ("dt=0.5", "lattice.cells=4"), "etotal went from"),
 ])

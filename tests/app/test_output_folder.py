@@ -65,6 +65,7 @@ def test_two_runs_into_one_folder_the_second_refuses_the_first_finishes(tmp_path
     assert len(_frames(out)) == 121  # every frame it lists opens
 
 
+@pytest.mark.slow  # 15 s in CI
 def test_a_folder_holding_a_run_is_refused_or_replaced(tmp_path):
     out = tmp_path / "out"
     first = _motes("run", "bounce", "-o", str(out), "--frames", "2", "--render", "gif",
@@ -153,6 +154,7 @@ def test_a_damaged_frame_is_an_error_not_other_numbers(tmp_path):
         read_frame(tmp_path, 1)
 
 
+@pytest.mark.slow  # 24 s in CI (a 3-D porous mesh scene compiles)
 def test_resume_refuses_when_an_input_mesh_changed(tmp_path):
     from importlib import resources
 

@@ -30,7 +30,7 @@ def _drop(height, restitution, dt, frames, fps=100, friction=0.0, v0=(0.0, 0.0))
     return np.array(heights), np.array(xs), particles
 
 
-@pytest.mark.parametrize("restitution", [0.5, 0.8])
+@pytest.mark.parametrize("restitution", [0.5, pytest.param(0.8, marks=pytest.mark.slow)])
 def test_rebound_height_is_restitution_squared(restitution):
     dt = 1e-4
     heights, _, _ = _drop(1.0, restitution, dt, frames=int(1.5 / dt), fps=1 / dt)

@@ -84,7 +84,6 @@ def test_twenty_link_rod_chain_drift_stays_below_1e_minus_6_over_ten_thousand_st
 
 
 @pytest.mark.slow
-@pytest.mark.ci
 def test_frictionless_pendulum_conserves_energy_to_the_integrators_order():
     """Energy error of the bead pendulum after 2 s falls at RK4's fourth order.
 

@@ -91,7 +91,6 @@ def test_fused_path_is_thread_count_independent(tmp_path):
 
 
 @pytest.mark.slow
-@pytest.mark.ci
 def test_sigkill_leaves_every_finished_frame_readable(tmp_path):
     out = tmp_path / "killed"
     process = subprocess.Popen(

@@ -28,7 +28,7 @@ def test_a_box_set_on_the_floor_stays_at_rest():
     assert np.abs(box.velocity).max() < 1e-9 and abs(box.angular_velocity[0]) < 1e-9
 
 
-@pytest.mark.parametrize("restitution", [0.5, 0.8])
+@pytest.mark.parametrize("restitution", [0.5, pytest.param(0.8, marks=pytest.mark.slow)])
 def test_a_dropped_ball_rebounds_to_restitution_squared(restitution):
     radius, drop = 0.05, 1.0
     ball = RigidBodies([Body.of(Ball(radius, dim=2), density=1000.0)], [[0.0, radius + drop]],

@@ -36,7 +36,6 @@ def _sunk_cylinder_rise(out, spacing: float, radius: float) -> float:
 
 
 @pytest.mark.slow
-@pytest.mark.ci
 def test_a_sunk_cylinder_raises_the_pool_by_its_area_over_the_width_under_refinement(
         tmp_path):
     """Archimedes: a cylinder of radius r sunk in a tank of width W raises the water by
