@@ -56,6 +56,7 @@ from motes.forces.applied import AppliedLoads
 from motes.particles.model import ParticleModel
 from motes.sph.kernels import KERNELS
 from motes.sph.model import FluidModel
+from motes.sph.neighbourhood import Neighbourhood
 from motes.world.coupling import Coupling
 
 __all__ = ["ClothFluid", "immersed_fill"]
@@ -107,15 +108,14 @@ class ClothFluid(Coupling):
         if gravity:
             self._gravity[: sph.dim] = np.asarray(gravity[0].acceleration)
 
-    def _immersed(self, start: int, normal: NDArray[np.float64]
+    def _immersed(self, hood: Neighbourhood, owner: NDArray[np.int64], start: int,
+                  normal: NDArray[np.float64]
                   ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         """The fluid round samples ``start …`` (normals (s, 3)) in the last step: χ, the
         share of them under water on both faces (what buoys a slab), and the share wetted
-        on either, each in [0, 1], (s,)."""
-        hood = self.fluid.fluid.neighbourhood
-        assert hood is not None
+        on either, each in [0, 1], (s,). ``owner`` is the fluid particle of each of the
+        neighbourhood's listed pairs."""
         n, count = hood.n, normal.shape[0]
-        owner = np.repeat(np.arange(n), np.diff(hood.starts[: n + 1]))
         other = hood.indices[: owner.size]
         mine = (other >= n + start) & (other < n + start + count)
         i, b = owner[mine], other[mine] - n - start
@@ -146,11 +146,12 @@ class ClothFluid(Coupling):
         count = self.cloth.particles.n
         total = np.zeros((count, 3))
         rest, spacing = self.fluid.fluid.rest_density, self.fluid.fluid.spacing
-        added, axis = np.zeros(count), np.zeros((count, 3))
+        axis = np.zeros((count, 3))
         position = self.cloth.particles.position
+        owner = np.repeat(np.arange(hood.n), np.diff(hood.starts[: hood.n + 1]))
         for samples, start, width in self.sheets:
             normal = samples.normals(position)
-            immersed, wetted = self._immersed(start, normal)
+            immersed, wetted = self._immersed(hood, owner, start, normal)
             slab = rest * spacing * samples.area * immersed
             # Pressure pushes a thin sheet along its normal: the in-plane part is the
             # slab's, as is the buoyancy its weight cancels.
@@ -159,15 +160,15 @@ class ClothFluid(Coupling):
             total += samples.spread(push[:, None] * normal, count)
             # Water on one face only drags half as much as on both.
             drag = rest * wetted * (np.pi * width / 4.0) * samples.area
-            added += samples.spread(drag[:, None], count)[:, 0]
-            # Node normals: the samples' own, weighted by the water they drag.
+            # Each node's share of the water its samples drag, along their normals.
             axis += samples.spread(drag[:, None] * normal, count)
         particles = self.cloth.particles
         if "added_mass" in particles.field_names:
+            # The node's added mass is that vector's length along its direction: normals
+            # that cancel (a fold) drag less.
             length = np.linalg.norm(axis, axis=1)
             particles.field("added_axis")[:count] = axis / np.maximum(length, 1e-300)[:, None]
-            # Normals that cancel (a fold) drag less: only the part along the mean axis.
-            particles.field("added_mass")[:count] = np.where(added > 0, length, 0.0)
+            particles.field("added_mass")[:count] = length
         self.loads.force[:count] = total
         self.impulse += dt * total.sum(axis=0)
 

@@ -127,8 +127,7 @@ class WetCloth(Coupling):
                 held = pinned[nodes]
                 velocity[held] = particles.velocity[nodes][held]
             particles.velocity[nodes] = velocity
-            particles.mass[nodes] = mass
-        self._show_water()
+        self._show_water()  # the masses, dry plus water, with the velocities they go with
         return True
 
     def _show_water(self) -> None:

@@ -198,8 +198,15 @@ class PorousSheet:
         """Water held and dripping, kg."""
         return float(self.water.sum() + self.drip.sum())
 
-    def stable_step(self) -> float:
-        """Largest explicit transport step, s.
+    def _fall(self) -> NDArray[np.float64]:
+        """``g·(x_j − x_i)`` of each listed edge from its node i, (n, k), m²/s² (0 in the
+        padding): positive where the neighbour lies below."""
+        neighbour = np.maximum(self.neighbours, 0)
+        fall = (self.position[neighbour] - self.position[:, None, :]) @ self.gravity
+        return np.asarray(np.where(self.neighbours >= 0, fall, 0.0))
+
+    def stable_step(self, fall: NDArray[np.float64] | None = None) -> float:
+        """Largest explicit transport step, s (``fall``: :meth:`_fall`, if at hand).
 
         Each node's rate is the sum over its edges of the conductance over its capacity
         times the potential's sensitivity to its water: ``p_e`` (capillary),
@@ -207,27 +214,24 @@ class PorousSheet:
         """
         m = self.material
         g = float(np.linalg.norm(self.gravity))
-        listed = self.neighbours >= 0
-        rise = np.abs((self.position[np.maximum(self.neighbours, 0)]
-                       - self.position[:, None, :]) @ self.gravity) / max(g, 1e-300)
+        rise = np.abs(self._fall() if fall is None else fall) / max(g, 1e-300)
         sensitivity = (m.entry_suction + m.relative_permeability_exponent * m.water_density
-                       * g * rise * listed + self.capacity[:, None] * g / self.area[:, None])
+                       * g * rise + self.capacity[:, None] * g / self.area[:, None])
         rate = (self.conductance * sensitivity).sum(axis=1) / self.capacity
         top = float(rate.max()) if self.n else 0.0
         return 0.8 / top if top > 0 else float("inf")
 
-    def lowest(self) -> NDArray[np.bool_]:
+    def lowest(self, fall: NDArray[np.float64] | None = None) -> NDArray[np.bool_]:
         """Nodes with no edge neighbour below them along gravity, (n,)."""
-        neighbour = np.maximum(self.neighbours, 0)
-        drop = (self.position[neighbour] - self.position[:, None, :]) @ self.gravity
-        below = (drop > 0) & (self.neighbours >= 0)
+        below = (self._fall() if fall is None else fall) > 0
         return np.asarray(~below.any(axis=1))
 
     def transport(self, dt: float) -> None:
         """Move water along the sheet for ``dt`` seconds (sub-stepped to stay stable)."""
         if dt <= 0:
             return
-        steps = max(1, int(np.ceil(dt / self.stable_step())))
+        fall = self._fall()  # one gather of the edges serves the step size and the outlets
+        steps = max(1, int(np.ceil(dt / self.stable_step(fall))))
         m, g = self.material, float(np.linalg.norm(self.gravity))
         # Height against gravity, m: the nodes stay where the cloth put them for dt.
         elevation = -(self.position @ self.gravity) / g if g > 0 else np.zeros(self.n)
@@ -236,15 +240,11 @@ class PorousSheet:
                   else _kernels.sheet_transport_serial)
         kernel(
             steps, dt / steps, self.water, self.drip, self.capacity, self.area, elevation,
-            self.velocity, self.neighbours, self.conductance, self.lowest(), self.reservoir,
+            self.velocity, self.neighbours, self.conductance, self.lowest(fall), self.reservoir,
             m.entry_suction, m.relative_permeability_exponent, m.water_density,
             m.permeability / m.water_viscosity, g, self.thickness, self.momentum_in,
             supplied)
         self.supplied += float(supplied.sum())
-
-    def receive(self, index: NDArray[np.int64], mass: NDArray[np.float64]) -> None:
-        """Take water into nodes ``index`` (repeats allowed), kg."""
-        np.add.at(self.water, index, mass)
 
     # -- checkpoints -----------------------------------------------------------------------
 

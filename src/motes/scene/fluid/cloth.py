@@ -9,7 +9,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.spatial import cKDTree
 
-from motes.cloth import SheetSamples, cloth_grid, grid_samples
+from motes.cloth import ClothGrid, SheetSamples, cloth_grid, grid_samples
 from motes.contact.colliders import Box, Sphere
 from motes.coupling import WetSheet
 from motes.forces import AppliedLoads, DampedSprings, Gravity
@@ -94,15 +94,14 @@ def _colliders(scene: FluidScene, friction: float) -> list[Box | Sphere]:
     return found
 
 
-def _sheet(spec: ClothSpec, gravity: NDArray[np.float64],
-           position: NDArray[np.float64]) -> PorousSheet:
+def _sheet(spec: ClothSpec, grid: ClothGrid, gravity: NDArray[np.float64]) -> PorousSheet:
+    """The porous sheet on a cloth's grid: water flows along its structural springs."""
     assert spec.porous is not None
     porous = spec.porous
     changes = {name: getattr(porous, name) for name in ("porosity", "permeability", "suction")
                if getattr(porous, name) is not None}
-    grid = cloth_grid((spec.counts[0], spec.counts[1]), spec.spacing, np.zeros(3))
     width, area = grid.dual_cells(spec.spacing)
-    return PorousSheet(position=position, edges=grid.structural,
+    return PorousSheet(position=grid.position, edges=grid.structural,
                        rest_length=np.full(len(grid.structural), spec.spacing),
                        width=width, area=area, thickness=porous.thickness,
                        material=MATERIALS[porous.material].with_(**changes),
@@ -155,7 +154,7 @@ def scene_cloth(scene: FluidScene, gravity: NDArray[np.float64]) -> SceneCloth |
         widths.append(spec.spacing * (min(spec.counts) - 1))
         if spec.porous is not None:
             porous.append(k)
-            sheets.append(_sheet(spec, gravity, grid.position))
+            sheets.append(_sheet(spec, grid, gravity))
             wet.append(WetSheet(first=first, dry_mass=spec.areal_density * area,
                                 dry_color=np.tile(spec.color, (len(area), 1)),
                                 darkening=spec.porous.darkening, springs=sets,
