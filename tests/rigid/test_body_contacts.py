@@ -60,7 +60,7 @@ def test_a_stack_of_boxes_on_the_floor_stays_at_rest(dim):
     assert np.abs(stack.velocity).max() < 1e-9 and np.abs(stack.angular_velocity).max() < 1e-9
 
 
-@pytest.mark.parametrize("restitution", [0.5, 0.8])
+@pytest.mark.parametrize("restitution", [0.5, pytest.param(0.8, marks=pytest.mark.slow)])
 def test_a_ball_dropped_on_a_fixed_cylinder_rebounds_to_restitution_squared(restitution):
     radius, drop = 0.05, 0.5
     top = 0.1  # the cylinder's top face, 0.2 m tall centred at z = 0
