@@ -188,7 +188,11 @@ def test_usd_is_one_valid_stage_with_a_prim_per_model(porous_folder):
     stage = Usd.Stage.Open(str(porous_folder / "export" / "motes.usdc"))
     paths = {str(p.GetPath()): p.GetTypeName() for p in stage.Traverse()}
     assert paths == {"/motes": "Xform", "/motes/particles": "Points", "/motes/porous": "Points",
-                     "/motes/camera": "Camera", "/motes/tank": "BasisCurves"}
+                     "/motes/camera": "Camera", "/motes/tank": "BasisCurves",
+                     "/motes/surfaces": "Scope", "/motes/surfaces/water": "Mesh",
+                     "/motes/surfaces/porous_0": "Mesh", "/motes/materials": "Scope",
+                     "/motes/materials/water": "Material",
+                     "/motes/materials/water/surface": "Shader"}
     registry = UsdValidation.ValidationRegistry()
     errors = UsdValidation.ValidationContext(registry.GetOrLoadAllValidators()).Validate(stage)
     assert [e.GetMessage() for e in errors] == []

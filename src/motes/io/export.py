@@ -91,7 +91,7 @@ def _export(out: Path, root: Path, formats: tuple[str, ...], count: int, fps: fl
             streams.update({(f"model_{m}" if m in USD_RESERVED else m): _frames(out, count, m)
                             for m in models})
             try:
-                write_usd(partial, streams, fps, dim, props)
+                write_usd(partial, streams, fps, dim, props, surface_frames=_frames(out, count))
                 os.replace(partial, target)
             finally:
                 partial.unlink(missing_ok=True)

@@ -1,9 +1,10 @@
-"""USD export: one stage, a ``UsdGeomPoints`` prim per model with time samples, the scene's
-camera and its tank (optional extra ``motes[usd]``)."""
+"""USD export: one stage, a ``UsdGeomPoints`` prim per model with time samples, a
+``UsdGeomMesh`` per surface (the fluid's, cloth, bodies) with time-sampled points and
+topology, the scene's camera and its tank (optional extra ``motes[usd]``)."""
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -13,7 +14,7 @@ from numpy.typing import NDArray
 
 from motes.io.runfile import FrameData
 
-__all__ = ["StageProps", "usd_available", "write_usd"]
+__all__ = ["StageProps", "Surface", "usd_available", "write_usd"]
 
 ID_LIMIT = 2**31
 """``primvars:id`` is a 32-bit int (what Blender imports as an attribute): ids at or above
@@ -30,6 +31,18 @@ def usd_available() -> bool:
 
 
 @dataclass(frozen=True)
+class Surface:
+    """One frame of a surface: vertices (m, 3), m; outward triangles (k, 3); per-vertex
+    colours (m, 3) or None; ``water`` gives it a water material."""
+
+    name: str
+    vertices: NDArray[np.float64]
+    triangles: NDArray[np.int64]
+    colors: NDArray[np.float64] | None = None
+    water: bool = False
+
+
+@dataclass(frozen=True)
 class StageProps:
     """What a stage shows besides the particles.
 
@@ -42,35 +55,23 @@ class StageProps:
     spheres : ndarray, shape (k, 4)
         Static sphere colliders and obstacles (centre, radius), m, as
         ``/motes/spheres/sphere_<k>``.
+    surfaces : callable, optional
+        A frame's surfaces (:class:`Surface`), each as ``/motes/surfaces/<name>``.
     """
 
     camera: tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64],
                   float] | None = None
     segments: NDArray[np.float64] = field(default_factory=lambda: np.zeros((0, 2, 3)))
     spheres: NDArray[np.float64] = field(default_factory=lambda: np.zeros((0, 4)))
+    surfaces: Callable[[FrameData], Sequence[Surface]] | None = None
 
 
-class _PointsPrim:
-    """One model's ``UsdGeomPoints``: each attribute written at a frame only when it
-    differs from the value it holds (USD holds a value until its next sample), so a static
-    porous body's points are written once."""
+class _Sampled:
+    """Attributes written at a frame only when they differ from the value they hold (USD
+    holds a value until its next sample), so what does not move is written once."""
 
-    def __init__(self, stage: Any, path: str, dim: int) -> None:
-        from pxr import Sdf, UsdGeom
-
-        self.points, self.dim = UsdGeom.Points.Define(stage, path), dim
-        self.primvars = UsdGeom.PrimvarsAPI(self.points)
-        self.attributes = {
-            "points": self.points.GetPointsAttr(),
-            "velocities": self.points.GetVelocitiesAttr(),
-            "widths": self.points.GetWidthsAttr(),
-            "ids": self.points.GetIdsAttr(),
-            "extent": self.points.GetExtentAttr(),
-            "primvars:id": self.primvars.CreatePrimvar("id", Sdf.ValueTypeNames.IntArray,
-                                                       UsdGeom.Tokens.vertex),
-            "primvars:displayColor": self.primvars.CreatePrimvar(
-                "displayColor", Sdf.ValueTypeNames.Color3fArray, UsdGeom.Tokens.vertex),
-        }
+    def __init__(self, primvars: Any, attributes: dict[str, Any]) -> None:
+        self.primvars, self.attributes = primvars, attributes
         self.held: dict[str, NDArray[Any]] = {}
 
     def _set(self, name: str, values: NDArray[Any], time: Any) -> None:
@@ -89,6 +90,78 @@ class _PointsPrim:
         array = (Vt.Vec3fArray.FromNumpy(values) if values.ndim == 2
                  else kind[values.dtype].FromNumpy(values))
         self.attributes[name].Set(array, time)
+
+
+class _MeshPrim(_Sampled):
+    """One surface's ``UsdGeomMesh``: points, triangle topology (it may change from frame to
+    frame, as a fluid's does), extent and per-vertex ``displayColor``."""
+
+    def __init__(self, stage: Any, path: str, water: bool) -> None:
+        from pxr import Sdf, UsdGeom
+
+        mesh = UsdGeom.Mesh.Define(stage, path)
+        mesh.CreateSubdivisionSchemeAttr(UsdGeom.Tokens.none)  # triangles, not a cage
+        mesh.CreateDoubleSidedAttr(not water)
+        primvars = UsdGeom.PrimvarsAPI(mesh)
+        super().__init__(primvars, {
+            "points": mesh.GetPointsAttr(), "extent": mesh.GetExtentAttr(),
+            "counts": mesh.GetFaceVertexCountsAttr(),
+            "indices": mesh.GetFaceVertexIndicesAttr(),
+            "primvars:displayColor": primvars.CreatePrimvar(
+                "displayColor", Sdf.ValueTypeNames.Color3fArray, UsdGeom.Tokens.vertex)})
+        if water:
+            _bind_water(stage, mesh)
+
+    def write(self, surface: Surface, time: Any) -> None:
+        xyz = np.asarray(surface.vertices, dtype=np.float32)
+        extent = (np.array([xyz.min(axis=0), xyz.max(axis=0)], np.float32) if len(xyz)
+                  else np.zeros((2, 3), np.float32))
+        self._set("points", xyz, time)
+        self._set("extent", extent, time)
+        self._set("counts", np.full(len(surface.triangles), 3, dtype=np.int32), time)
+        self._set("indices", np.asarray(surface.triangles, dtype=np.int32).ravel(), time)
+        if surface.colors is not None:
+            self._set("primvars:displayColor", surface.colors.astype(np.float32), time)
+
+
+def _bind_water(stage: Any, mesh: Any) -> None:
+    """A ``UsdPreviewSurface`` of water (index of refraction 1.33, smooth, see-through),
+    which Blender's importer turns into a Principled BSDF."""
+    from pxr import Gf, Sdf, UsdGeom, UsdShade
+
+    UsdGeom.Scope.Define(stage, "/motes/materials")
+    material = UsdShade.Material.Define(stage, "/motes/materials/water")
+    shader = UsdShade.Shader.Define(stage, "/motes/materials/water/surface")
+    shader.CreateIdAttr("UsdPreviewSurface")
+    for name, kind, value in (("diffuseColor", Sdf.ValueTypeNames.Color3f,
+                               Gf.Vec3f(0.55, 0.75, 0.85)),
+                              ("roughness", Sdf.ValueTypeNames.Float, 0.03),
+                              ("ior", Sdf.ValueTypeNames.Float, 1.33),
+                              ("opacity", Sdf.ValueTypeNames.Float, 0.25)):
+        shader.CreateInput(name, kind).Set(value)
+    material.CreateSurfaceOutput().ConnectToSource(shader.ConnectableAPI(), "surface")
+    UsdShade.MaterialBindingAPI.Apply(mesh.GetPrim()).Bind(material)
+
+
+class _PointsPrim(_Sampled):
+    """One model's ``UsdGeomPoints``; a static porous body's points are written once."""
+
+    def __init__(self, stage: Any, path: str, dim: int) -> None:
+        from pxr import Sdf, UsdGeom
+
+        self.points, self.dim = UsdGeom.Points.Define(stage, path), dim
+        primvars = UsdGeom.PrimvarsAPI(self.points)
+        super().__init__(primvars, {
+            "points": self.points.GetPointsAttr(),
+            "velocities": self.points.GetVelocitiesAttr(),
+            "widths": self.points.GetWidthsAttr(),
+            "ids": self.points.GetIdsAttr(),
+            "extent": self.points.GetExtentAttr(),
+            "primvars:id": primvars.CreatePrimvar("id", Sdf.ValueTypeNames.IntArray,
+                                                  UsdGeom.Tokens.vertex),
+            "primvars:displayColor": primvars.CreatePrimvar(
+                "displayColor", Sdf.ValueTypeNames.Color3fArray, UsdGeom.Tokens.vertex),
+        })
 
     def write(self, frame: FrameData, time: Any) -> None:
         arrays = frame.arrays
@@ -148,7 +221,8 @@ def _props(stage: Any, props: StageProps) -> None:
 
 
 def write_usd(path: Path, frames: Iterable[FrameData] | Mapping[str, Iterable[FrameData]],
-              fps: float, dim: int, props: StageProps | None = None) -> None:
+              fps: float, dim: int, props: StageProps | None = None,
+              surface_frames: Iterable[FrameData] = ()) -> None:
     """Write every model's frames as time samples of ``/motes/<name>`` (UsdGeomPoints) in
     one stage; a bare iterable of frames is ``/motes/particles``.
 
@@ -157,7 +231,8 @@ def write_usd(path: Path, frames: Iterable[FrameData] | Mapping[str, Iterable[Fr
     ``displayColor`` and every scalar field. The particle count may change from frame to
     frame. Stage units are metres; the up axis is z for 3-D scenes and y for 2-D ones;
     time codes are frames at ``fps`` (an importer that sets its scene's frame rate from
-    the stage's ``framesPerSecond`` picks it up).
+    the stage's ``framesPerSecond`` picks it up). With ``props.surfaces``, each of
+    ``surface_frames`` adds its surfaces as ``/motes/surfaces/<name>`` meshes.
     """
     from pxr import Usd, UsdGeom
 
@@ -175,7 +250,23 @@ def write_usd(path: Path, frames: Iterable[FrameData] | Mapping[str, Iterable[Fr
         for frame in stream:
             prim.write(frame, Usd.TimeCode(frame.index))
             last = max(last, frame.index)
-    _props(stage, props or StageProps())
+    props = props or StageProps()
+    if props.surfaces is not None:
+        UsdGeom.Scope.Define(stage, "/motes/surfaces")
+        meshes: dict[str, _MeshPrim] = {}
+        for frame in surface_frames:
+            shown = {surface.name: surface for surface in props.surfaces(frame)}
+            for name, surface in shown.items():
+                if name not in meshes:
+                    meshes[name] = _MeshPrim(stage, f"/motes/surfaces/{name}", surface.water)
+            for name, mesh in meshes.items():
+                # A surface gone from this frame (all the fluid drained) is empty, not
+                # frozen at its last sample.
+                mesh.write(shown.get(name, Surface(name, np.zeros((0, 3)),
+                                                   np.zeros((0, 3), dtype=np.int64))),
+                           Usd.TimeCode(frame.index))
+            last = max(last, frame.index)
+    _props(stage, props)
     stage.SetStartTimeCode(0)
     stage.SetEndTimeCode(last)
     stage.GetRootLayer().Save()

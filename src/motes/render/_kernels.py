@@ -47,46 +47,56 @@ def _tile_range(screen, i, extent, tiles_x, tiles_y):
 
 
 @nb.njit(cache=True)
-def bin_tiles(screen, order, width, height, extent):
-    """CSR lists of the particles (in ``order``) touching each tile; ``extent`` scales radius."""
+def bin_ranges(ranges, width, height):
+    """CSR lists of the items (in index order) touching each tile, from each item's tile
+    range ``ranges`` (k, 4) = first and last tile column and row (empty when x0 > x1)."""
     tiles_x = (width + TILE - 1) // TILE
     tiles_y = (height + TILE - 1) // TILE
     counts = np.zeros(tiles_x * tiles_y + 1, dtype=np.int64)
-    for q in range(order.shape[0]):
-        i = order[q]
-        if np.isnan(screen[i, 0]):
-            continue
-        x0, x1, y0, y1 = _tile_range(screen, i, extent, tiles_x, tiles_y)
-        for ty in range(y0, y1 + 1):
-            for tx in range(x0, x1 + 1):
+    for q in range(ranges.shape[0]):
+        for ty in range(ranges[q, 2], ranges[q, 3] + 1):
+            for tx in range(ranges[q, 0], ranges[q, 1] + 1):
                 counts[ty * tiles_x + tx + 1] += 1
     offsets = np.cumsum(counts)
     fill = offsets[:-1].copy()
     items = np.empty(offsets[-1], dtype=np.int64)
-    for q in range(order.shape[0]):
-        i = order[q]
-        if np.isnan(screen[i, 0]):
-            continue
-        x0, x1, y0, y1 = _tile_range(screen, i, extent, tiles_x, tiles_y)
-        for ty in range(y0, y1 + 1):
-            for tx in range(x0, x1 + 1):
+    for q in range(ranges.shape[0]):
+        for ty in range(ranges[q, 2], ranges[q, 3] + 1):
+            for tx in range(ranges[q, 0], ranges[q, 1] + 1):
                 t = ty * tiles_x + tx
-                items[fill[t]] = i
+                items[fill[t]] = q
                 fill[t] += 1
     return offsets, items
 
 
+@nb.njit(cache=True)
+def bin_tiles(screen, order, width, height, extent):
+    """CSR lists of the particles (in ``order``) touching each tile; ``extent`` scales radius."""
+    tiles_x = (width + TILE - 1) // TILE
+    tiles_y = (height + TILE - 1) // TILE
+    ranges = np.empty((order.shape[0], 4), dtype=np.int64)
+    for q in range(order.shape[0]):
+        i = order[q]
+        if np.isnan(screen[i, 0]):
+            ranges[q, 0], ranges[q, 1], ranges[q, 2], ranges[q, 3] = 1, 0, 1, 0
+        else:
+            x0, x1, y0, y1 = _tile_range(screen, i, extent, tiles_x, tiles_y)
+            ranges[q, 0], ranges[q, 1], ranges[q, 2], ranges[q, 3] = x0, x1, y0, y1
+    offsets, items = bin_ranges(ranges, width, height)
+    return offsets, order[items]
+
+
 @nb.njit(parallel=True, cache=True, fastmath=True)
 def splat_shaded(screen, colors, radius, specular, offsets, items, width, height, light,
-                 image):
-    """Lit spheres with a depth buffer (Lambert + ambient + Blinn specular of per-particle
-    strength ``specular``), antialiased rims."""
+                 depth, image):
+    """Lit spheres with the depth buffer ``depth`` (h, w) (Lambert + ambient + Blinn
+    specular of per-particle strength ``specular``), antialiased rims."""
     tiles_x = (width + TILE - 1) // TILE
     tiles = offsets.shape[0] - 1
     for t in nb.prange(tiles):
         x_start, y_start = (t % tiles_x) * TILE, (t // tiles_x) * TILE
         x_stop, y_stop = min(x_start + TILE, width), min(y_start + TILE, height)
-        depth = np.full((TILE, TILE), np.inf)
+        near = np.full((TILE, TILE), np.inf)  # the tile's depths, in cache while it draws
         for q in range(offsets[t], offsets[t + 1]):
             i = items[q]
             px, py, z, r = screen[i, 0], screen[i, 1], screen[i, 2], max(screen[i, 3], 0.75)
@@ -99,9 +109,9 @@ def splat_shaded(screen, colors, radius, specular, offsets, items, width, height
                         continue
                     nz = np.sqrt(1.0 - d2)
                     zz = z - nz * radius[i]
-                    if zz >= depth[y - y_start, x - x_start]:
+                    if zz >= near[y - y_start, x - x_start]:
                         continue
-                    depth[y - y_start, x - x_start] = zz
+                    near[y - y_start, x - x_start] = zz
                     lambert = max(0.0, u * light[0] - v * light[1] + nz * light[2])
                     hx, hy, hz = light[0], light[1], light[2] + 1.0
                     hn = np.sqrt(hx * hx + hy * hy + hz * hz)
@@ -113,6 +123,9 @@ def splat_shaded(screen, colors, radius, specular, offsets, items, width, height
                     for c in range(3):
                         value = colors[i, c] * shade + specular[i] * spec
                         image[y, x, c] = rim * value + (1.0 - rim) * image[y, x, c]
+        for y in range(y_start, y_stop):
+            for x in range(x_start, x_stop):
+                depth[y, x] = near[y - y_start, x - x_start]
 
 
 @nb.njit(parallel=True, cache=True, fastmath=True)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -9,6 +10,7 @@ from numpy.typing import NDArray
 
 from motes.render import _kernels
 from motes.render.camera import Camera
+from motes.render.meshes import MeshLayer, WaterLook, draw_layers
 
 __all__ = ["SPECULAR", "FrameStyle", "Props", "colors_from_field", "render_frame"]
 
@@ -30,6 +32,14 @@ class Props:
 
     spheres: NDArray[np.float64]
     segments: NDArray[np.float64]
+
+    def inset(self, fraction: float) -> Props:
+        """The same props with every sphere's radius shrunk by ``fraction``: a sheet drawn
+        as triangles between nodes that rest on a sphere cuts chords through it, and the
+        inset (larger than the chords' sag) keeps the sphere beneath them."""
+        spheres = self.spheres.copy()
+        spheres[:, 3] *= 1.0 - fraction
+        return Props(spheres=spheres, segments=self.segments)
 
 LIGHT = np.array([-0.45, 0.55, 0.70]) / np.linalg.norm([-0.45, 0.55, 0.70])
 """Direction towards the light in camera coordinates (right, up, towards the viewer)."""
@@ -86,6 +96,8 @@ def render_frame(
     alpha: NDArray[np.float64] | None = None,
     props: Props | None = None,
     specular: NDArray[np.float64] | None = None,
+    meshes: Sequence[MeshLayer] = (),
+    water: WaterLook | None = None,
 ) -> NDArray[np.uint8]:
     """Draw one frame.
 
@@ -106,6 +118,10 @@ def render_frame(
     specular : ndarray, shape (n,), optional
         Highlight strength per particle in shaded mode (:data:`SPECULAR` by default; a wet porous
         sample is glossier than a dry one).
+    meshes : sequence of MeshLayer
+        Triangle meshes drawn after the spheres in the same depth buffer (shaded mode):
+        opaque sheets and solids, then water (:class:`WaterLook`, ``water``) over them.
+    water : WaterLook, optional
 
     Returns
     -------
@@ -131,13 +147,16 @@ def render_frame(
                      camera.focal, width, height, camera.projection == "orthographic", screen)
     image = np.empty((height, width, 3))
     image[:] = style.background
+    depth = np.full((height, width), np.inf)
     rgb = np.ascontiguousarray(colors, dtype=np.float64)
     weight = np.ones(n) if alpha is None else np.asarray(alpha, dtype=np.float64)
     identity = np.arange(n)
     if style.mode == "shaded":
         offsets, items = _kernels.bin_tiles(screen, identity, width, height, 1.0)
         _kernels.splat_shaded(screen, rgb, radii, np.ascontiguousarray(gloss), offsets, items,
-                              width, height, LIGHT, image)
+                              width, height, LIGHT, depth, image)
+        if meshes:
+            image = draw_layers(image, depth, meshes, camera, LIGHT, water or WaterLook())
     elif style.mode == "additive":
         offsets, items = _kernels.bin_tiles(screen, identity, width, height, 1.5)
         _kernels.splat_additive(screen, rgb * style.exposure, weight * style.intensity,

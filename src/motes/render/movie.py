@@ -2,10 +2,10 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, Protocol
 
 import numpy as np
 from numpy.typing import NDArray
@@ -13,9 +13,37 @@ from numpy.typing import NDArray
 from motes.io.runfile import FrameData, read_frame, run_info
 from motes.render.camera import Camera, frame_bounds
 from motes.render.frames import SPECULAR, FrameStyle, Props, colors_from_field, render_frame
+from motes.render.meshes import MeshLayer, WaterLook
 from motes.render.video import open_sink
 
-__all__ = ["MovieSettings", "frame_colors", "render_run", "render_still"]
+__all__ = ["MODES", "MovieSettings", "Scenery", "SceneryFactory", "frame_colors", "render_run",
+           "render_still"]
+
+MODES = ("shaded", "spheres", "additive", "alpha")
+"""``shaded`` draws surfaces where a run has them (water, cloth, bodies, the tank) and
+spheres for the rest; ``spheres`` draws every particle as a lit sphere."""
+
+
+class Scenery(Protocol):
+    """What of a run is drawn as surfaces (:func:`motes.scene.scenery.run_scenery`)."""
+
+    @property
+    def hidden(self) -> frozenset[str]:
+        """Models drawn only as surfaces, not as spheres."""
+
+    def spheres(self, frame: FrameData) -> NDArray[np.bool_]:
+        """Which of the frame's particles are still drawn as spheres, (n,)."""
+
+    def layers(self, frame: FrameData) -> Sequence[MeshLayer]:
+        """The frame's meshes."""
+
+
+SHEET_INSET = 0.01
+"""How much smaller collider spheres are drawn among surfaces (:meth:`Props.inset`): a
+cloth node 5 cm from the next resting on a 0.5 m sphere sags 0.1 % between them."""
+
+SceneryFactory = Callable[[Camera], "Scenery | None"]
+"""Builds a run's scenery for a camera (the tank's walls depend on where the eye is)."""
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -35,6 +63,8 @@ class MovieSettings:
     target: tuple[float, float, float] | None = None
     up: tuple[float, float, float] | None = None
     fov: float = 40.0
+    supersample: int = 1
+    """Draw at this many times the size and average down (antialiased triangle edges)."""
 
     @classmethod
     def from_scene(cls, render: dict[str, Any], **overrides: Any) -> MovieSettings:
@@ -111,8 +141,9 @@ def frame_colors(frame: FrameData, color_by: str, colormap: str,
 
 def make_camera(settings: MovieSettings, bounds: NDArray[np.float64], dim: int) -> Camera:
     """The camera of the settings, framed from ``bounds`` where not given."""
+    k = settings.supersample
     return frame_bounds(
-        bounds, dim, settings.width, settings.height, fov=settings.fov,
+        bounds, dim, k * settings.width, k * settings.height, fov=settings.fov,
         projection=settings.projection,
         position=None if settings.position is None else np.array(settings.position),
         target=None if settings.target is None else np.array(settings.target),
@@ -130,8 +161,13 @@ class _RunView:
     style: FrameStyle
     props: Props
 
+    scenery: Scenery | None = None
+    water: WaterLook | None = None
+    supersample: int = 1
+
     @classmethod
-    def of(cls, out: Path, settings: MovieSettings) -> _RunView:
+    def of(cls, out: Path, settings: MovieSettings,
+           scenery: SceneryFactory | None = None) -> _RunView:
         info = run_info(out)
         count = int(info["frame_count"])
         if count == 0:
@@ -140,12 +176,19 @@ class _RunView:
         props = Props(
             spheres=np.asarray(info.get("spheres", np.zeros((0, 4)))).reshape(-1, 4),
             segments=np.asarray(info.get("segments", np.zeros((0, 2, 3)))).reshape(-1, 2, 3))
-        return cls(count=count, fps=float(info["fps"]),
-                   camera=make_camera(settings, bounds, int(info["dim"])),
-                   style=FrameStyle(mode=settings.mode, background=settings.background,
+        camera = make_camera(settings, bounds, int(info["dim"]))
+        drawn = (scenery(camera) if scenery is not None and settings.mode == "shaded"
+                 else None)
+        return cls(count=count, fps=float(info["fps"]), camera=camera,
+                   style=FrameStyle(mode="shaded" if settings.mode == "spheres"
+                                    else settings.mode, background=settings.background,
                                     radius_scale=settings.radius_scale,
                                     exposure=settings.exposure),
-                   props=props)
+                   props=props if drawn is None else props.inset(SHEET_INSET),
+                   scenery=drawn,
+                   water=WaterLook.for_size(float(np.ptp(bounds, axis=0).max()),
+                                            pixels=settings.supersample),
+                   supersample=settings.supersample)
 
     def draw(self, frame: FrameData, settings: MovieSettings,
              limits: tuple[float, float] | None) -> NDArray[np.uint8]:
@@ -153,10 +196,18 @@ class _RunView:
         radius = frame.arrays.get("radius", np.full(colors.shape[0], 0.01))
         position, alpha = frame.arrays["position"], frame.arrays.get("alpha")
         gloss = np.full(position.shape[0], SPECULAR)
-        for model in frame.models.values():
+        hidden: frozenset[str] = frozenset()
+        layers: Sequence[MeshLayer] = ()
+        if self.scenery is not None:
+            keep = self.scenery.spheres(frame)
+            position, colors, radius = position[keep], colors[keep], radius[keep]
+            gloss = gloss[keep]
+            alpha = None if alpha is None else alpha[keep]
+            hidden, layers = self.scenery.hidden, self.scenery.layers(frame)
+        for name, model in frame.models.items():
             # Further models (porous bodies) draw in their own colours (darkened by
             # saturation), in the same depth buffer.
-            if "position" not in model or "color" not in model:
+            if "position" not in model or "color" not in model or name in hidden:
                 continue
             count = model["position"].shape[0]
             position = np.concatenate([position, model["position"]])
@@ -165,13 +216,22 @@ class _RunView:
             gloss = np.concatenate([gloss, model.get("gloss", np.full(count, SPECULAR))])
             if alpha is not None:
                 alpha = np.concatenate([alpha, np.ones(count)])
-        return render_frame(position, colors, radius, self.camera, self.style,
-                            alpha=alpha, props=self.props, specular=gloss)
+        image = render_frame(position, colors, radius, self.camera, self.style,
+                             alpha=alpha, props=self.props, specular=gloss, meshes=layers,
+                             water=self.water)
+        k = self.supersample
+        if k == 1:
+            return image
+        h, w = image.shape[0] // k, image.shape[1] // k
+        mean = image.reshape(h, k, w, k, 3).mean(axis=(1, 3))
+        return np.asarray(np.round(mean), dtype=np.uint8)
 
 
-def render_still(out: Path, settings: MovieSettings, index: int = -1) -> NDArray[np.uint8]:
-    """One frame of ``OUT/run.h5`` (the last by default) as an RGB image (h, w, 3)."""
-    view = _RunView.of(out, settings)
+def render_still(out: Path, settings: MovieSettings, index: int = -1,
+                 scenery: SceneryFactory | None = None) -> NDArray[np.uint8]:
+    """One frame of ``OUT/run.h5`` (the last by default) as an RGB image (h, w, 3);
+    ``scenery`` draws surfaces (shaded mode)."""
+    view = _RunView.of(out, settings, scenery)
     frame = read_frame(out, index % view.count)
     limits = (field_limits(frame, settings.color_by) if settings.color_by != "color"
               else None)
@@ -188,9 +248,11 @@ def movie_rate(fps: float) -> float:
 
 
 def render_run(out: Path, settings: MovieSettings, kind: str, *, path: Path | None = None,
-               progress: Callable[[int, int], None] | None = None) -> Path:
-    """Render every frame in ``OUT/run.h5`` to ``OUT/movie.<kind>`` (or ``path``)."""
-    view = _RunView.of(out, settings)
+               progress: Callable[[int, int], None] | None = None,
+               scenery: SceneryFactory | None = None) -> Path:
+    """Render every frame in ``OUT/run.h5`` to ``OUT/movie.<kind>`` (or ``path``);
+    ``scenery`` draws surfaces (shaded mode)."""
+    view = _RunView.of(out, settings, scenery)
     rate = movie_rate(view.fps)
     sink = open_sink(out, kind, rate)
     if path is not None:

@@ -4,7 +4,7 @@ mass.
 
 How to add a shape
 ------------------
-Write a frozen dataclass with ``dim`` and the five methods of :class:`Shape`, and add it to
+Write a frozen dataclass with ``dim`` and the six methods of :class:`Shape`, and add it to
 :data:`SHAPES`. Contacts use the hull points (with the ``margin`` around each: a sphere is
 its centre with a margin of its radius) against walls and other bodies' signed distance;
 :meth:`Shape.distance` may be the distance to the convex hull (meshes), so concave
@@ -22,6 +22,7 @@ from numpy.typing import NDArray
 from scipy.spatial import ConvexHull
 
 from motes.geometry.mesh import TriangleMesh, inside
+from motes.geometry.primitives import box_mesh, cylinder_mesh, sphere_mesh
 from motes.geometry.shell import lattice_shell
 from motes.rigid import mass
 from motes.rigid.mass import MassProperties
@@ -65,6 +66,9 @@ class Shape(Protocol):
 
     def reach(self) -> float:
         """Radius of a ball about the centre of mass holding the whole shape, m."""
+
+    def surface(self) -> TriangleMesh | None:
+        """Its closed outward triangle mesh for drawing and export (3-D; None in 2-D)."""
 
 
 @dataclass(frozen=True)
@@ -116,6 +120,9 @@ class Box:
     def reach(self) -> float:
         return 0.5 * float(np.linalg.norm(self.size))
 
+    def surface(self) -> TriangleMesh | None:
+        return box_mesh(self.size) if self.dim == 3 else None
+
 
 @dataclass(frozen=True)
 class Ball:
@@ -148,6 +155,9 @@ class Ball:
 
     def reach(self) -> float:
         return self.radius
+
+    def surface(self) -> TriangleMesh | None:
+        return sphere_mesh(self.radius) if self.dim == 3 else None
 
 
 @dataclass(frozen=True)
@@ -198,6 +208,9 @@ class Cylinder:
     def reach(self) -> float:
         return math.hypot(self.radius, 0.5 * self.height)
 
+    def surface(self) -> TriangleMesh | None:
+        return cylinder_mesh(self.radius, self.height)
+
 
 @dataclass(frozen=True)
 class MeshShape:
@@ -240,6 +253,9 @@ class MeshShape:
     def reach(self) -> float:
         return float(np.linalg.norm(self.mesh.vertices, axis=1).max())
 
+    def surface(self) -> TriangleMesh | None:
+        return self.mesh
+
 
 @dataclass(frozen=True)
 class Shifted:
@@ -272,6 +288,13 @@ class Shifted:
 
     def reach(self) -> float:
         return self.base.reach() + float(np.linalg.norm(self.offset))
+
+    def surface(self) -> TriangleMesh | None:
+        base = self.base.surface()
+        if base is None:
+            return None
+        return TriangleMesh(vertices=base.vertices + np.asarray(self.offset),
+                            triangles=base.triangles)
 
 
 SHAPES: dict[str, type] = {"box": Box, "sphere": Ball, "cylinder": Cylinder, "mesh": MeshShape}

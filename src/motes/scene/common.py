@@ -129,8 +129,10 @@ class CameraSettings(Strict):
 class RenderSettings(Strict):
     """``[render]``: how frames look."""
 
-    mode: Literal["shaded", "additive", "alpha"] = "shaded"
-    """shaded: lit spheres; additive: Reeves' point lights; alpha: smoke."""
+    mode: Literal["shaded", "spheres", "additive", "alpha"] = "shaded"
+    """shaded: surfaces where the run has them (3-D: the fluid as water, cloth as sheets,
+    bodies by their meshes, the tank's floor and far walls) and lit spheres for the rest;
+    spheres: every particle a lit sphere; additive: Reeves' point lights; alpha: smoke."""
     width: Annotated[int, Field(ge=16, le=8192, multiple_of=2)] = 960
     """Image width, pixels (even, for H.264)."""
     height: Annotated[int, Field(ge=16, le=8192, multiple_of=2)] = 540

@@ -69,11 +69,13 @@ def _still(folder: Path, render: dict[str, Any], width: int) -> None:
     import imageio.v3 as iio
 
     from motes.render.movie import MovieSettings, render_still
+    from motes.scene.scenery import scenery_factory
 
     aspect = float(render.get("height", 540)) / float(render.get("width", 960))
     height = max(16, 2 * round(width * aspect / 2))
     settings = MovieSettings.from_scene(render, width=width, height=height)
-    iio.imwrite(folder / STILL_FILE, render_still(folder, settings))
+    iio.imwrite(folder / STILL_FILE, render_still(
+        folder, settings, scenery=scenery_factory(folder, settings.color_by)))
 
 
 def run_task(scene_text: str, origin: str, spec: RunSpec, out_root: str,

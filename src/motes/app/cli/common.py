@@ -125,8 +125,11 @@ def finish(out: Path, render: MovieFormat, export: str | None, quiet: bool,
     """Render and export after a run or resume."""
     if render is not MovieFormat.none:
         from motes.render.movie import MovieSettings, render_run
+        from motes.scene.scenery import scenery_factory
 
-        path = render_run(out, MovieSettings.from_scene(render_settings), render.value)
+        settings = MovieSettings.from_scene(render_settings)
+        path = render_run(out, settings, render.value,
+                          scenery=scenery_factory(out, settings.color_by))
         if not quiet:
             typer.echo(f"wrote {path}")
     if export:
@@ -157,7 +160,26 @@ def stage_props(out: Path) -> Any:
     camera = make_camera(MovieSettings.from_scene(scene.render.model_dump(mode="json")),
                          np.asarray(info["bounds"], dtype=np.float64), dim)
     return StageProps(camera=(camera.position, camera.target, camera.up, camera.fov),
-                      segments=segments.reshape(-1, 2, 3), spheres=spheres.reshape(-1, 4))
+                      segments=segments.reshape(-1, 2, 3), spheres=spheres.reshape(-1, 4),
+                      surfaces=stage_surfaces(out, camera.position))
+
+
+def stage_surfaces(out: Path, eye: Any) -> Any:
+    """A frame's surfaces for the USD stage (the fluid's, cloth, bodies; the tank is the
+    stage's curves), or None for a run without any."""
+    from motes.io.export_usd import Surface
+    from motes.scene.scenery import run_scenery
+
+    scenery = run_scenery(out, eye)
+    if scenery is None:
+        return None
+
+    def surfaces(frame: Any) -> list[Surface]:
+        return [Surface(layer.name, layer.vertices, layer.triangles, layer.colors,
+                        water=layer.material == "water")
+                for layer in scenery.layers(frame) if layer.name != "tank"]
+
+    return surfaces
 
 
 def check_threads(threads: int | None) -> None:

@@ -120,7 +120,8 @@ def render_command(
         Path | None, typer.Option("-o", "--movie", help="Movie file to write.")
     ] = None,
     format: Annotated[MovieFormat, typer.Option(help="Movie format.")] = MovieFormat.mp4,
-    mode: Annotated[str | None, typer.Option(help="shaded, additive or alpha.")] = None,
+    mode: Annotated[str | None, typer.Option(
+        help="shaded (surfaces where the run has them), spheres, additive or alpha.")] = None,
     width: Annotated[int | None, typer.Option(help="Width in pixels (even).")] = None,
     height: Annotated[int | None, typer.Option(help="Height in pixels (even).")] = None,
     color_by: Annotated[str | None, typer.Option(help="color, speed, heading or a field.")] = None,
@@ -129,22 +130,30 @@ def render_command(
     exposure: Annotated[float | None, typer.Option(help="Brightness factor.")] = None,
     projection: Annotated[str | None, typer.Option(help="perspective or orthographic.")] = None,
     fov: Annotated[float | None, typer.Option(help="Vertical field of view, degrees.")] = None,
+    supersample: Annotated[int, typer.Option(
+        help="Draw N times larger and average down: smooth edges (1 to 4).")] = 1,
+    frame: Annotated[int | None, typer.Option(
+        help="Only this frame, as a PNG still (OUTPUT/still_NNNNNN.png or --movie); "
+             "negative counts from the end.")] = None,
 ) -> None:
     """Re-render a run from its run.h5 without simulating."""
     from motes.io.lock import output_lock
     from motes.io.runfile import run_info
-    from motes.render.movie import MovieSettings, render_run
+    from motes.render.movie import MODES, MovieSettings, render_run
     from motes.scene.load import parse_scene
+    from motes.scene.scenery import scenery_factory
 
     if format is MovieFormat.none:
         fail("--format none renders nothing; choose mp4, gif or png")
     for name, value in (("width", width), ("height", height)):
         if value is not None and (value < 16 or value > 8192 or value % 2):
             fail(f"--{name} must be an even number between 16 and 8192, got {value}")
-    if mode is not None and mode not in ("shaded", "additive", "alpha"):
-        fail(f"--mode must be shaded, additive or alpha, got {mode!r}")
+    if mode is not None and mode not in MODES:
+        fail(f"--mode must be one of {', '.join(MODES)}, got {mode!r}")
     if projection is not None and projection not in ("perspective", "orthographic"):
         fail(f"--projection must be perspective or orthographic, got {projection!r}")
+    if not 1 <= supersample <= 4:
+        fail(f"--supersample must be 1, 2, 3 or 4, got {supersample}")
     with user_errors():
         if not (output / "run.h5").exists():
             raise FileNotFoundError(f"{output}: no run.h5 (run a scene there first)")
@@ -157,15 +166,40 @@ def render_command(
         settings = MovieSettings.from_scene(
             scene.render.model_dump(mode="json"), mode=mode, width=width, height=height,
             color_by=color_by, colormap=colormap, radius_scale=radius_scale,
-            exposure=exposure, projection=projection, fov=fov)
+            exposure=exposure, projection=projection, fov=fov, supersample=supersample)
         if movie is not None:
             writable_file(movie)
         try:
             with output_lock(output):
-                path = render_run(output, settings, format.value, path=movie)
+                if frame is not None:
+                    path = write_still(output, settings, frame, movie)
+                else:
+                    path = render_run(output, settings, format.value, path=movie,
+                                      scenery=scenery_factory(output, settings.color_by))
         except KeyboardInterrupt:
             fail("interrupted; no movie written (the run is untouched)", code=130)
         typer.echo(f"wrote {path}")
+
+
+def write_still(output: Path, settings: Any, frame: int, path: Path | None) -> Path:
+    """Frame ``frame`` of the run as a PNG (written whole, then renamed into place)."""
+    import imageio.v3 as iio
+
+    from motes.io.atomic import atomic_path
+    from motes.io.runfile import run_info
+    from motes.render.movie import render_still
+    from motes.scene.scenery import scenery_factory
+
+    count = int(run_info(output)["frame_count"])
+    if not -count <= frame < count:
+        raise ValueError(f"--frame {frame}: the run has frames 0 to {count - 1}")
+    index = frame % count
+    target = path if path is not None else output / f"still_{index:06d}.png"
+    image = render_still(output, settings, index,
+                         scenery=scenery_factory(output, settings.color_by))
+    with atomic_path(target) as partial:
+        iio.imwrite(partial, image, extension=".png")
+    return target
 
 
 @app.command("export")

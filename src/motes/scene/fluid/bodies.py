@@ -18,10 +18,11 @@ from motes.rigid.rotation import euler_quaternion
 from motes.scene.fluid.body_spec import BodySpec
 from motes.scene.fluid.schema import FluidScene
 
-__all__ = ["SceneBodies", "scene_bodies"]
+__all__ = ["SceneBodies", "body_shape", "scene_bodies"]
 
 
-def _shape(spec: BodySpec, dim: int) -> Shape:
+def body_shape(spec: BodySpec, dim: int) -> Shape:
+    """The shape of a ``[[bodies]]`` entry, about its centre of mass."""
     if spec.shape == "box":
         assert spec.size is not None
         return Box(tuple(spec.size))
@@ -124,7 +125,7 @@ def scene_bodies(scene: FluidScene, gravity: NDArray[np.float64],
     dim, spacing = scene.dim, scene.fluid.spacing
     bodies, samples, volumes = [], [], []
     for spec in scene.bodies:
-        shape = _shape(spec, dim)
+        shape = body_shape(spec, dim)
         bodies.append(Body.of(shape, density=spec.density, mass=spec.mass, name=spec.name,
                               restitution=spec.restitution, friction=spec.friction,
                               dynamic=spec.dynamic,
