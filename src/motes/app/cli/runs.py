@@ -172,6 +172,8 @@ def render_command(
         try:
             with output_lock(output):
                 if frame is not None:
+                    from motes.app.stills import write_still
+
                     path = write_still(output, settings, frame, movie)
                 else:
                     path = render_run(output, settings, format.value, path=movie,
@@ -179,27 +181,6 @@ def render_command(
         except KeyboardInterrupt:
             fail("interrupted; no movie written (the run is untouched)", code=130)
         typer.echo(f"wrote {path}")
-
-
-def write_still(output: Path, settings: Any, frame: int, path: Path | None) -> Path:
-    """Frame ``frame`` of the run as a PNG (written whole, then renamed into place)."""
-    import imageio.v3 as iio
-
-    from motes.io.atomic import atomic_path
-    from motes.io.runfile import run_info
-    from motes.render.movie import render_still
-    from motes.scene.scenery import scenery_factory
-
-    count = int(run_info(output)["frame_count"])
-    if not -count <= frame < count:
-        raise ValueError(f"--frame {frame}: the run has frames 0 to {count - 1}")
-    index = frame % count
-    target = path if path is not None else output / f"still_{index:06d}.png"
-    image = render_still(output, settings, index,
-                         scenery=scenery_factory(output, settings.color_by))
-    with atomic_path(target) as partial:
-        iio.imwrite(partial, image, extension=".png")
-    return target
 
 
 @app.command("export")
