@@ -11,7 +11,7 @@ import warnings
 
 import typer
 
-from motes.app.cli import lab, runs, scenes, surface, validation  # noqa: F401  (register)
+from motes.app.cli import blender, lab, runs, scenes, surface, validation  # noqa: F401  (register)
 from motes.app.cli.app import app
 from motes.app.cli.common import fail
 

@@ -11,7 +11,7 @@ from motes.app.cli.app import app
 from motes.app.cli.common import fail, user_errors
 
 
-def _frames(text: str | None) -> range | None:
+def frames_option(text: str | None) -> range | None:
     """``A:B`` (B excluded) or ``A`` → a range; None for every frame."""
     if text is None:
         return None
@@ -44,13 +44,13 @@ def mesh_command(
     from motes.io.lock import output_lock
     from motes.surface import SurfaceSettings
 
-    chosen = _frames(frames)
+    chosen = frames_option(frames)
     with user_errors():
         settings = SurfaceSettings(kernel="anisotropic" if anisotropic else "isotropic",
                                    cube_size=resolution)
         if not (output / "run.h5").exists():
             raise FileNotFoundError(f"{output}: no run.h5 (run a scene there first)")
-        progress, stop = _bar(quiet)
+        progress, stop = progress_bar(quiet)
         try:
             with output_lock(output):
                 paths = mesh_run(output, settings, chosen, progress)
@@ -63,7 +63,7 @@ def mesh_command(
         typer.echo(f"wrote {len(paths)} meshes to {output / 'surface'}")
 
 
-def _bar(quiet: bool):  # type: ignore[no-untyped-def]
+def progress_bar(quiet: bool):  # type: ignore[no-untyped-def]
     if quiet:
         return None, None
     from rich.console import Console
