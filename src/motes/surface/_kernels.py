@@ -118,3 +118,57 @@ def colour_field(centre, transform, determinant, volume, order, zmin, zmax, orig
                     q = math.sqrt(u0 * u0 + u1 * u1 + u2 * u2)
                     if q < 2.0:
                         out[ix, iy, kz] += weight * _cubic(q)
+
+
+@nb.njit(parallel=True, cache=True)
+def smooth_vertices(vertices, starts, neighbours, weights, out):
+    """One weighted Laplacian step: ``v_i' = v_i + w_i (mean_j v_j − v_i)`` over the mesh
+    neighbours j of i (a gather, so independent of the thread count)."""
+    for i in nb.prange(vertices.shape[0]):
+        first, stop = starts[i], starts[i + 1]
+        if stop == first:
+            for c in range(3):
+                out[i, c] = vertices[i, c]
+            continue
+        for c in range(3):
+            total = 0.0
+            for q in range(first, stop):
+                total += vertices[neighbours[q], c]
+            out[i, c] = vertices[i, c] + weights[i] * (total / (stop - first) - vertices[i, c])
+
+
+@nb.njit(cache=True)
+def vertex_neighbours(triangles, n):
+    """CSR lists of each vertex's neighbours along the mesh's edges, each once, sorted.
+
+    Every triangle gives each of its corners the other two; a vertex's list is then sorted
+    and its repeats (an edge shared by two triangles) dropped.
+    """
+    counts = np.zeros(n + 1, dtype=np.int64)
+    for t in range(triangles.shape[0]):
+        for c in range(3):
+            counts[triangles[t, c] + 1] += 2
+    offsets = np.cumsum(counts)
+    fill = offsets[:-1].copy()
+    raw = np.empty(offsets[-1], dtype=np.int64)
+    for t in range(triangles.shape[0]):
+        for c in range(3):
+            v = triangles[t, c]
+            raw[fill[v]] = triangles[t, (c + 1) % 3]
+            raw[fill[v] + 1] = triangles[t, (c + 2) % 3]
+            fill[v] += 2
+    unique = np.zeros(n + 1, dtype=np.int64)
+    for v in range(n):
+        block = np.sort(raw[offsets[v]: offsets[v + 1]])
+        kept = 0
+        for q in range(block.shape[0]):
+            if q == 0 or block[q] != block[q - 1]:
+                raw[offsets[v] + kept] = block[q]
+                kept += 1
+        unique[v + 1] = kept
+    starts = np.cumsum(unique)
+    neighbours = np.empty(starts[-1], dtype=np.int64)
+    for v in range(n):
+        for q in range(unique[v + 1]):
+            neighbours[starts[v] + q] = raw[offsets[v] + q]
+    return starts, neighbours

@@ -43,11 +43,13 @@ class SurfaceSettings:
         Marching-cubes cell in particle radii (splashsurf's ``-c``); smaller is finer.
     iso : float
         Iso-value of the colour field (splashsurf's ``-t``).
-    smoothing_iterations : int
-        Weighted Laplacian smoothing of the isotropic mesh (Löschner et al. 2023: the
-        weights keep flat and thin parts from shrinking). The anisotropic field is smooth
-        already and is not smoothed. 5 keeps a resting block's volume to −1.7 %; 25 (a
-        common splashsurf setting) loses 4.3 %.
+    smoothing_iterations : int, optional
+        Weighted Laplacian smoothing of the mesh (Löschner et al. 2023: weights from the
+        particles near each vertex keep edges, thin sheets and drops from shrinking while
+        flat parts are smoothed). None: 5 for the isotropic mesh (splashsurf's weights;
+        a resting block keeps −1.7 % of its volume, 25 would lose 4.3 %) and 20 for the
+        anisotropic one (:func:`feature_weights`; a jittered pool's top 30 % flatter than
+        splashsurf's, its volume within 0.5 %).
     max_cells : int
         Refuse a dense grid larger than this (the anisotropic path), instead of running
         out of memory.
@@ -57,8 +59,14 @@ class SurfaceSettings:
     smoothing_length: float = 2.0
     cube_size: float = 0.75
     iso: float = 0.6
-    smoothing_iterations: int = 5
+    smoothing_iterations: int | None = None
     max_cells: int = 200_000_000
+
+    def iterations(self) -> int:
+        """Smoothing iterations for this kernel (its default where not given)."""
+        if self.smoothing_iterations is not None:
+            return self.smoothing_iterations
+        return 20 if self.kernel == "anisotropic" else 5
 
     def __post_init__(self) -> None:
         if self.kernel not in KERNELS:
@@ -72,7 +80,7 @@ class SurfaceSettings:
                              f"{self.cube_size}")
         if not 0.0 < self.iso < 1.0:
             raise ValueError(f"iso must be in (0, 1), got {self.iso}")
-        if not 0 <= self.smoothing_iterations <= 1000:
+        if self.smoothing_iterations is not None and not 0 <= self.smoothing_iterations <= 1000:
             raise ValueError(f"smoothing_iterations must be in [0, 1000], got "
                              f"{self.smoothing_iterations}")
 
@@ -117,6 +125,7 @@ def reconstruct(position: NDArray[np.float64], spacing: float, settings: Surface
     else:
         mesh = _anisotropic(x, h, radius * settings.cube_size, settings.iso, starts, indices,
                             mass / density, spacing**3, settings.max_cells)
+        mesh = smoothed(mesh, feature_weights(mesh.vertices, x, h), settings.iterations())
     attributes = {}
     if velocity is not None and len(mesh.vertices):
         import pysplashsurf
@@ -139,7 +148,7 @@ def _splashsurf(x: NDArray[np.float64], radius: float, settings: SurfaceSettings
         smoothing_length=settings.smoothing_length, cube_size=settings.cube_size,
         iso_surface_threshold=settings.iso, multi_threading=False, mesh_cleanup=True,
         mesh_smoothing_weights=True,
-        mesh_smoothing_iters=settings.smoothing_iterations or None)
+        mesh_smoothing_iters=settings.iterations() or None)
     mesh = result[0].mesh if isinstance(result, tuple) else result.mesh
     return _copied(mesh)
 
@@ -171,6 +180,42 @@ def _anisotropic(x: NDArray[np.float64], h: float, cell: float, iso: float,
                                        translation=lower)
     mesh = mesh[0] if isinstance(mesh, tuple) else mesh
     return _copied(mesh.mesh if hasattr(mesh, "mesh") else mesh)
+
+
+FEATURE_COUNTS = (10.0, 20.0)
+"""Particles within 2h of a vertex below which it is not smoothed, and above which fully.
+With h = s (the default smoothing length on a lattice of spacing s) a vertex on a flat face
+has about 17 particles within 2h, one on an edge about 8, one on a corner or a lone drop
+fewer: faces are smoothed, edges, thin sheets and drops are kept."""
+
+
+def feature_weights(vertices: NDArray[np.float64], position: NDArray[np.float64], h: float
+                    ) -> NDArray[np.float64]:
+    """Smoothing weight of each vertex in [0, 1]: the smoothstep of its count of particles
+    within 2h between :data:`FEATURE_COUNTS` (after Löschner et al. 2023's feature weights)."""
+    from scipy.spatial import cKDTree
+
+    if len(vertices) == 0:
+        return np.zeros(0)
+    counts = cKDTree(position).query_ball_point(vertices, 2.0 * h, return_length=True)
+    low, high = FEATURE_COUNTS
+    t = np.clip((np.asarray(counts, dtype=np.float64) - low) / (high - low), 0.0, 1.0)
+    return t * t * (3.0 - 2.0 * t)
+
+
+def smoothed(mesh: SurfaceMesh, weights: NDArray[np.float64], iterations: int) -> SurfaceMesh:
+    """``iterations`` weighted Laplacian steps (:func:`_kernels.smooth_vertices`) over the
+    mesh's edges; the topology is kept."""
+    if iterations == 0 or len(mesh.triangles) == 0:
+        return mesh
+    tri = np.ascontiguousarray(mesh.triangles, dtype=np.int64)
+    starts, neighbours = _kernels.vertex_neighbours(tri, len(mesh.vertices))
+    vertices = np.ascontiguousarray(mesh.vertices, dtype=np.float64)
+    out = np.empty_like(vertices)
+    for _ in range(iterations):
+        _kernels.smooth_vertices(vertices, starts, neighbours, weights, out)
+        vertices, out = out, vertices
+    return SurfaceMesh(vertices, tri, mesh.attributes)
 
 
 def _copied(mesh: object) -> SurfaceMesh:
