@@ -193,6 +193,7 @@ def test_sigterm_stops_at_a_frame_boundary_with_a_checkpoint(tmp_path):
     assert int(run_info(out)["frame_count"]) == done + 3
 
 
+@pytest.mark.slow  # 16 s (CI time)
 def test_ctrl_c_during_render_is_one_line_and_leaves_no_movie(tmp_path):
     import signal
 

@@ -93,7 +93,9 @@ def test_torque_free_tumbling_keeps_energy_and_angular_momentum_to_first_order()
     np.testing.assert_allclose(orders, 1.0, atol=0.25)
 
 
-@pytest.mark.parametrize(("axis", "flips"), [(0, False), (1, True), (2, False)])
+@pytest.mark.parametrize(("axis", "flips"), [
+    pytest.param(0, False, marks=pytest.mark.slow), (1, True),  # the stable two: slow set
+    pytest.param(2, False, marks=pytest.mark.slow)])
 def test_only_the_intermediate_axis_is_unstable(axis, flips):
     """Spin about each principal axis with a 1e-3 wobble: about the largest and smallest
     moments it stays; about the intermediate one it flips over (Dzhanibekov)."""

@@ -50,3 +50,29 @@ def test_what_cannot_be_meshed_is_one_line(tmp_path):
     run_scene(load_scene("bounce", ("simulation.frames=1",)), bounce)
     result = runner.invoke(app, ["mesh", str(bounce)])
     assert result.exit_code == 2 and "no fluid to mesh" in result.output, result.output
+
+
+def test_surface_while_running_writes_what_motes_mesh_would_and_resumes_identically(tmp_path):
+    from motes.app.runner import resume_run
+
+    scene = load_scene("dam-break-3d", (*COARSE, 'surface.kernel="anisotropic"'))
+    straight, part = tmp_path / "straight", tmp_path / "part"
+    run_scene(scene, straight)
+    run_scene(scene, part, frames=1)
+    resume_run(part, frames=2)
+    meshed = sorted((straight / "surface").glob("*.ply"))
+    assert [f.name for f in meshed] == ["000000.ply", "000001.ply", "000002.ply"]
+    during = [f.read_bytes() for f in meshed]
+    assert [(part / "surface" / f.name).read_bytes() for f in meshed] == during
+    result = runner.invoke(app, ["mesh", str(straight), "-q"])
+    assert result.exit_code == 0, result.output
+    assert [f.read_bytes() for f in meshed] == during  # motes mesh writes the same bytes
+
+
+def test_surface_is_refused_for_a_two_dimensional_fluid():
+    import pytest
+
+    from motes.scene.load import SceneError
+
+    with pytest.raises(SceneError, match="surface"):
+        load_scene("dam-break-2d", ('surface.kernel="isotropic"',))

@@ -176,7 +176,8 @@ def test_real_scheduler_survives_a_killed_worker(tmp_path):
 @pytest.mark.parametrize("kwargs, message", [
     ({"plot": "bad"}, "expected X:Y"),
     ({"plot": "count:polarization"}, "X must be a swept parameter"),
-    ({"scheduler": "tcp://127.0.0.1:1"}, "cannot reach the Dask scheduler"),
+    pytest.param({"scheduler": "tcp://127.0.0.1:1"}, "cannot reach the Dask scheduler",
+                 marks=pytest.mark.slow),  # 10 s of connection timeouts (CI time)
 ])
 def test_a_sweep_that_cannot_run_is_refused_before_it_writes_anything(kwargs, message,
                                                                        tmp_path):

@@ -16,6 +16,7 @@ from typing import Any
 import numpy as np
 
 from motes import __version__
+from motes.app.meshing import surface_writer
 from motes.io.checkpoint import file_digest, read_checkpoint, write_checkpoint
 from motes.io.diagnostics import DiagnosticsWriter
 from motes.io.runfile import RunFileWriter, frame_name
@@ -48,7 +49,7 @@ class RunResult:
 
 
 OUTPUTS = ("run.h5", "frames", "diagnostics.csv", "checkpoint.h5", "movie.mp4", "movie.gif",
-           "png", "export", "packed.h5")
+           "png", "export", "packed.h5", "surface", "cycles.mp4", "shot.blend")
 """What a run and its rendering and export write into an output folder (``--force``
 removes these, and nothing else)."""
 
@@ -149,7 +150,8 @@ def _check_conserved(world: World, name: str, first: float, now: float,
 
 def _drive(built: BuiltScene, scene_text: str, model: str, seed: int, out: Path,
            total_frames: int, keep_frames: int, progress: Progress | None,
-           inputs: dict[str, str]) -> RunResult:
+           inputs: dict[str, str],
+           surface: Callable[[int, dict[str, Any]], None] | None = None) -> RunResult:
     checkpoint_every = built.checkpoint_every
     rows = built.observables or World.diagnostics
     world = built.world
@@ -174,6 +176,8 @@ def _drive(built: BuiltScene, scene_text: str, model: str, seed: int, out: Path,
             _check_conserved(world, built.conserved, conserved_at_start[0],
                              float(row[built.conserved]), checkpoint)
         writer.write_arrays(world.frame, world.t, world.steps, arrays, frame_models(world))
+        if surface is not None:  # [surface]: the frame's mesh, beside it
+            surface(world.frame, arrays)
         diagnostics.add(row)
         if world.frame % checkpoint_every == 0 or world.frame == total_frames:
             write_checkpoint(checkpoint, world, scene_text, inputs)
@@ -217,7 +221,7 @@ def run_scene(loaded: LoadedScene, out: Path, *, frames: int | None = None,
     text = loaded.resolved_toml()
     inputs = {path: file_digest(Path(path)) for path in input_files(text)}
     return _drive(built, text, scene.model, scene.seed, out, total, keep_frames=0,
-                  progress=progress, inputs=inputs)
+                  progress=progress, inputs=inputs, surface=surface_writer(scene, out))
 
 
 def resume_run(out: Path, *, frames: int | None = None,
@@ -256,4 +260,4 @@ def resume_run(out: Path, *, frames: int | None = None,
     if total < done:
         raise ValueError(f"the run already has {done} frames; ask for more than that")
     return _drive(built, state["scene"], scene.model, scene.seed, out, total, keep_frames=done + 1,
-                  progress=progress, inputs=state["inputs"])
+                  progress=progress, inputs=state["inputs"], surface=surface_writer(scene, out))

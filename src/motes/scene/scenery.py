@@ -69,7 +69,7 @@ class Solid:
 @dataclass(frozen=True)
 class FluidSurface:
     """How a frame's fluid becomes a mesh: read from ``OUT/surface/NNNNNN.ply`` (written by
-    ``motes mesh``) where it exists, reconstructed otherwise."""
+    ``motes mesh`` or a scene's ``[surface]``) where it exists, reconstructed otherwise."""
 
     out: Path
     spacing: float

@@ -19,6 +19,7 @@ from motes.scene.common import (
 from motes.scene.fluid.body_spec import BodySpec
 from motes.scene.fluid.cloth_spec import ClothSpec
 from motes.scene.fluid.limits import box_count, check_cost, check_overlaps
+from motes.scene.fluid.surface_spec import SurfaceSpec
 
 if TYPE_CHECKING:
     from motes.scene.built import BuiltScene
@@ -251,6 +252,8 @@ class FluidScene(SceneBase):
     """Rigid bodies: they float, sink and collide, pushed by the water as they push it."""
     cloth: list[ClothSpec] = Field(default_factory=list)
     """Cloth the water pushes and that pushes it, optionally porous (3-D)."""
+    surface: SurfaceSpec | None = None
+    """Mesh the fluid's surface every frame while running (3-D)."""
     front_axis: Literal["x", "y", "z"] | None = None
     """Write the surge front (largest coordinate of any particle along this axis) as the
     ``front`` column of diagnostics.csv."""
@@ -319,6 +322,8 @@ class FluidScene(SceneBase):
                 raise ValueError(f"outflows[{k}]: upper must exceed lower on every axis")
         if self.meshes and self.dim != 3:
             raise ValueError("meshes need dim = 3")
+        if self.surface is not None and self.dim != 3:
+            raise ValueError("surface: surfaces are meshed for 3-D fluids; this scene is 2-D")
         for k, sheet in enumerate(self.cloth):
             if self.dim != 3:
                 raise ValueError(f"cloth[{k}]: cloth needs dim = 3")
