@@ -31,6 +31,14 @@ def porous_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
     return out
 
 
+@pytest.fixture(scope="session")
+def fluid_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A coarse 3-D dam break: a run whose fluid has a surface (the ``surface`` model)."""
+    out = tmp_path_factory.mktemp("view") / "dam"
+    run_scene(load_scene("dam-break-3d", ("fluid.spacing=0.1", "simulation.frames=1")), out)
+    return out
+
+
 def _serving(out: Path) -> Iterator[ViewerServer]:
     server = ViewerServer(out, "127.0.0.1", 0)
     server.start_background()
@@ -47,6 +55,11 @@ def viewer(small_run: Path) -> Iterator[ViewerServer]:
 @pytest.fixture
 def porous_viewer(porous_run: Path) -> Iterator[ViewerServer]:
     yield from _serving(porous_run)
+
+
+@pytest.fixture
+def fluid_viewer(fluid_run: Path) -> Iterator[ViewerServer]:
+    yield from _serving(fluid_run)
 
 
 class GrowingRun:

@@ -154,3 +154,18 @@ def test_keys_step_through_the_timeline(browser, viewer):
     _wait(browser, "return window.motesViewer.data.index === 11")
     keys.send_keys(Keys.HOME).perform()
     _wait(browser, "return window.motesViewer.data.index === 0")
+
+
+def test_the_fluid_surface_is_a_model_that_toggles(browser, fluid_viewer):
+    browser.get(fluid_viewer.url)
+    _wait(browser, "return window.motesViewer && window.motesViewer.ready")
+    _wait(browser, "return window.motesViewer.shown.surface !== undefined")
+    assert browser.execute_script("return window.motesViewer.shown.surface.triangles") > 100
+    browser.execute_script("document.querySelector('[data-model=particles]').click()")
+    time.sleep(0.2)
+    water = _drawn(_canvas(browser))
+    browser.execute_script("document.querySelector('[data-model=surface]').click()")
+    time.sleep(0.2)
+    nothing = _drawn(_canvas(browser))  # only the tank's edges are left
+    assert water.sum() - nothing.sum() > 2000
+    assert _console_errors(browser) == []

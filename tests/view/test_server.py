@@ -219,3 +219,35 @@ def test_idle_connections_are_closed(small_run):
     finally:
         server.shutdown()
         server.server_close()
+
+
+def test_a_fluid_run_serves_its_surface_as_a_closed_mesh(fluid_viewer, fluid_run):
+    from motes.surface import SurfaceMesh, SurfaceSettings, reconstruct
+
+    status, body = _get(fluid_viewer, "/api/info")
+    info = json.loads(body)
+    assert status == 200 and "surface" in info["models"]
+    assert info["model_info"]["surface"]["mesh"] is True
+    status, body = _get(fluid_viewer, "/api/surface/1")
+    assert status == 200
+    m, k, time = struct.unpack_from("<IId", body)
+    assert time == read_frame(fluid_run, 1).time
+    assert len(body) == 16 + 24 * m + 12 * k
+    vertices = np.frombuffer(body, "<f4", 3 * m, 16).reshape(m, 3)
+    normals = np.frombuffer(body, "<f4", 3 * m, 16 + 12 * m).reshape(m, 3)
+    corners = np.frombuffer(body, "<u4", 3 * k, 16 + 24 * m).reshape(k, 3).astype(np.int64)
+    mesh = SurfaceMesh(vertices.astype(np.float64), corners)
+    report = mesh.edge_report()
+    assert report["boundary"] == 0 and report["non_manifold"] == 0
+    np.testing.assert_allclose(np.linalg.norm(normals, axis=1), 1.0, atol=1e-5)
+    # The mesh the renderer would draw: the frame's particles reconstructed.
+    expected = reconstruct(read_frame(fluid_run, 1).arrays["position"], 0.1, SurfaceSettings())
+    assert k == len(expected.triangles)
+    assert _get(fluid_viewer, "/api/surface/9")[0] == 404
+
+
+def test_runs_without_a_fluid_have_no_surface(viewer):
+    status, body = _get(viewer, "/api/info")
+    assert status == 200
+    assert "surface" not in json.loads(body)["models"]
+    assert _get(viewer, "/api/surface/0")[0] == 404

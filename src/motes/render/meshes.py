@@ -20,7 +20,7 @@ from motes.render import _kernels
 from motes.render import _raster_kernels as _raster
 from motes.render.camera import Camera
 
-__all__ = ["MATERIALS", "MeshLayer", "WaterLook", "draw_layers"]
+__all__ = ["MATERIALS", "MeshLayer", "WaterLook", "draw_layers", "vertex_normals"]
 
 MATERIALS = ("opaque", "water")
 
@@ -96,6 +96,15 @@ class WaterLook:
                    refraction=14.0 * pixels)
 
 
+def vertex_normals(vertices: NDArray[np.float64], triangles: NDArray[np.int64]
+                   ) -> NDArray[np.float64]:
+    """Area-weighted unit vertex normals (m, 3) of an outward mesh."""
+    vertices = np.ascontiguousarray(vertices, dtype=np.float64)
+    out = np.empty_like(vertices)
+    _raster.vertex_normals(vertices, np.ascontiguousarray(triangles, dtype=np.int64), out)
+    return out
+
+
 def _prepared(layer: MeshLayer, camera: Camera, basis: NDArray[np.float64]
               ) -> tuple[NDArray[np.float64], NDArray[np.int64], NDArray[np.float64]]:
     """Screen coordinates (m, 4), triangles and camera-axis vertex normals of a layer."""
@@ -105,8 +114,7 @@ def _prepared(layer: MeshLayer, camera: Camera, basis: NDArray[np.float64]
     _kernels.project(vertices, np.zeros(len(vertices)), basis,
                      np.asarray(camera.position, float), camera.focal, camera.width,
                      camera.height, camera.projection == "orthographic", screen)
-    world = np.empty_like(vertices)
-    _raster.vertex_normals(vertices, triangles, world)
+    world = vertex_normals(vertices, triangles)
     normals = np.empty_like(world)
     _raster.to_camera(world, basis, normals)
     return screen, triangles, normals

@@ -30,7 +30,7 @@ from motes.render.tank import tank_layer
 from motes.rigid.rotation import quaternion_matrix
 from motes.surface import SurfaceSettings, reconstruct
 
-__all__ = ["Scenery", "run_scenery", "scenery_factory"]
+__all__ = ["FluidSurface", "Scenery", "fluid_surface", "run_scenery", "scenery_factory"]
 
 SHEET_GLOSS = 0.12
 """Highlight strength of dry cloth; a wet one adds up to :data:`WET_GLOSS` with its
@@ -235,6 +235,21 @@ def _fluid_scenery(scene: Any, out: Path, settings: SurfaceSettings) -> Scenery:
     fluid = FluidSurface(out, scene.fluid.spacing, scene.fluid.rest_density, settings)
     return Scenery(fluid=fluid, sheets=tuple(sheets), solids=tuple(solids),
                    hidden=frozenset(hidden))
+
+
+def fluid_surface(out: Path) -> FluidSurface | None:
+    """How the frames of the 3-D fluid run in ``out`` become surfaces (None for others)."""
+    from motes.scene.fluid.schema import FluidScene
+    from motes.scene.load import parse_scene
+
+    info = run_info(Path(out))
+    if int(info.get("dim", 3)) != 3 or "scene" not in info:  # written by hand, not a scene
+        return None
+    scene = parse_scene(str(info["scene"]), f"{out}/run.h5").scene
+    if not isinstance(scene, FluidScene):
+        return None
+    return FluidSurface(Path(out), scene.fluid.spacing, scene.fluid.rest_density,
+                        SurfaceSettings())
 
 
 def scenery_factory(out: Path, color_by: str = "color") -> Callable[[Camera], Scenery | None]:

@@ -28,8 +28,11 @@ import numpy as np
 from numpy.typing import NDArray
 
 from motes.io.runfile import read_arrays, read_frame, run_info
+from motes.render.meshes import vertex_normals
+from motes.scene.scenery import fluid_surface
 
-__all__ = ["MAX_REQUEST", "PARTICLES", "ViewerServer", "describe_run", "frame_payload", "serve"]
+__all__ = ["MAX_REQUEST", "PARTICLES", "SURFACE", "ViewerServer", "describe_run", "frame_payload",
+           "serve", "surface_payload"]
 
 MAX_REQUEST = 2048
 """Longest request target accepted, characters (anything longer is refused with 414)."""
@@ -51,11 +54,14 @@ STATIC = {"/": ("index.html", "text/html; charset=utf-8"),
 """The page's files: route → (file in motes/view/static, content type)."""
 
 FRAME_ROUTE = re.compile(r"^/api/frame/(\d{1,9})$")
+SURFACE_ROUTE = re.compile(r"^/api/surface/(\d{1,9})$")
 FIELD_NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]{0,63}$")
 DERIVED = ("speed", "heading")
 
 
 PARTICLES = "particles"
+SURFACE = "surface"
+"""The fluid's surface, a model of 3-D fluid runs drawn as a mesh (``/api/surface/<i>``)."""
 """The main model: the particles the simulation moves (frame arrays at the group's top)."""
 
 
@@ -87,6 +93,8 @@ def describe_run(out: Path) -> dict[str, Any]:
         for name, arrays in frame.models.items():
             if "position" in arrays and FIELD_NAME.match(name):
                 models[name] = _model_description(arrays)
+        if fluid_surface(out) is not None and SURFACE not in models:
+            models[SURFACE] = {"particles": 0, "radius": None, "fields": [], "mesh": True}
     main = models.get(PARTICLES, {"particles": 0, "radius": None, "fields": []})
     bounds = np.asarray(info.get("bounds", np.zeros((2, 3))), dtype=float).tolist()
     segments = np.asarray(info.get("segments", np.zeros((0, 2, 3))), dtype=float).reshape(-1, 2, 3)
@@ -139,6 +147,24 @@ def frame_payload(out: Path, index: int, field: str, model: str = PARTICLES) -> 
     np.frombuffer(body, np.float32, 3 * n, 16).reshape(n, 3)[:, : position.shape[1]] = position
     np.frombuffer(body, np.float32, channels * n, 16 + 12 * n).reshape(n, channels)[:] = values
     return bytes(body)
+
+
+def surface_payload(out: Path, index: int) -> bytes:
+    """Frame ``index``'s fluid surface as bytes: ``uint32 vertices, uint32 triangles,
+    float64 time``, then the vertices' float32 positions and unit normals (3 each), then
+    the triangles' uint32 corners (3 each). Raises KeyError for a run with no fluid
+    surface. The mesh is ``OUT/surface/NNNNNN.ply`` where there is one, else meshed now."""
+    surface = fluid_surface(out)
+    if surface is None:
+        raise KeyError(SURFACE)
+    frame = read_frame(out, index)
+    vertices, triangles = surface.mesh(frame)
+    normals = vertex_normals(vertices, triangles) if len(triangles) else vertices
+    m, k = len(vertices), len(triangles)
+    head = struct.pack("<IId", m, k, frame.time)
+    return b"".join([head, np.asarray(vertices, "<f4").tobytes(),
+                     np.asarray(normals, "<f4").tobytes(),
+                     np.asarray(triangles, "<u4").tobytes()])
 
 
 def read_diagnostics(out: Path) -> dict[str, list[float | None]]:
@@ -247,6 +273,8 @@ class _Handler(BaseHTTPRequestHandler):
                 self._send(HTTPStatus.OK, body, "application/json")
             elif (match := FRAME_ROUTE.match(route)) is not None:
                 self._frame(int(match.group(1)), query)
+            elif (match := SURFACE_ROUTE.match(route)) is not None:
+                self._surface(int(match.group(1)))
             else:
                 self._error(HTTPStatus.NOT_FOUND, "no such page")
         except (OSError, KeyError, ValueError) as error:
@@ -266,6 +294,19 @@ class _Handler(BaseHTTPRequestHandler):
             body = frame_payload(self.server.out, index, field, model)
         except KeyError:
             self._error(HTTPStatus.NOT_FOUND, f"no field {field!r} of model {model!r}")
+            return
+        self._send(HTTPStatus.OK, body, "application/octet-stream")
+
+
+    def _surface(self, index: int) -> None:
+        count = int(run_info(self.server.out).get("frame_count", 0))
+        if index >= count:
+            self._error(HTTPStatus.NOT_FOUND, f"frame {index} does not exist ({count} frames)")
+            return
+        try:
+            body = surface_payload(self.server.out, index)
+        except KeyError:
+            self._error(HTTPStatus.NOT_FOUND, "this run has no fluid surface")
             return
         self._send(HTTPStatus.OK, body, "application/octet-stream")
 

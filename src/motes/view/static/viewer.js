@@ -53,6 +53,24 @@ const LINE_FRAGMENT = `#version 300 es
 precision mediump float; out vec4 outColor;
 void main() { outColor = vec4(0.55, 0.6, 0.68, 1.0); }`;
 
+// The fluid's surface (a model with "mesh" in its info): lit, see-through water.
+const MESH_VERTEX = `#version 300 es
+in vec3 position; in vec3 normal; uniform mat4 view; uniform mat4 projection;
+out vec3 vNormal;
+void main() { gl_Position = projection * view * vec4(position, 1.0); vNormal = mat3(view) * normal; }`;
+const MESH_FRAGMENT = `#version 300 es
+precision mediump float;
+in vec3 vNormal; out vec4 outColor;
+void main() {
+  vec3 n = normalize(vNormal);
+  if (!gl_FrontFacing) n = -n;
+  float diffuse = abs(dot(n, vec3(0.3946, 0.5919, 0.6905)));
+  float facing = abs(n.z), rim = 1.0 - facing, r2 = rim * rim;
+  float d2 = diffuse * diffuse, d4 = d2 * d2, d8 = d4 * d4, d16 = d8 * d8;
+  vec3 water = vec3(0.10, 0.36, 0.55) * (0.35 + 0.65 * diffuse) + 0.5 * d16 * d16;
+  outColor = vec4(water + 0.25 * r2 * r2, 0.55 + 0.35 * r2);
+}`;
+
 const AHEAD = 4;  // frames requested ahead of the playhead while playing
 // Frames (of all models) kept for scrubbing back and forth: up to this many bytes, but
 // never fewer than the frames in flight (a 10⁶-particle frame is 16 MB, a 10⁴ one 160 kB).
@@ -103,7 +121,26 @@ function uploadLines(lines) {
   lineCount = lines.length * 2;
 }
 
-const gpu = {};  // model → { position, color, vao }
+const meshProgram = link(MESH_VERTEX, MESH_FRAGMENT);
+const isMesh = (model) => Boolean((state.info.model_info[model] || {}).mesh);
+
+const gpu = {};  // model → { position, color, vao } (a mesh: position, normal, index, vao)
+function meshBuffersOf(model) {
+  if (!gpu[model]) {
+    const made = { position: gl.createBuffer(), normal: gl.createBuffer(), index: gl.createBuffer(),
+      vao: gl.createVertexArray() };
+    gl.bindVertexArray(made.vao);
+    for (const name of ["position", "normal"]) {
+      const location = gl.getAttribLocation(meshProgram, name);
+      gl.bindBuffer(gl.ARRAY_BUFFER, made[name]);
+      gl.enableVertexAttribArray(location);
+      gl.vertexAttribPointer(location, 3, gl.FLOAT, false, 0, 0);
+    }
+    gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, made.index);
+    gpu[model] = made;
+  }
+  return gpu[model];
+}
 function buffersOf(model) {
   if (!gpu[model]) {
     const made = { position: gl.createBuffer(), color: gl.createBuffer(), vao: gl.createVertexArray() };
@@ -168,6 +205,16 @@ function colors(data) {
   return out;
 }
 
+// A surface: uint32 vertices m, uint32 triangles k, float64 time, m×3 float32 positions,
+// m×3 float32 normals, k×3 uint32 corners.
+function decodeMesh(buffer, index, model) {
+  const head = new DataView(buffer);
+  const m = head.getUint32(0, true), k = head.getUint32(4, true);
+  return { index, model, mesh: true, n: m, triangles: k, time: head.getFloat64(8, true),
+    positions: new Float32Array(buffer, 16, m * 3), normals: new Float32Array(buffer, 16 + 12 * m, m * 3),
+    corners: new Uint32Array(buffer, 16 + 24 * m, k * 3) };
+}
+
 function decode(buffer, index, model, field) {
   const head = new DataView(buffer);
   const n = head.getUint32(0, true), channels = head.getUint32(4, true);
@@ -189,16 +236,17 @@ function trim() {
 // One frame of one model, fetched once: { data (null until it arrives), bytes, promise }.
 // The cache is least-recently-used; dropping an entry still in flight only costs a refetch.
 function request(index, model) {
-  const field = fieldOf(model), key = `${index}:${model}:${field}`;
+  const mesh = isMesh(model), field = mesh ? "mesh" : fieldOf(model), key = `${index}:${model}:${field}`;
   let entry = state.cache.get(key);
   if (entry) { state.cache.delete(key); state.cache.set(key, entry); return entry; }
   entry = { data: null, bytes: 0, promise: null };
-  const target = `api/frame/${index}?field=${encodeURIComponent(field)}&model=${encodeURIComponent(model)}`;
+  const target = mesh ? `api/surface/${index}`
+    : `api/frame/${index}?field=${encodeURIComponent(field)}&model=${encodeURIComponent(model)}`;
   entry.promise = fetch(target).then((response) => {
     if (!response.ok) throw new Error(`frame ${index} of ${model}: HTTP ${response.status}`);
     return response.arrayBuffer();
   }).then((buffer) => {
-    entry.data = decode(buffer, index, model, field);
+    entry.data = mesh ? decodeMesh(buffer, index, model) : decode(buffer, index, model, field);
     entry.bytes = buffer.byteLength;
     trim();
     return entry.data;
@@ -212,6 +260,18 @@ const visibleModels = () => state.info.models.filter((model) => state.visible[mo
 const requests = (index) => visibleModels().map((model) => request(index, model));
 
 function upload(data) {
+  if (data.mesh) {
+    const buffers = meshBuffersOf(data.model);
+    gl.bindVertexArray(buffers.vao);
+    gl.bindBuffer(gl.ARRAY_BUFFER, buffers.position);
+    gl.bufferData(gl.ARRAY_BUFFER, data.positions, gl.DYNAMIC_DRAW);
+    gl.bindBuffer(gl.ARRAY_BUFFER, buffers.normal);
+    gl.bufferData(gl.ARRAY_BUFFER, data.normals, gl.DYNAMIC_DRAW);
+    gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, buffers.index);
+    gl.bufferData(gl.ELEMENT_ARRAY_BUFFER, data.corners, gl.DYNAMIC_DRAW);
+    state.shown[data.model] = data;
+    return;
+  }
   const buffers = buffersOf(data.model);
   gl.bindBuffer(gl.ARRAY_BUFFER, buffers.position);
   gl.bufferData(gl.ARRAY_BUFFER, data.positions, gl.DYNAMIC_DRAW);
@@ -287,11 +347,27 @@ function draw() {
   gl.uniform1f(where("scale"), m.scale * ratio);
   for (const model of visibleModels()) {
     const data = state.shown[model];
-    if (!data) continue;
+    if (!data || data.mesh) continue;
     const radius = (state.info.model_info[model] || {}).radius || state.info.radius;
     gl.uniform1f(where("pointSize"), 2 * radius * state.size);
     gl.bindVertexArray(buffersOf(model).vao);
     gl.drawArrays(gl.POINTS, 0, data.n);
+  }
+  // Surfaces last, blended over what is behind them, without hiding each other.
+  const meshes = visibleModels().filter((model) => state.shown[model] && state.shown[model].mesh);
+  if (meshes.length) {
+    gl.useProgram(meshProgram);
+    gl.uniformMatrix4fv(gl.getUniformLocation(meshProgram, "view"), false, m.view);
+    gl.uniformMatrix4fv(gl.getUniformLocation(meshProgram, "projection"), false, m.projection);
+    gl.enable(gl.BLEND);
+    gl.blendFunc(gl.SRC_ALPHA, gl.ONE_MINUS_SRC_ALPHA);
+    gl.depthMask(false);
+    for (const model of meshes) {
+      gl.bindVertexArray(meshBuffersOf(model).vao);
+      gl.drawElements(gl.TRIANGLES, 3 * state.shown[model].triangles, gl.UNSIGNED_INT, 0);
+    }
+    gl.depthMask(true);
+    gl.disable(gl.BLEND);
   }
   state.draws += 1;
 }
@@ -455,7 +531,8 @@ async function main() {
     const [low, high] = state.info.bounds;
     state.info.radius = state.info.radius || 0.004 * (Math.hypot(...high.map((v, k) => v - low[k])) || 1);
     await show(0);
-    const counts = state.info.models.map((m) => `${((state.info.model_info[m] || {}).particles || 0).toLocaleString()} ${m === "particles" ? "particles" : `${m} samples`}`);
+    const counts = state.info.models.map((m) => isMesh(m) ? "the fluid's surface"
+      : `${((state.info.model_info[m] || {}).particles || 0).toLocaleString()} ${m === "particles" ? "particles" : `${m} samples`}`);
     $("status").textContent = `${counts.join(", ")}, ${state.info.frames} frames`;
   }
   state.ready = true;
