@@ -190,12 +190,16 @@ def test_usd_is_one_valid_stage_with_a_prim_per_model(porous_folder):
     assert paths == {"/motes": "Xform", "/motes/particles": "Points", "/motes/porous": "Points",
                      "/motes/camera": "Camera", "/motes/tank": "BasisCurves",
                      "/motes/surfaces": "Scope", "/motes/surfaces/water": "Mesh",
-                     "/motes/surfaces/porous_0": "Mesh", "/motes/materials": "Scope",
+                     "/motes/surfaces/porous_0": "Mesh", "/motes/surfaces/tank_walls": "Mesh",
+                     "/motes/materials": "Scope",
                      "/motes/materials/water": "Material",
                      "/motes/materials/water/surface": "Shader"}
     registry = UsdValidation.ValidationRegistry()
     errors = UsdValidation.ValidationContext(registry.GetOrLoadAllValidators()).Validate(stage)
     assert [e.GetMessage() for e in errors] == []
+    walls = UsdGeom.Mesh(stage.GetPrimAtPath("/motes/surfaces/tank_walls"))
+    assert len(walls.GetFaceVertexCountsAttr().Get(0)) == 12  # soak's tank has a lid: 6 faces
+    assert walls.GetPointsAttr().GetNumTimeSamples() == 1  # static: written once
     porous = UsdGeom.Points(stage.GetPrimAtPath("/motes/porous"))
     assert porous.GetPointsAttr().GetNumTimeSamples() == 1  # static: written once
     fluid = UsdGeom.Points(stage.GetPrimAtPath("/motes/particles"))

@@ -94,6 +94,7 @@ class Scenery:
     """Everything of a run that is drawn as a surface (see the module docstring)."""
 
     tank: MeshLayer | None = None
+    container: TriangleMesh | None = None
     fluid: FluidSurface | None = None
     sheets: tuple[Sheet, ...] = ()
     solids: tuple[Solid, ...] = ()
@@ -168,6 +169,18 @@ def _solid_layer(solid: Solid, frame: FrameData) -> MeshLayer | None:
             gloss = samples["gloss"][nearest]
     return MeshLayer(vertices, solid.mesh.triangles, colors=colors, gloss=gloss,
                      name=solid.name)
+
+
+def _container(bounds: NDArray[np.float64], open_top: bool) -> TriangleMesh:
+    """The whole tank as a box mesh (its lid left out when it is open), for exports."""
+    from motes.geometry.primitives import box_mesh
+
+    lower, upper = np.asarray(bounds, dtype=np.float64)
+    box = box_mesh(upper - lower)
+    triangles = box.triangles
+    if open_top:  # box_mesh's +z face is its sixth quad: triangles 5 and 11
+        triangles = np.delete(triangles, [5, 11], axis=0)
+    return TriangleMesh(vertices=box.vertices + 0.5 * (lower + upper), triangles=triangles)
 
 
 def _grid_triangles(counts: tuple[int, int]) -> NDArray[np.int64]:
@@ -275,7 +288,10 @@ def run_scenery(out: Path, eye: NDArray[np.float64], settings: SurfaceSettings |
         scenery = _fluid_scenery(scene, out, settings or SurfaceSettings())
         bounds = (np.array([scene.container.lower, scene.container.upper])
                   if scene.container is not None else np.asarray(info["bounds"]))
-        return Scenery(tank=tank_layer(bounds, eye), fluid=scenery.fluid if fluid else None,
+        container = (_container(bounds, scene.container.open_top)
+                     if scene.container is not None else None)
+        return Scenery(tank=tank_layer(bounds, eye), container=container,
+                       fluid=scenery.fluid if fluid else None,
                        sheets=scenery.sheets, solids=scenery.solids, hidden=scenery.hidden)
     if isinstance(scene, ParticleScene):
         sheets = _particle_sheets(scene)

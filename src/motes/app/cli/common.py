@@ -165,8 +165,8 @@ def stage_props(out: Path) -> Any:
 
 
 def stage_surfaces(out: Path, eye: Any) -> Any:
-    """A frame's surfaces for the USD stage (the fluid's, cloth, bodies; the tank is the
-    stage's curves), or None for a run without any."""
+    """A frame's surfaces for the USD stage (the fluid's, cloth, bodies, the whole tank as
+    a box open at the top where it is), or None for a run without any."""
     from motes.io.export_usd import Surface
     from motes.scene.scenery import run_scenery
 
@@ -174,10 +174,13 @@ def stage_surfaces(out: Path, eye: Any) -> Any:
     if scenery is None:
         return None
 
+    tank = ([] if scenery.container is None else
+            [Surface("tank_walls", scenery.container.vertices, scenery.container.triangles)])
+
     def surfaces(frame: Any) -> list[Surface]:
-        return [Surface(layer.name, layer.vertices, layer.triangles, layer.colors,
-                        water=layer.material == "water")
-                for layer in scenery.layers(frame) if layer.name != "tank"]
+        return tank + [Surface(layer.name, layer.vertices, layer.triangles, layer.colors,
+                               water=layer.material == "water")
+                       for layer in scenery.layers(frame) if layer.name != "tank"]
 
     return surfaces
 
