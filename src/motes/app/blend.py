@@ -33,7 +33,12 @@ from motes.render.meshes import MeshLayer
 from motes.render.movie import MovieSettings, make_camera
 from motes.scene.scenery import Scenery, run_scenery
 
-__all__ = ["BlendSummary", "blender_available", "render_blend", "write_blend"]
+__all__ = ["COLOR_ATTRIBUTE", "BlendSummary", "blender_available", "render_blend",
+           "write_blend"]
+
+COLOR_ATTRIBUTE = "motes_color"
+"""The per-vertex (and per-point) colour attribute: Cycles' Attribute node finds no
+attribute named ``color`` (everything renders black), so it has a name of its own."""
 
 
 @contextlib.contextmanager
@@ -96,7 +101,7 @@ def _materials(bpy: Any) -> dict[str, Any]:
     def painted(source: str) -> Callable[[Any, Any], None]:
         def build(bsdf: Any, nodes: Any) -> None:
             attribute = nodes.new("ShaderNodeAttribute")
-            attribute.attribute_name = "motes_color"
+            attribute.attribute_name = COLOR_ATTRIBUTE
             attribute.attribute_type = source
             material_tree = bsdf.id_data
             material_tree.links.new(attribute.outputs["Color"], bsdf.inputs["Base Color"])
@@ -124,7 +129,7 @@ def _mesh_object(bpy: Any, name: str, layer: MeshLayer, material: Any, collectio
     if layer.colors is not None and len(vertices):
         colors = np.ones((len(vertices), 4), dtype=np.float32)
         colors[:, :3] = layer.colors
-        attribute = mesh.color_attributes.new("motes_color", "FLOAT_COLOR", "POINT")
+        attribute = mesh.color_attributes.new(COLOR_ATTRIBUTE, "FLOAT_COLOR", "POINT")
         attribute.data.foreach_set("color", colors.ravel())
     mesh.materials.append(material)
     obj = bpy.data.objects.new(name, mesh)
@@ -139,7 +144,8 @@ def _spheres_object(bpy: Any, name: str, position: NDArray[np.float64],
     mesh = bpy.data.meshes.new(name)
     mesh.vertices.add(len(position))
     mesh.vertices.foreach_set("co", position.astype(np.float32).ravel())
-    for key, values, kind in (("radius", radius, "FLOAT"), ("motes_color", colors, "FLOAT_COLOR")):
+    for key, values, kind in (("radius", radius, "FLOAT"),
+                              (COLOR_ATTRIBUTE, colors, "FLOAT_COLOR")):
         attribute = mesh.attributes.new(key, kind, "POINT")
         if kind == "FLOAT":
             attribute.data.foreach_set("value", values.astype(np.float32))

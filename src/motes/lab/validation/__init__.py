@@ -30,6 +30,7 @@ from motes.lab.validation.lennard_jones import (
 )
 from motes.lab.validation.porous import CapillaryRise, PondedSlab, Sorptivity
 from motes.lab.validation.rigid import IncLineFriction, MeshInertia, TorqueFreeTumbling
+from motes.lab.validation.surfaces import SurfaceVolume
 
 __all__ = ["CASES", "Figure", "Outcome", "Series", "UnavailableError", "ValidationCase"]
 
@@ -40,5 +41,6 @@ CASES: dict[str, type[ValidationCase]] = {case.name: case for case in (
     Sorptivity, PondedSlab, CapillaryRise,
     VicsekTransition,
     TorqueFreeTumbling, IncLineFriction, MeshInertia,
+    SurfaceVolume,
 )}
 """Every validation case by name, in report order."""
