@@ -41,7 +41,7 @@ def test_a_head_on_collision_follows_newtons_law_of_restitution(restitution, dim
     assert gap > -1e-9
 
 
-@pytest.mark.parametrize("dim", [2, 3])
+@pytest.mark.parametrize("dim", [2, pytest.param(3, marks=pytest.mark.slow)])  # 12 s in 3-D
 def test_a_stack_of_boxes_on_the_floor_stays_at_rest(dim):
     size = (0.3, 0.2, 0.1)[-dim:] if dim == 3 else (0.3, 0.1)
     height = size[-1]
@@ -60,8 +60,11 @@ def test_a_stack_of_boxes_on_the_floor_stays_at_rest(dim):
     assert np.abs(stack.velocity).max() < 1e-9 and np.abs(stack.angular_velocity).max() < 1e-9
 
 
-@pytest.mark.parametrize("restitution", [0.5, pytest.param(0.8, marks=pytest.mark.slow)])
+@pytest.mark.parametrize("restitution", [pytest.param(0.5, marks=pytest.mark.slow),
+                                         pytest.param(0.8, marks=pytest.mark.slow)])
 def test_a_ball_dropped_on_a_fixed_cylinder_rebounds_to_restitution_squared(restitution):
+    # Both in the slow set (CI time, 13 s each): the ball on the floor (tests/rigid/
+    # test_contact.py) keeps the 0.5 rebound in CI.
     radius, drop = 0.05, 0.5
     top = 0.1  # the cylinder's top face, 0.2 m tall centred at z = 0
     ball = Body.of(Ball(radius), density=1000.0, restitution=restitution, friction=0.0)
