@@ -52,6 +52,7 @@ def _coupling(world):
     return next(c for c in world.couplings if isinstance(c, ClothFluid))
 
 
+@pytest.mark.slow  # 11 s (CI time); the towel's scene tests keep cloth and water coupled in CI
 def test_a_cloth_dam_feels_the_hydrostatic_thrust():
     pins = ", ".join(f"[{i}, {j}]" for i in range(16) for j in range(21))
     built = parse_scene(DAM % pins, "dam").scene.build()

@@ -49,7 +49,8 @@ def _momenta(water, disc):
     return linear, angular
 
 
-@pytest.mark.parametrize("solver", [DFSPH(), WCSPH(sound_speed=20.0)], ids=["dfsph", "wcsph"])
+@pytest.mark.parametrize("solver", [pytest.param(DFSPH(), marks=pytest.mark.slow),  # 14 s
+                                    WCSPH(sound_speed=20.0)], ids=["dfsph", "wcsph"])
 def test_fluid_and_a_free_body_keep_their_momentum(solver):
     world, water, disc = _world(solver)
     linear0, angular0 = _momenta(water, disc)
