@@ -208,7 +208,9 @@ def _particle_sheets(scene: Any) -> list[Sheet]:
     return sheets
 
 
-def _fluid_scenery(scene: Any, out: Path, settings: SurfaceSettings) -> Scenery:
+def _fluid_parts(scene: Any, out: Path
+                 ) -> tuple[tuple[Sheet, ...], tuple[Solid, ...], frozenset[str]]:
+    """A fluid scene's sheets, solids, and the models they replace as spheres."""
     from motes.scene.fluid.bodies import body_shape
 
     sheets: list[Sheet] = []
@@ -245,9 +247,13 @@ def _fluid_scenery(scene: Any, out: Path, settings: SurfaceSettings) -> Scenery:
                             name=f"mesh_{index}"))
     hidden = {sheet.model for sheet in sheets if sheet.model} | {
         solid.painted for solid in solids if solid.painted}
-    fluid = FluidSurface(out, scene.fluid.spacing, scene.fluid.rest_density, settings)
-    return Scenery(fluid=fluid, sheets=tuple(sheets), solids=tuple(solids),
-                   hidden=frozenset(hidden))
+    if any(spec.mesh is None for spec in scene.porous):
+        hidden.discard("porous")  # a porous box has no mesh: its samples stay spheres
+    return tuple(sheets), tuple(solids), frozenset(hidden)
+
+
+def _surface_of(scene: Any, out: Path, settings: SurfaceSettings) -> FluidSurface:
+    return FluidSurface(Path(out), scene.fluid.spacing, scene.fluid.rest_density, settings)
 
 
 def fluid_surface(out: Path) -> FluidSurface | None:
@@ -261,8 +267,7 @@ def fluid_surface(out: Path) -> FluidSurface | None:
     scene = parse_scene(str(info["scene"]), f"{out}/run.h5").scene
     if not isinstance(scene, FluidScene):
         return None
-    return FluidSurface(Path(out), scene.fluid.spacing, scene.fluid.rest_density,
-                        SurfaceSettings())
+    return _surface_of(scene, out, SurfaceSettings())
 
 
 def scenery_factory(out: Path, color_by: str = "color") -> Callable[[Camera], Scenery | None]:
@@ -285,15 +290,16 @@ def run_scenery(out: Path, eye: NDArray[np.float64], settings: SurfaceSettings |
         return None
     scene = parse_scene(str(info["scene"]), f"{out}/run.h5").scene
     if isinstance(scene, FluidScene):
-        scenery = _fluid_scenery(scene, out, settings or SurfaceSettings())
+        sheets, solids, hidden = _fluid_parts(scene, out)
         bounds = (np.array([scene.container.lower, scene.container.upper])
                   if scene.container is not None else np.asarray(info["bounds"]))
         container = (_container(bounds, scene.container.open_top)
                      if scene.container is not None else None)
         return Scenery(tank=tank_layer(bounds, eye), container=container,
-                       fluid=scenery.fluid if fluid else None,
-                       sheets=scenery.sheets, solids=scenery.solids, hidden=scenery.hidden)
+                       fluid=_surface_of(scene, out, settings or SurfaceSettings())
+                       if fluid else None,
+                       sheets=sheets, solids=solids, hidden=hidden)
     if isinstance(scene, ParticleScene):
-        sheets = _particle_sheets(scene)
-        return Scenery(sheets=tuple(sheets)) if sheets else None
+        found = _particle_sheets(scene)
+        return Scenery(sheets=tuple(found)) if found else None
     return None

@@ -29,7 +29,7 @@ from numpy.typing import NDArray
 
 from motes.io.runfile import read_arrays, read_frame, run_info
 from motes.render.meshes import vertex_normals
-from motes.scene.scenery import fluid_surface
+from motes.scene.scenery import FluidSurface, fluid_surface
 
 __all__ = ["MAX_REQUEST", "PARTICLES", "SURFACE", "ViewerServer", "describe_run", "frame_payload",
            "serve", "surface_payload"]
@@ -149,12 +149,13 @@ def frame_payload(out: Path, index: int, field: str, model: str = PARTICLES) -> 
     return bytes(body)
 
 
-def surface_payload(out: Path, index: int) -> bytes:
+def surface_payload(out: Path, index: int, surface: FluidSurface | None = None) -> bytes:
     """Frame ``index``'s fluid surface as bytes: ``uint32 vertices, uint32 triangles,
     float64 time``, then the vertices' float32 positions and unit normals (3 each), then
     the triangles' uint32 corners (3 each). Raises KeyError for a run with no fluid
-    surface. The mesh is ``OUT/surface/NNNNNN.ply`` where there is one, else meshed now."""
-    surface = fluid_surface(out)
+    surface. The mesh is ``OUT/surface/NNNNNN.ply`` where there is one, else meshed now;
+    ``surface`` is the run's :func:`fluid_surface` when the caller has it already."""
+    surface = surface if surface is not None else fluid_surface(out)
     if surface is None:
         raise KeyError(SURFACE)
     frame = read_frame(out, index)
@@ -304,7 +305,7 @@ class _Handler(BaseHTTPRequestHandler):
             self._error(HTTPStatus.NOT_FOUND, f"frame {index} does not exist ({count} frames)")
             return
         try:
-            body = surface_payload(self.server.out, index)
+            body = surface_payload(self.server.out, index, self.server.fluid_surface())
         except KeyError:
             self._error(HTTPStatus.NOT_FOUND, "this run has no fluid surface")
             return
@@ -321,6 +322,7 @@ class ViewerServer(ThreadingHTTPServer):
         self.out = Path(out)
         self.idle_timeout = idle_timeout
         self._description: dict[str, Any] | None = None
+        self._surface: tuple[FluidSurface | None] | None = None
         self._lock = threading.Lock()
         super().__init__((host, port), _Handler)
 
@@ -336,6 +338,13 @@ class ViewerServer(ThreadingHTTPServer):
                 return dict(self._description)
             frames = int(run_info(self.out).get("frame_count", 0))
             return {**self._description, "frames": frames}
+
+    def fluid_surface(self) -> FluidSurface | None:
+        """The run's :func:`fluid_surface`, found once (its scene does not change)."""
+        with self._lock:
+            if self._surface is None:
+                self._surface = (fluid_surface(self.out),)
+            return self._surface[0]
 
     @property
     def url(self) -> str:
