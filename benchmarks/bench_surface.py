@@ -2,7 +2,7 @@
 surfaces against pysplashsurf's own pipeline on the same particles and cores.
 
 Frames: the block at rest (frame 0) and the splash after 0.6 s (simulated here first, DFSPH,
-spacing 0.025 m). The anchor is pysplashsurf's ``reconstruction_pipeline`` in its fastest
+spacing 0.0245 m). The anchor is pysplashsurf's ``reconstruction_pipeline`` in its fastest
 configuration here (multi-threaded, subdomain grid), with motes' settings (h = 2r, cells of
 0.75 r, iso 0.6, 5 weighted smoothing iterations). motes' isotropic path is the same
 pipeline run single-threaded (deterministic output) plus canonical ordering and velocity
@@ -23,7 +23,7 @@ from motes.scene.build import build_scene
 from motes.scene.load import load_scene
 from motes.surface import SurfaceSettings, reconstruct
 
-SPACING = 0.025
+SPACING = 0.0245  # 59,319 particles, the count of SPlisHSPlasH's 3-D dam break
 
 
 def frames(seconds: float) -> dict[str, tuple[np.ndarray, np.ndarray]]:

@@ -25,7 +25,46 @@ from numpy.typing import NDArray
 
 from motes.surface import _kernels
 
-__all__ = ["ParticleKernels", "anisotropic_kernels", "isotropic_kernels"]
+__all__ = ["Neighbourhoods", "ParticleKernels", "anisotropic_kernels", "neighbourhoods"]
+
+
+@dataclass(frozen=True)
+class Neighbourhoods:
+    """What a particle's neighbours say about it.
+
+    Attributes
+    ----------
+    density : ndarray, shape (n,)
+        SPH density ``ρ_i`` (cubic spline of support 2h), kg/m³.
+    mean : ndarray, shape (n, 3)
+        Yu & Turk's weighted mean ``x_i^w`` within r_i, m.
+    covariance : ndarray, shape (n, 3, 3)
+        Their weighted covariance ``C_i``, m².
+    count : ndarray of int64, shape (n,)
+        Neighbours within r_i.
+    """
+
+    density: NDArray[np.float64]
+    mean: NDArray[np.float64]
+    covariance: NDArray[np.float64]
+    count: NDArray[np.int64]
+
+
+def neighbourhoods(position: NDArray[np.float64], h: float, mass: float,
+                   radius: float) -> Neighbourhoods:
+    """Densities, and the weighted moments within ``radius`` (m, at least 2h), of every
+    particle, gathered from a cell grid of side 2h."""
+    from motes.neighbors import CellGrid
+
+    x = np.ascontiguousarray(position, dtype=np.float64)
+    n = len(x)
+    grid = CellGrid.of(x, 2.0 * h)
+    density, mean = np.empty(n), np.empty((n, 3))
+    covariance, count = np.empty((n, 3, 3)), np.empty(n, dtype=np.int64)
+    _kernels.neighbourhood_moments(x, grid.lower, grid.size, grid.cells, grid.offsets,
+                                   grid.order, grid.sorted_position, h, max(radius, 2.0 * h),
+                                   mass, density, mean, covariance, count)
+    return Neighbourhoods(density, mean, covariance, count)
 
 
 @dataclass(frozen=True)
@@ -36,40 +75,31 @@ class ParticleKernels:
     ----------
     centre : ndarray, shape (n, 3)
         Kernel centres (smoothed for anisotropic kernels), m.
-    transform : ndarray, shape (n, 3, 3)
-        ``G_j``, 1/m: the kernel is ``det(G) P(|G r|)``.
+    quadric : ndarray, shape (n, 3, 3)
+        ``M_j = G_jᵀ G_j``, 1/m²: the kernel is ``det(G) P(√(rᵀ M r))``.
     determinant : ndarray, shape (n,)
         ``det(G_j)``, 1/m³.
-    reach : ndarray, shape (n,)
-        Radius of a sphere holding the support ``|G r| < 2``, m.
+    extent : ndarray, shape (n, 3)
+        Half-widths along x, y, z of the support ``rᵀ M r < 4`` (``2 √((M⁻¹)_aa)``), m.
     sparse : ndarray of bool, shape (n,)
         Particles with at most N_ε neighbours (spheres of k_n h).
     """
 
     centre: NDArray[np.float64]
-    transform: NDArray[np.float64]
+    quadric: NDArray[np.float64]
     determinant: NDArray[np.float64]
-    reach: NDArray[np.float64]
+    extent: NDArray[np.float64]
     sparse: NDArray[np.bool_]
-
-
-def isotropic_kernels(position: NDArray[np.float64], h: float) -> ParticleKernels:
-    """Spheres of support 2h at the particles."""
-    n = len(position)
-    transform = np.broadcast_to(np.eye(3) / h, (n, 3, 3)).copy()
-    return ParticleKernels(np.ascontiguousarray(position, dtype=np.float64), transform,
-                           np.full(n, h**-3), np.full(n, 2.0 * h), np.zeros(n, dtype=bool))
 
 
 NEIGHBOURHOOD = 4.0
 """The anisotropy's neighbourhood radius r_i in smoothing lengths h (twice the support)."""
 
 
-def anisotropic_kernels(position: NDArray[np.float64], h: float, starts: NDArray[np.int64],
-                        indices: NDArray[np.int64], *, stretch: float = 2.0,
-                        sparse: int = 25, sparse_scale: float = 0.5,
+def anisotropic_kernels(position: NDArray[np.float64], h: float, around: Neighbourhoods, *,
+                        stretch: float = 2.0, sparse: int = 25, sparse_scale: float = 0.5,
                         smoothing: float = 0.0) -> ParticleKernels:
-    """Yu & Turk's ellipsoids from neighbour lists complete to ``2h``.
+    """Yu & Turk's ellipsoids from the particles' :func:`neighbourhoods` within r_i.
 
     Parameters
     ----------
@@ -77,8 +107,8 @@ def anisotropic_kernels(position: NDArray[np.float64], h: float, starts: NDArray
     h : float
         Smoothing length, m (support 2h; the neighbourhood radius r_i =
         :data:`NEIGHBOURHOOD` h).
-    starts, indices : ndarray
-        CSR neighbour lists (both sides, no self) complete to r_i.
+    around : Neighbourhoods
+        Moments within r_i.
     stretch : float
         ``k_r``: the largest ratio of an ellipsoid's axes. The paper's 4, with the
         unit-determinant scaling, split a two-layer sheet into two surfaces and made
@@ -92,23 +122,11 @@ def anisotropic_kernels(position: NDArray[np.float64], h: float, starts: NDArray
     """
     x = np.ascontiguousarray(position, dtype=np.float64)
     n = len(x)
-    mean, covariance = np.empty((n, 3)), np.empty((n, 3, 3))
-    count = np.empty(n, dtype=np.int64)
-    _kernels.weighted_moments(x, starts, indices, NEIGHBOURHOOD * h, mean, covariance, count)
-    sigma, rotation = np.linalg.eigh(covariance)  # ascending eigenvalues, columns = axes
-    sigma = np.maximum(sigma[:, ::-1], 0.0)
-    rotation = rotation[:, :, ::-1]
-    largest = np.maximum(sigma[:, :1], 1e-300)
-    clamped = np.maximum(sigma, largest / stretch)
-    full = count > sparse
-    # Unit determinant (see above); a sparse neighbourhood's covariance may be all zero.
-    clamped /= np.cbrt(np.prod(np.where(full[:, None], clamped, 1.0), axis=1))[:, None]
-    axes = np.where(full[:, None], clamped, sparse_scale)
-    # G = R Σ̃⁻¹ Rᵀ / h: an axis σ̃ long stretches the kernel by σ̃ along it (σ̃ = k_n for a
-    # sparse sphere: it shrinks).
-    transform = np.einsum("nab,nb,ncb->nac", rotation, 1.0 / axes, rotation) / h
-    determinant = 1.0 / (np.prod(axes, axis=1) * h**3)
-    reach = 2.0 * h * axes.max(axis=1)
-    centre = (1.0 - smoothing) * x + smoothing * mean
-    return ParticleKernels(np.ascontiguousarray(centre), np.ascontiguousarray(transform),
-                           determinant, reach, ~full)
+    full = around.count > sparse
+    quadric, extent, determinant = np.empty((n, 3, 3)), np.empty((n, 3)), np.empty(n)
+    # Σ̃ of a full neighbourhood scaled to unit determinant (see above); G = R Σ̃⁻¹ Rᵀ / h:
+    # an axis σ̃ long stretches the kernel by σ̃ along it (σ̃ = k_n for a sparse sphere).
+    _kernels.ellipsoids(np.ascontiguousarray(around.covariance), ~full, h, stretch,
+                        sparse_scale, quadric, extent, determinant)
+    centre = (1.0 - smoothing) * x + smoothing * around.mean
+    return ParticleKernels(np.ascontiguousarray(centre), quadric, determinant, extent, ~full)

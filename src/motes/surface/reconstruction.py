@@ -22,7 +22,12 @@ import numpy as np
 from numpy.typing import NDArray
 
 from motes.surface import _kernels
-from motes.surface.kernels import NEIGHBOURHOOD, anisotropic_kernels
+from motes.surface.kernels import (
+    NEIGHBOURHOOD,
+    ParticleKernels,
+    anisotropic_kernels,
+    neighbourhoods,
+)
 from motes.surface.mesh import SurfaceMesh
 
 __all__ = ["KERNELS", "SurfaceSettings", "reconstruct"]
@@ -85,14 +90,6 @@ class SurfaceSettings:
                              f"{self.smoothing_iterations}")
 
 
-def _neighbours(position: NDArray[np.float64], radius: float
-                ) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
-    from motes.neighbors import NeighborSearch
-
-    lists = NeighborSearch().build(position, radius)
-    return lists.starts, lists.indices
-
-
 def reconstruct(position: NDArray[np.float64], spacing: float, settings: SurfaceSettings,
                 velocity: NDArray[np.float64] | None = None, rest_density: float = 1000.0,
                 ) -> SurfaceMesh:
@@ -115,16 +112,15 @@ def reconstruct(position: NDArray[np.float64], spacing: float, settings: Surface
     radius = 0.5 * spacing
     h = settings.smoothing_length * radius
     mass = rest_density * spacing**3
-    # Lists complete to the anisotropy's neighbourhood; the density's kernel ends at 2h.
-    starts, indices = _neighbours(x, (NEIGHBOURHOOD if settings.kernel == "anisotropic"
-                                      else 2.0) * h)
-    density = np.empty(len(x))
-    _kernels.densities(x, starts, indices, h, mass, density)
+    # The isotropic path needs only the densities (for the velocity), within 2h.
+    around = neighbourhoods(x, h, mass, (NEIGHBOURHOOD if settings.kernel == "anisotropic"
+                                         else 2.0) * h)
+    density = around.density
     if settings.kernel == "isotropic":
         mesh = _splashsurf(x, radius, settings, rest_density)
     else:
-        mesh = _anisotropic(x, h, radius * settings.cube_size, settings.iso, starts, indices,
-                            mass / density, spacing**3, settings.max_cells)
+        mesh = _anisotropic(anisotropic_kernels(x, h, around), radius * settings.cube_size,
+                            settings.iso, mass / density, spacing**3, settings.max_cells)
         mesh = smoothed(mesh, feature_weights(mesh.vertices, x, h), settings.iterations())
     attributes = {}
     if velocity is not None and len(mesh.vertices):
@@ -153,29 +149,27 @@ def _splashsurf(x: NDArray[np.float64], radius: float, settings: SurfaceSettings
     return _copied(mesh)
 
 
-def _anisotropic(x: NDArray[np.float64], h: float, cell: float, iso: float,
-                 starts: NDArray[np.int64], indices: NDArray[np.int64],
+def _anisotropic(kernels: ParticleKernels, cell: float, iso: float,
                  volume: NDArray[np.float64], rest_volume: float, max_cells: int
                  ) -> SurfaceMesh:
     import pysplashsurf
 
-    kernels = anisotropic_kernels(x, h, starts, indices)
     # A sparse particle's SPH density is low, so m/ρ would swell its small sphere back into
     # a blob: it keeps its rest volume (a lone particle then falls below the iso-value and
     # is spray, not surface).
     volume = np.where(kernels.sparse, np.minimum(volume, rest_volume), volume)
-    lower = (kernels.centre - kernels.reach[:, None]).min(axis=0) - 2 * cell
-    upper = (kernels.centre + kernels.reach[:, None]).max(axis=0) + 2 * cell
+    lower = (kernels.centre - kernels.extent).min(axis=0) - 2 * cell
+    upper = (kernels.centre + kernels.extent).max(axis=0) + 2 * cell
     shape = np.ceil((upper - lower) / cell).astype(np.int64) + 1
     if int(np.prod(shape)) > max_cells:
         raise ValueError(f"the fluid's surface grid would have {int(np.prod(shape)):,} cells "
                          f"(over {max_cells:,}): use a larger cube_size")
-    zmin = kernels.centre[:, 2] - kernels.reach
-    zmax = kernels.centre[:, 2] + kernels.reach
-    order = np.argsort(zmin, kind="stable")
+    xmin = kernels.centre[:, 0] - kernels.extent[:, 0]
+    xmax = kernels.centre[:, 0] + kernels.extent[:, 0]
+    order = np.argsort(xmin, kind="stable")
     field = np.zeros(tuple(shape), dtype=np.float64)
-    _kernels.colour_field(kernels.centre, kernels.transform, kernels.determinant, volume,
-                          order, zmin, zmax, lower, cell, shape, field)
+    _kernels.colour_field(kernels.centre, kernels.quadric, volume * kernels.determinant,
+                          order, xmin, xmax, lower, cell, shape, field)
     mesh = pysplashsurf.marching_cubes(field, iso_surface_threshold=iso, cube_size=cell,
                                        translation=lower)
     mesh = mesh[0] if isinstance(mesh, tuple) else mesh
@@ -193,13 +187,17 @@ def feature_weights(vertices: NDArray[np.float64], position: NDArray[np.float64]
                     ) -> NDArray[np.float64]:
     """Smoothing weight of each vertex in [0, 1]: the smoothstep of its count of particles
     within 2h between :data:`FEATURE_COUNTS` (after Löschner et al. 2023's feature weights)."""
-    from scipy.spatial import cKDTree
+    from motes.neighbors import CellGrid
 
     if len(vertices) == 0:
         return np.zeros(0)
-    counts = cKDTree(position).query_ball_point(vertices, 2.0 * h, return_length=True)
+    grid = CellGrid.of(position, 2.0 * h)
+    counts = np.empty(len(vertices), dtype=np.int64)
+    _kernels.counts_within(np.ascontiguousarray(vertices, dtype=np.float64), grid.lower,
+                           grid.size, grid.cells, grid.offsets, grid.sorted_position, 2.0 * h,
+                           counts)
     low, high = FEATURE_COUNTS
-    t = np.clip((np.asarray(counts, dtype=np.float64) - low) / (high - low), 0.0, 1.0)
+    t = np.clip((counts - low) / (high - low), 0.0, 1.0)
     return t * t * (3.0 - 2.0 * t)
 
 
