@@ -287,3 +287,67 @@ def soft_repulsion(position, starts, indices, periodic, box, stiffness, radius, 
         out[i, 2] += f2
         energy[i] = e_i
         virial[i] = w_i
+
+
+@nb.njit(parallel=True, cache=True, error_model="numpy")
+def spring_jacobian_blocks(position, velocity, pairs, rest_length, stiffness, damping,
+                           definite, stiff, damp):
+    """Per spring, ``∂f_a/∂x_a`` into ``stiff`` and ``∂f_a/∂v_a`` into ``damp`` (m, d, d).
+
+    The formulas of :func:`motes.forces.jacobians.spring_jacobians` (Witkin & Baraff): with
+    ``n̂ = l/L``, ``P = I − n̂n̂ᵀ``, ``stiff = −k_s [(1 − r/L) P + n̂n̂ᵀ] − (k_d/L) [n̂ l̇ᵀ P +
+    (l̇·n̂) P]`` (``definite``: the last term dropped, ``1 − r/L`` clamped at 0) and
+    ``damp = −k_d n̂n̂ᵀ``.
+    """
+    dim = position.shape[1]
+    for s in nb.prange(pairs.shape[0]):
+        a, b = pairs[s, 0], pairs[s, 1]
+        unit = np.empty(dim)
+        ldot = np.empty(dim)
+        length_sq = 0.0
+        for k in range(dim):
+            unit[k] = position[a, k] - position[b, k]
+            ldot[k] = velocity[a, k] - velocity[b, k]
+            length_sq += unit[k] * unit[k]
+        length = np.sqrt(length_sq)
+        along = 0.0
+        for k in range(dim):
+            unit[k] /= length
+            along += ldot[k] * unit[k]
+        ratio = 1.0 - rest_length[s] / length
+        if definite:
+            ratio = max(ratio, 0.0)
+        for i in range(dim):
+            for j in range(dim):
+                outer = unit[i] * unit[j]
+                projector = (1.0 if i == j else 0.0) - outer
+                value = -stiffness[s] * (ratio * projector + outer)
+                if not definite:
+                    # (l̇ᵀ P)_j = l̇_j − (l̇·n̂) n̂_j
+                    value -= damping[s] / length * (
+                        unit[i] * (ldot[j] - along * unit[j]) + along * projector)
+                stiff[s, i, j] = value
+                damp[s, i, j] = -damping[s] * outer
+
+
+@nb.njit(parallel=True, cache=True)
+def gather_blocks(blocks, starts, sources, base, stride, out):
+    """CSR data of pair blocks: ``+B`` on (a, a) and (b, b), ``−B`` on (a, b) and (b, a).
+
+    Block position ``u`` sums the pair blocks ``sources[starts[u]:starts[u + 1]]`` (index
+    ``role · m + pair``, roles in that order, ascending: a fixed order of additions) into
+    the slots ``base[u] + i · stride[u] + j`` of ``out``; see
+    :class:`motes.forces.jacobians.BlockPattern`.
+    """
+    m, d = blocks.shape[0], blocks.shape[1]
+    for u in nb.prange(base.shape[0]):
+        for i in range(d):
+            row = base[u] + i * stride[u]
+            for j in range(d):
+                total = 0.0
+                for k in range(starts[u], starts[u + 1]):
+                    e = sources[k]
+                    role = e // m
+                    value = blocks[e - role * m, i, j]
+                    total += value if role < 2 else -value
+                out[row + j] = total

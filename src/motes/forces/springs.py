@@ -10,7 +10,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from motes.forces import _kernels
 from motes.forces.base import ForceContext
-from motes.forces.jacobians import spring_jacobians
+from motes.forces.jacobians import BlockPattern, spring_jacobians
 
 __all__ = ["DampedSprings"]
 
@@ -53,6 +53,9 @@ class DampedSprings:
     _ks: NDArray[np.float64] = field(init=False, repr=False)
     _kd: NDArray[np.float64] = field(init=False, repr=False)
     _csr: dict[int, tuple[NDArray[np.int64], NDArray[np.int64]]] = field(
+        init=False, repr=False, default_factory=dict
+    )
+    _patterns: dict[tuple[int, int], BlockPattern] = field(
         init=False, repr=False, default_factory=dict
     )
 
@@ -133,8 +136,12 @@ class DampedSprings:
         See :func:`motes.forces.jacobians.spring_jacobians`.
         """
         self._incidence(ctx.n)
+        key = (ctx.n, ctx.dim)
+        if key not in self._patterns:  # the matrices' structure, once per particle count
+            self._patterns.clear()
+            self._patterns[key] = BlockPattern.of(self._pairs, ctx.n, ctx.dim)
         return spring_jacobians(ctx.position, ctx.velocity, self._pairs, self._rest, self._ks,
-                                self._kd, definite)
+                                self._kd, definite, pattern=self._patterns[key])
 
     def lengths(self, position: NDArray[np.float64]) -> NDArray[np.float64]:
         """Current spring lengths ``|l|``, shape (m,)."""

@@ -33,13 +33,17 @@ def filtered_cg(apply: Callable[[NDArray[np.float64]], NDArray[np.float64]] | sp
                 b: NDArray[np.float64], free: NDArray[np.float64] | None = None,
                 diagonal: NDArray[np.float64] | None = None, tolerance: float = 1e-8,
                 max_iterations: int | None = None,
-                x0: NDArray[np.float64] | None = None, scale: float = 0.0) -> CGResult:
+                x0: NDArray[np.float64] | None = None, scale: float = 0.0,
+                preconditioner: Callable[[NDArray[np.float64]], NDArray[np.float64]] | None
+                = None) -> CGResult:
     """Solve ``S A S x = S b`` by preconditioned conjugate gradient (Baraff & Witkin 1998, §5.3).
 
     ``S`` is the filter ``diag(free)`` with 1 for free and 0 for constrained unknowns: it
     is applied to every search direction, so constrained unknowns stay exactly at their
     start value (0: a pinned particle's velocity does not change) whatever the iteration
-    count. ``diagonal`` is the Jacobi preconditioner (the diagonal of A).
+    count. ``diagonal`` is the Jacobi preconditioner (the diagonal of A); ``preconditioner``
+    (``r ↦ P⁻¹ r``, symmetric positive definite, e.g. a
+    :class:`~motes.linalg.factor.ReusedFactorization`) replaces it.
 
     Parameters
     ----------
@@ -60,7 +64,7 @@ def filtered_cg(apply: Callable[[NDArray[np.float64]], NDArray[np.float64]] | sp
     inverse = np.ones(size) if diagonal is None else 1.0 / np.where(diagonal > 0, diagonal, 1.0)
     limit = max_iterations if max_iterations is not None else max(10, 2 * size)
     x = np.zeros(size) if x0 is None else mask * x0
-    if sp.issparse(apply):
+    if sp.issparse(apply) and preconditioner is None:
         matrix = sp.csr_matrix(apply)
         iterations, residual = _kernels.filtered_cg_csr(
             matrix.indptr.astype(np.int64), matrix.indices.astype(np.int64),
@@ -68,19 +72,25 @@ def filtered_cg(apply: Callable[[NDArray[np.float64]], NDArray[np.float64]] | sp
             inverse, x, float(tolerance), int(limit), float(scale))
         return CGResult(x=x, iterations=int(iterations), residual=float(residual),
                         converged=residual <= tolerance)
-    assert callable(apply)
+    if sp.issparse(apply):
+        matrix = sp.csr_matrix(apply)
+        operator: Callable[[NDArray[np.float64]], NDArray[np.float64]] = matrix.dot
+    else:
+        assert callable(apply)
+        operator = apply
+    precondition = preconditioner or (lambda r: inverse * r)
     filtered_b = mask * b
     scale = max(float(np.linalg.norm(filtered_b)), scale)
     if scale == 0.0:
         return CGResult(x=x, iterations=0, residual=0.0, converged=True)
-    r = filtered_b - mask * apply(x)
-    z = mask * inverse * r
+    r = filtered_b - mask * operator(x)
+    z = mask * precondition(r)
     p = z.copy()
     rz = float(r @ z)
     residual = float(np.linalg.norm(r)) / scale
     iterations = 0
     while residual > tolerance and iterations < limit:
-        q = mask * apply(p)
+        q = mask * operator(p)
         curvature = float(p @ q)
         if curvature <= 0.0:
             break  # not positive definite along p: stop with the best iterate so far
@@ -89,7 +99,7 @@ def filtered_cg(apply: Callable[[NDArray[np.float64]], NDArray[np.float64]] | sp
         r -= alpha * q
         residual = float(np.linalg.norm(r)) / scale
         iterations += 1
-        z = mask * inverse * r
+        z = mask * precondition(r)
         rz_next = float(r @ z)
         p = z + (rz_next / rz) * p
         rz = rz_next

@@ -20,7 +20,7 @@ import numpy as np
 import scipy.sparse.linalg as spla
 from numpy.typing import NDArray
 
-from motes.linalg import CGResult
+from motes.linalg import CGResult, ReusedFactorization
 from motes.ode.base import OdeSystem, StepInfo, Stepper
 
 __all__ = ["BackwardEuler", "LinearlyImplicitSystem"]
@@ -35,11 +35,14 @@ class LinearlyImplicitSystem(OdeSystem, Protocol):
 
     def implicit_euler_step(self, t: float, y: NDArray[np.float64], dt: float,
                             out: NDArray[np.float64], tolerance: float,
-                            guess: NDArray[np.float64] | None = None) -> CGResult:
+                            guess: NDArray[np.float64] | None = None,
+                            factor: ReusedFactorization | None = None) -> CGResult:
         """Write ``y₁`` into ``out``; return the linear solve's record.
 
         ``guess`` is a starting point for the unknowns of the linear solve (the previous
-        step's solution: velocity changes vary slowly, so warm starts save iterations).
+        step's solution: velocity changes vary slowly, so warm starts save iterations);
+        ``factor`` an earlier step's factorisation to precondition it with (the stepper
+        keeps it from step to step).
         """
 
 
@@ -66,6 +69,7 @@ class BackwardEuler(Stepper):
         self.tolerance = tolerance
         self.last_solve: CGResult | None = None
         self._guess: NDArray[np.float64] | None = None
+        self._factor = ReusedFactorization()
         self._out: NDArray[np.float64] | None = None
         self._f: NDArray[np.float64] | None = None
 
@@ -79,7 +83,8 @@ class BackwardEuler(Stepper):
         if isinstance(system, LinearlyImplicitSystem):
             guess = self._guess if self._guess is not None and (
                 2 * self._guess.shape[0] == y.shape[0]) else None
-            self.last_solve = system.implicit_euler_step(t, y, dt, out, self.tolerance, guess)
+            self.last_solve = system.implicit_euler_step(t, y, dt, out, self.tolerance, guess,
+                                                         self._factor)
             self._guess = self.last_solve.x.copy()
             return out, StepInfo(accepted=True, nfev=1 + self.last_solve.iterations)
         system.derivative(t, y, f0)
@@ -118,11 +123,18 @@ class BackwardEuler(Stepper):
 
     def reset(self) -> None:
         self._guess = None
+        self._factor = ReusedFactorization()
 
     def get_state(self) -> dict[str, Any]:
-        """The warm start of the next linear solve (so a resume continues bit for bit)."""
-        return {} if self._guess is None else {"guess": self._guess.copy()}
+        """The warm start of the next linear solve and the factorisation preconditioning it
+        (so a resume continues bit for bit)."""
+        state: dict[str, Any] = {} if self._guess is None else {"guess": self._guess.copy()}
+        factor = self._factor.get_state()
+        if factor:
+            state["factor"] = factor
+        return state
 
     def set_state(self, state: dict[str, Any]) -> None:
         guess = state.get("guess")
         self._guess = None if guess is None else np.asarray(guess, dtype=np.float64).copy()
+        self._factor.set_state(state.get("factor", {}))

@@ -14,7 +14,7 @@ import scipy.sparse as sp
 from numpy.typing import NDArray
 
 from motes.forces.jacobians import DifferentiableForce
-from motes.linalg import CGResult, filtered_cg
+from motes.linalg import CGResult, ReusedFactorization, filtered_cg
 
 if TYPE_CHECKING:
     from motes.particles.system import ParticleSystem
@@ -41,19 +41,21 @@ def _inertia(particles: Any) -> sp.csr_matrix:
 
 def implicit_euler_step(system: ParticleSystem, t: float, y: NDArray[np.float64], dt: float,
                         out: NDArray[np.float64], tolerance: float,
-                        guess: NDArray[np.float64] | None = None) -> CGResult:
+                        guess: NDArray[np.float64] | None = None,
+                        factor: ReusedFactorization | None = None) -> CGResult:
     """Linearised backward Euler in Baraff & Witkin's reduced form (SIGGRAPH 1998, §3).
 
     Writes ``[x₁, v₁]`` into ``out`` and returns the linear solve's record; ``guess`` warm
-    starts the solve (the last step's Δv).
+    starts the solve (the last step's Δv), ``factor`` preconditions it with an earlier
+    step's factorised matrix where every force has a Jacobian.
 
     ``(M − h D − h² K) Δv = h (f₀ + h K v₀)``, ``v₁ = v₀ + Δv``, ``x₁ = x₀ + h v₁``, with
     ``K = ∂f/∂x`` and ``D = ∂f/∂v`` (M holds, beside the masses, the fluid a particle
     drags along where a coupling says so: :func:`_inertia`): analytic (and made definite)
     for forces that are :class:`~motes.forces.jacobians.DifferentiableForce`,
     finite-difference directional derivatives for the others. Solved by
-    :func:`motes.linalg.filtered_cg` with a Jacobi preconditioner and the pinned particles
-    filtered out (their velocity does not change).
+    :func:`motes.linalg.filtered_cg` with the pinned particles filtered out (their velocity
+    does not change), preconditioned by ``factor`` or else by the diagonal (Jacobi).
     """
     if system.constraints is not None:
         raise ValueError("backward_euler does not handle hard constraints; use an "
@@ -121,6 +123,7 @@ def implicit_euler_step(system: ParticleSystem, t: float, y: NDArray[np.float64]
     pinned = system.pinned
     free = None if pinned is None else np.repeat(~pinned, d).astype(np.float64)
     operator: Any = apply
+    preconditioner = None
     if not others:
         # Every force has a Jacobian: assemble A once and let the compiled CG run.
         matrix = inertia
@@ -129,8 +132,12 @@ def implicit_euler_step(system: ParticleSystem, t: float, y: NDArray[np.float64]
         if stiffness is not None:
             matrix = matrix - (dt * dt) * stiffness
         operator = matrix.tocsr()
+        if factor is not None:
+            preconditioner = factor.preconditioner(operator, free)
     solve = filtered_cg(operator, rhs, free=free, diagonal=diagonal, tolerance=tolerance,
-                        x0=guess, scale=dt * largest)
+                        x0=guess, scale=dt * largest, preconditioner=preconditioner)
+    if preconditioner is not None and factor is not None:
+        factor.solved(solve.iterations)
     velocity = out[size : 2 * size]
     np.add(v0, solve.x, out=velocity)
     np.add(x0, dt * velocity, out=out[:size])

@@ -12,7 +12,7 @@ from numpy.typing import NDArray
 from motes.contact.colliders import Collider
 from motes.forces.base import ConservativeForce, Force, ForceContext, UniformAcceleration
 from motes.forces.constraints import ConstraintSolver
-from motes.linalg import CGResult
+from motes.linalg import CGResult, ReusedFactorization
 from motes.neighbors.grid import NeighborSearch
 from motes.ode.tableau import ButcherTableau
 from motes.particles.emit import Emitter
@@ -163,10 +163,11 @@ class ParticleSystem:
 
     def implicit_euler_step(self, t: float, y: NDArray[np.float64], dt: float,
                             out: NDArray[np.float64], tolerance: float,
-                            guess: NDArray[np.float64] | None = None) -> CGResult:
+                            guess: NDArray[np.float64] | None = None,
+                            factor: ReusedFactorization | None = None) -> CGResult:
         """Baraff & Witkin's linearised backward Euler
         (:func:`motes.particles.implicit.implicit_euler_step`)."""
-        return implicit_euler_step(self, t, y, dt, out, tolerance, guess)
+        return implicit_euler_step(self, t, y, dt, out, tolerance, guess, factor)
 
     def explicit_rk_step(self, tableau: ButcherTableau, t: float, y: NDArray[np.float64],
                          dt: float, out: NDArray[np.float64]) -> bool:
