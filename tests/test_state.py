@@ -20,6 +20,14 @@ def test_views_share_memory_with_the_state_block(dim):
     assert state[0] == 7.0
 
 
+def test_the_block_is_told_from_a_copy_of_it():
+    particles = Particles(3, capacity=4)
+    particles.add(np.ones((3, 3)))
+    assert particles.holds_state(particles.state())
+    assert not particles.holds_state(particles.state().copy())
+    assert not particles.holds_state(particles.state()[:-1])
+
+
 def test_growth_keeps_data_and_ids():
     particles = Particles(2, capacity=1, fields={"age": FieldSpec(default=0.5)})
     first = particles.add([[0.0, 0.0]], [[1.0, 1.0]], mass=2.0)

@@ -144,11 +144,18 @@ class Particles:
         """The phase-space block ``[positions, velocities]``, shape (2·n·d,); a view."""
         return self._block[: 2 * self.n * self.dim]
 
-    def set_state(self, y: NDArray[np.float64]) -> None:
-        """Copy a state vector of shape (2·n·d,) into the block."""
+    def holds_state(self, y: NDArray[np.float64]) -> bool:
+        """Whether ``y`` is the phase-space block itself (a view of it, as :meth:`state`
+        returns) rather than a copy."""
         target = self.state()
-        if y is not target:
-            target[:] = y
+        return bool(y.shape == target.shape and y.strides == target.strides
+                    and y.__array_interface__["data"][0] == target.__array_interface__["data"][0])
+
+    def set_state(self, y: NDArray[np.float64]) -> None:
+        """Copy a state vector of shape (2·n·d,) into the block (nothing to copy where
+        ``y`` is the block)."""
+        if not self.holds_state(y):
+            self.state()[:] = y
 
     # -- birth and death -----------------------------------------------------------------
 

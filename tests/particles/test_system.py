@@ -47,6 +47,18 @@ def test_fused_pointwise_step_equals_the_stage_by_stage_step(name, dim):
     np.testing.assert_allclose(fused, generic, rtol=1e-13, atol=1e-15)
 
 
+def test_a_fused_step_of_the_live_state_is_taken_in_place_with_the_same_bits():
+    system = _system(3, [Gravity(acceleration=(0.0, 0.0, -9.81)), LinearDrag(coefficient=0.7)],
+                     n=1500)
+    on_copy, _ = ExplicitRK(METHODS["rk4"].tableau).step(system, 0.3, system.state().copy(),
+                                                         0.01)
+    on_copy = on_copy.copy()
+    live = system.state()
+    result, _ = ExplicitRK(METHODS["rk4"].tableau).step(system, 0.3, live, 0.01)
+    assert system.particles.holds_state(result)  # nothing left for set_state to copy
+    np.testing.assert_array_equal(live, on_copy)
+
+
 def test_coupled_forces_use_the_generic_path():
     springs = DampedSprings(pairs=[[0, 1]], rest_length=1.0, stiffness=1.0)
     assert _system(3, [springs], n=2).fused_plan is None

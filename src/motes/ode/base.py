@@ -60,8 +60,13 @@ class FusedRKSystem(OdeSystem, Protocol):
         y: NDArray[np.float64],
         dt: float,
         out: NDArray[np.float64],
-    ) -> bool:
-        """Write the step's result into ``out`` and return True, or return False untouched."""
+    ) -> NDArray[np.float64] | None:
+        """Take the step and return the array holding its result, or None (untouched).
+
+        The result goes into ``out`` — or into ``y`` itself where ``y`` is the system's
+        own state and every piece's stages read only that piece (then the step is done in
+        place, and the driver's ``set_state`` has nothing to copy).
+        """
 
 
 @dataclass(frozen=True, slots=True)

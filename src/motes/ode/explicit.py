@@ -70,10 +70,10 @@ class ExplicitRK(Stepper):
     ) -> tuple[NDArray[np.float64], StepInfo]:
         buf = self._buffers
         buf.ensure(y.shape[0])
-        if isinstance(system, FusedRKSystem) and system.explicit_rk_step(
-            self.tableau, t, y, dt, buf.out
-        ):
-            return buf.out, StepInfo(accepted=True, nfev=self.tableau.stages)
+        if isinstance(system, FusedRKSystem):
+            result = system.explicit_rk_step(self.tableau, t, y, dt, buf.out)
+            if result is not None:
+                return result, StepInfo(accepted=True, nfev=self.tableau.stages)
         self._stages(system, t, y, dt)
         _kernels.lincomb(y, dt, self.tableau.b, buf.k, self.tableau.stages, buf.out)
         return buf.out, StepInfo(accepted=True, nfev=self.tableau.stages)

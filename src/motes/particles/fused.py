@@ -46,17 +46,22 @@ def explicit_rk_step(
     y: NDArray[np.float64],
     dt: float,
     out: NDArray[np.float64],
-) -> bool:
+) -> NDArray[np.float64] | None:
     """Take a whole explicit Runge–Kutta step in one fused kernel, if possible.
 
     Possible when every force is pointwise (:mod:`motes.forces.pointwise`): then
-    ``y + dt Σ b_i k_i`` is written into ``out`` and True returned; otherwise nothing
-    is done and False returned, and the stepper evaluates stage by stage.
+    ``y + dt Σ b_i k_i`` is written and the array holding it returned; otherwise nothing
+    is done and None returned, and the stepper evaluates stage by stage. Where ``y`` is
+    the particles' own state the result overwrites it: a chunk of particles reads only
+    its own part of ``y``, all its stages before its one write, so doing the step in place
+    is the same arithmetic — and saves writing the step to ``out`` and copying it back,
+    a third of the memory traffic of a 10⁶-particle step.
     """
     if system.fused_plan is None or system.pinned is not None or system.constraints is not None:
-        return False
+        return None
     kernels, params, offsets = system.fused_plan
     kernel = fused_rk_kernel(chain_kernels(kernels))
+    target = y if system.particles.holds_state(y) else out
     kernel(y, system.particles.n, system.particles.dim, t, dt, tableau.a, tableau.b, tableau.c,
-           system.particles.mass, params, offsets, out)
-    return True
+           system.particles.mass, params, offsets, target)
+    return target

@@ -170,7 +170,7 @@ class ParticleSystem:
         return implicit_euler_step(self, t, y, dt, out, tolerance, guess, factor)
 
     def explicit_rk_step(self, tableau: ButcherTableau, t: float, y: NDArray[np.float64],
-                         dt: float, out: NDArray[np.float64]) -> bool:
+                         dt: float, out: NDArray[np.float64]) -> NDArray[np.float64] | None:
         """A whole explicit Runge–Kutta step in one fused kernel, if every force is
         pointwise (:func:`motes.particles.fused.explicit_rk_step`)."""
         return explicit_rk_step(self, tableau, t, y, dt, out)
