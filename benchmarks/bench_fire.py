@@ -32,7 +32,7 @@ def main() -> None:
     simulation.run(duration=0.45)  # fill up to the steady state
     assert system.life is not None
     times, born = [], []
-    dt = simulation.dt or 0.005
+    dt = simulation.particle_model.dt or 0.005
     t = simulation.t
     for _ in range(args.steps):
         before_ids = particles.next_id

@@ -53,6 +53,23 @@ def test_remove_keeps_order_and_never_reuses_ids():
     assert new[0] == 10
 
 
+def test_remove_moves_every_array_with_its_particle():
+    particles = Particles(2, fields={"color": FieldSpec(shape=(3,)), "age": FieldSpec()})
+    rng = np.random.default_rng(2)
+    x, v = rng.normal(size=(50, 2)), rng.normal(size=(50, 2))
+    color, mass = rng.uniform(size=(50, 3)), rng.uniform(1.0, 2.0, 50)
+    particles.add(x, v, mass=mass, color=color, age=np.arange(50.0))
+    dead = rng.uniform(size=50) < 0.4
+    assert particles.remove(dead) == dead.sum()
+    alive = ~dead
+    for got, want in ((particles.position, x), (particles.velocity, v),
+                      (particles.mass, mass), (particles.field("color"), color),
+                      (particles.field("age"), np.arange(50.0)), (particles.id, np.arange(50))):
+        np.testing.assert_array_equal(got, want[alive])
+    assert particles.remove(np.ones(particles.n, dtype=bool)) == alive.sum()
+    assert particles.n == 0 and particles.position.shape == (0, 2)
+
+
 @pytest.mark.parametrize(
     ("kwargs", "error", "message"),
     [

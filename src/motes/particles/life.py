@@ -9,6 +9,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from motes.particles._kernels import piecewise_linear
 from motes.particles.operators import Operator, StepContext
 from motes.state import Particles
 
@@ -39,9 +40,10 @@ class Curve:
 
     def __call__(self, a: NDArray[np.float64]) -> NDArray[np.float64]:
         """Values at normalised ages ``a`` (n,): shape (n,) or (n, 3)."""
-        columns = [np.interp(a, self._at, self._values[:, k])
-                   for k in range(self._values.shape[1])]
-        return np.asarray(columns[0] if len(columns) == 1 else np.column_stack(columns))
+        x = np.ascontiguousarray(a, dtype=np.float64)
+        out = np.empty((x.shape[0], self._values.shape[1]))
+        piecewise_linear(x, self._at, self._values, out)
+        return out[:, 0] if out.shape[1] == 1 else out
 
 
 @dataclass(kw_only=True)

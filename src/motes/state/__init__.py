@@ -8,6 +8,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, DTypeLike, NDArray
 
+from motes.state._kernels import compact_rows
+
 __all__ = ["FieldSpec", "Particles"]
 
 
@@ -254,15 +256,19 @@ class Particles:
         removed = int(dead.sum())
         if removed == 0:
             return 0
-        position, velocity = self.position[alive], self.velocity[alive]
-        mass, ids = self.mass[alive], self.id[alive]
-        fields = {name: values[: self.n][alive] for name, values in self._fields.items()}
+        # In place, one pass per array (a fire loses ~2 % of 10⁶ particles a step: copying
+        # every survivor out and back cost five times as long).
+        n, dim = self.n, self.dim
+        size, kept = n * dim, (n - removed) * dim
+        compact_rows(self._block[:size].reshape(n, dim), alive,
+                     self._block[:kept].reshape(n - removed, dim))
+        compact_rows(self._block[size : 2 * size].reshape(n, dim), alive,
+                     self._block[kept : 2 * kept].reshape(n - removed, dim))
+        for values in (self._mass, self._id, *self._fields.values()):
+            rows = values[:n].reshape(n, -1)
+            compact_rows(rows, alive, rows)
         self.n -= removed
-        self._write_live(position, velocity)
-        self._mass[: self.n] = mass
-        self._id[: self.n] = ids
-        for name, values in fields.items():
-            self._fields[name][: self.n] = values
+        self._refresh_views()
         return removed
 
     def snapshot(self) -> dict[str, NDArray[np.generic]]:
