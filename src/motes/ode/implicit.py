@@ -17,7 +17,6 @@ from __future__ import annotations
 from typing import Any, ClassVar, Protocol, runtime_checkable
 
 import numpy as np
-import scipy.sparse.linalg as spla
 from numpy.typing import NDArray
 
 from motes.linalg import CGResult, ReusedFactorization
@@ -115,6 +114,8 @@ class BackwardEuler(Stepper):
                 unit[k] = 0.0
             delta = np.linalg.solve(np.eye(size) - dt * jacobian, dt * f0)
         else:
+            import scipy.sparse.linalg as spla  # only here: 0.1 s of every start-up
+
             operator = spla.LinearOperator((size, size), dtype=np.float64,
                                            matvec=lambda v: v - dt * jacobian_times(v))
             delta, _ = spla.gmres(operator, dt * f0, rtol=self.tolerance, atol=0.0)
