@@ -82,13 +82,17 @@ class EmitterSpec(Strict):
     path: list[tuple[NonNegative, list[float]]] | None = None
     """Keyframes [time, position]: the emitter moves along them (its velocity is the slope)."""
 
+    def peak_rate(self, duration: float) -> float:
+        """Its highest emission rate over ``duration`` seconds (variation and growth
+        included), particles/s — also the highest rate at which its particles can die."""
+        growth = max(0.0, self.rate_change) * min(duration, self.stop - self.start)
+        return self.rate + self.rate_variation + growth
+
     def peak_particles(self, duration: float, dt: float) -> float:
         """Most particles this emitter has alive at once over ``duration`` seconds of steps
-        ``dt``, s: its highest rate (variation and growth included) times the longest
-        lifetime, and one step's batch."""
-        growth = max(0.0, self.rate_change) * min(duration, self.stop - self.start)
-        rate = self.rate + self.rate_variation + growth
-        return rate * (min(self.lifetime + self.lifetime_variation, duration) + dt)
+        ``dt``, s: its highest rate times the longest lifetime, and one step's batch."""
+        return self.peak_rate(duration) * (min(self.lifetime + self.lifetime_variation,
+                                               duration) + dt)
 
     @model_validator(mode="after")
     def _lifetime(self) -> EmitterSpec:
@@ -153,6 +157,13 @@ class BurstSpec(Strict):
     """Fraction of the parent's velocity sparks keep."""
     brightness: NonNegative = 1.0
     """Spark colour = parent colour × brightness."""
+
+    def peak_sparks(self, deaths: float, duration: float, dt: float) -> float:
+        """Most sparks alive at once when parents die at up to ``deaths`` per second over
+        ``duration`` seconds of steps ``dt``: that rate times ``count`` times the longest
+        spark lifetime, and one step's bursts."""
+        return deaths * self.count * (min(self.lifetime + self.lifetime_variation, duration)
+                                      + dt)
 
 
 class LifeSpec(Strict):

@@ -93,6 +93,14 @@ class ParticleScene(SceneBase):
                    for k, e in enumerate(self.emitters)]
         emitted += [(("rings", k), r.rings * r.per_ring * r.child.peak_particles(duration, step))
                     for k, r in enumerate(self.rings)]
+        if self.life is not None and self.life.burst is not None:
+            # Every emitted particle bursts where it dies, and dies at most as fast as it
+            # was born: a shell rate × a spark count can ask for billions.
+            deaths = (sum(e.peak_rate(duration) for e in self.emitters)
+                      + sum(r.rings * r.per_ring * r.child.peak_rate(duration)
+                            for r in self.rings))
+            emitted.append((("life", "burst"),
+                            self.life.burst.peak_sparks(deaths, duration, step)))
         for loc, peak in emitted:
             try:
                 check_budget(int(min(count + peak, 2**62)))
