@@ -89,8 +89,9 @@ class ParticleScene(SceneBase):
         check_budget(count)
         run = self.simulation
         duration, step = run.frames / run.fps, run.dt or 1.0 / run.fps
-        emitted = [(("emitters", k), e.peak_particles(duration, step))
-                   for k, e in enumerate(self.emitters)]
+        emitted: list[tuple[tuple[str | int, ...], float]] = [
+            (("emitters", k), e.peak_particles(duration, step))
+            for k, e in enumerate(self.emitters)]
         emitted += [(("rings", k), r.rings * r.per_ring * r.child.peak_particles(duration, step))
                     for k, r in enumerate(self.rings)]
         if self.life is not None and self.life.burst is not None:
