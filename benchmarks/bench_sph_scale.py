@@ -1,0 +1,88 @@
+"""DFSPH dam breaks at scale against SPlisHSPlasH: 59,319 and ~200,000 particles, 2 cores.
+
+SPlisHSPlasH's own ``DamBreakModel.json`` (Akinci boundaries, no export, headless) with its
+``particleRadius`` set for the count, against motes' ``dam-break-3d`` at the spacing that
+gives the same count; both DFSPH, 2 threads, ``--duration`` simulated seconds. Each run is a
+fresh process; the table gives its whole wall time (launch to exit: import, set-up,
+boundary sampling, stepping) and its stepping loop beside it, medians of ``--repeats``,
+the two codes alternating. Usage::
+
+    python benchmarks/bench_sph_scale.py [--repeats 3] [--duration 0.4] [--sizes 59k 200k]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import re
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+from bench_sph import GL_DISPATCH, MOTES_RUN, SPLISHSPLASH_RUN  # type: ignore[import-not-found]
+
+SIZES = {"59k": (0.0125, 0.0245), "200k": (0.00833, 0.0164)}
+"""SPlisHSPlasH particle radius and motes spacing (m) giving the same count."""
+
+
+def splishsplash(radius: float, duration: float, folder: Path) -> tuple[float, float, int]:
+    data = Path(sys.prefix) / "bin" / "data"
+    scene = json.loads((data / "Scenes" / "DamBreakModel.json").read_text())
+    scene["RigidBodies"][0]["geometryFile"] = str(data / "models" / "UnitBox.obj")
+    scene["Configuration"].update(boundaryHandlingMethod=0, stopAt=duration,
+                                  enablePartioExport=False, enableVTKExport=False,
+                                  particleRadius=radius)
+    path = folder / "DamBreakModel.json"
+    path.write_text(json.dumps(scene))
+    env = {**os.environ, "OMP_NUM_THREADS": "2", "LD_PRELOAD": GL_DISPATCH}
+    start = time.perf_counter()
+    out = subprocess.run([sys.executable, "-c", SPLISHSPLASH_RUN, str(path), str(folder)],
+                         capture_output=True, text=True, env=env, check=True).stdout
+    whole = time.perf_counter() - start
+    loop = float(re.search(r"WALL (\S+)", out).group(1))  # type: ignore[union-attr]
+    count = int(re.search(r"Number of fluid particles: (\d+)", out).group(1))  # type: ignore[union-attr]
+    return whole, loop, count
+
+
+def motes(spacing: float, duration: float) -> tuple[float, float, int]:
+    env = {**os.environ, "NUMBA_NUM_THREADS": "2"}
+    start = time.perf_counter()
+    out = subprocess.run([sys.executable, "-c", MOTES_RUN, "dam-break-3d", str(duration),
+                          f"fluid.spacing={spacing}"], capture_output=True, text=True,
+                         env=env, check=True).stdout
+    whole = time.perf_counter() - start
+    match = re.search(r"WALL (\S+) STEPS (\d+) N (\d+)", out)
+    assert match is not None, out
+    return whole, float(match.group(1)), int(match.group(3))
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--duration", type=float, default=0.4)
+    parser.add_argument("--sizes", nargs="+", default=list(SIZES))
+    args = parser.parse_args()
+    print("| particles (SPlisHSPlasH / motes) | SPlisHSPlasH whole s | loop s | motes whole s | "
+          "loop s | motes / SPlisHSPlasH whole | loop |")
+    print("|---|---:|---:|---:|---:|---:|---:|")
+    for size in args.sizes:
+        radius, spacing = SIZES[size]
+        anchor, ours = [], []
+        with tempfile.TemporaryDirectory() as tmp:
+            for _ in range(args.repeats):
+                anchor.append(splishsplash(radius, args.duration, Path(tmp)))
+                ours.append(motes(spacing, args.duration))
+        a_whole, a_loop = (statistics.median(r[i] for r in anchor) for i in (0, 1))
+        m_whole, m_loop = (statistics.median(r[i] for r in ours) for i in (0, 1))
+        print(f"| {anchor[0][2]:,} / {ours[0][2]:,} | {a_whole:.1f} "
+              f"({', '.join(f'{r[0]:.1f}' for r in anchor)}) | {a_loop:.1f} | {m_whole:.1f} "
+              f"({', '.join(f'{r[0]:.1f}' for r in ours)}) | {m_loop:.1f} | "
+              f"{m_whole / a_whole:.2f} | {m_loop / a_loop:.2f} |", flush=True)
+
+
+if __name__ == "__main__":
+    main()
