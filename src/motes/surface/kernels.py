@@ -19,11 +19,15 @@ widen without the field's total changing, whatever the spacing.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
 
 from motes.surface import _kernels
+
+if TYPE_CHECKING:
+    from motes.neighbors import CellGrid
 
 __all__ = ["Neighbourhoods", "ParticleKernels", "anisotropic_kernels", "neighbourhoods"]
 
@@ -50,15 +54,16 @@ class Neighbourhoods:
     count: NDArray[np.int64]
 
 
-def neighbourhoods(position: NDArray[np.float64], h: float, mass: float,
-                   radius: float) -> Neighbourhoods:
+def neighbourhoods(position: NDArray[np.float64], h: float, mass: float, radius: float,
+                   grid: CellGrid | None = None) -> Neighbourhoods:
     """Densities, and the weighted moments within ``radius`` (m, at least 2h), of every
-    particle, gathered from a cell grid of side 2h."""
+    particle, gathered from ``grid`` (these particles' cells; cells of side 2h are built
+    where it is not given)."""
     from motes.neighbors import CellGrid
 
     x = np.ascontiguousarray(position, dtype=np.float64)
     n = len(x)
-    grid = CellGrid.of(x, 2.0 * h)
+    grid = grid if grid is not None else CellGrid.of(x, 2.0 * h)
     density, mean = np.empty(n), np.empty((n, 3))
     covariance, count = np.empty((n, 3, 3)), np.empty(n, dtype=np.int64)
     _kernels.neighbourhood_moments(x, grid.lower, grid.size, grid.cells, grid.offsets,

@@ -21,6 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from motes.neighbors import CellGrid
 from motes.surface import _kernels
 from motes.surface.kernels import (
     NEIGHBOURHOOD,
@@ -112,16 +113,18 @@ def reconstruct(position: NDArray[np.float64], spacing: float, settings: Surface
     radius = 0.5 * spacing
     h = settings.smoothing_length * radius
     mass = rest_density * spacing**3
-    # The isotropic path needs only the densities (for the velocity), within 2h.
+    # One cell grid for the particles' moments and the vertices' feature counts. The
+    # isotropic path needs only the densities (for the velocity), within 2h.
+    grid = CellGrid.of(x, 2.0 * h)
     around = neighbourhoods(x, h, mass, (NEIGHBOURHOOD if settings.kernel == "anisotropic"
-                                         else 2.0) * h)
+                                         else 2.0) * h, grid)
     density = around.density
     if settings.kernel == "isotropic":
         mesh = _splashsurf(x, radius, settings, rest_density)
     else:
         mesh = _anisotropic(anisotropic_kernels(x, h, around), radius * settings.cube_size,
                             settings.iso, mass / density, spacing**3, settings.max_cells)
-        mesh = smoothed(mesh, feature_weights(mesh.vertices, x, h), settings.iterations())
+        mesh = smoothed(mesh, feature_weights(mesh.vertices, grid, h), settings.iterations())
     attributes = {}
     if velocity is not None and len(mesh.vertices):
         import pysplashsurf
@@ -183,15 +186,13 @@ has about 17 particles within 2h, one on an edge about 8, one on a corner or a l
 fewer: faces are smoothed, edges, thin sheets and drops are kept."""
 
 
-def feature_weights(vertices: NDArray[np.float64], position: NDArray[np.float64], h: float
+def feature_weights(vertices: NDArray[np.float64], grid: CellGrid, h: float
                     ) -> NDArray[np.float64]:
     """Smoothing weight of each vertex in [0, 1]: the smoothstep of its count of particles
-    within 2h between :data:`FEATURE_COUNTS` (after Löschner et al. 2023's feature weights)."""
-    from motes.neighbors import CellGrid
-
+    (sorted into ``grid``) within 2h between :data:`FEATURE_COUNTS` (after Löschner et al.
+    2023's feature weights)."""
     if len(vertices) == 0:
         return np.zeros(0)
-    grid = CellGrid.of(position, 2.0 * h)
     counts = np.empty(len(vertices), dtype=np.int64)
     _kernels.counts_within(np.ascontiguousarray(vertices, dtype=np.float64), grid.lower,
                            grid.size, grid.cells, grid.offsets, grid.sorted_position, 2.0 * h,
