@@ -1,7 +1,8 @@
 """Two-way coupling of rigid bodies and SPH: with no gravity and no walls, a disc shot into
 a block of water hands it momentum, and fluid plus disc keep their total linear and
-angular momentum (the pair forces are equal, opposite and central; symplectic Euler with
-forces at the step's start keeps both exactly), with both pressure solvers."""
+angular momentum (the pair forces, pressure and wall friction, are equal, opposite and
+central; symplectic Euler with forces at the step's start keeps both exactly), with both
+pressure solvers."""
 
 from __future__ import annotations
 
@@ -21,11 +22,11 @@ from motes.world import World
 SPACING, RADIUS = 0.01, 0.03
 
 
-def _world(solver):
+def _world(solver, friction=0.0):
     rest = sphere_samples([0.0, 0.0], RADIUS, SPACING, 2)
     volume = boundary_volumes(rest, 2.0 * SPACING, 2)
     start = np.array([-0.05, 0.1])
-    fluid = SPHFluid(spacing=SPACING, dim=2, viscosity=0.0, boundary_viscosity=0.0,
+    fluid = SPHFluid(spacing=SPACING, dim=2, viscosity=0.0, boundary_viscosity=friction,
                      boundary=rest + start, boundary_volume=volume)
     block = fluid_block([0.0, 0.0], [0.2, 0.2], SPACING)
     particles = Particles(2, capacity=len(block))
@@ -49,10 +50,13 @@ def _momenta(water, disc):
     return linear, angular
 
 
-@pytest.mark.parametrize("solver", [pytest.param(DFSPH(), marks=pytest.mark.slow),  # 14 s
-                                    WCSPH(sound_speed=20.0)], ids=["dfsph", "wcsph"])
-def test_fluid_and_a_free_body_keep_their_momentum(solver):
-    world, water, disc = _world(solver)
+@pytest.mark.parametrize(("solver", "friction"), [
+    pytest.param(DFSPH(), 0.0, marks=pytest.mark.slow),  # 14 s
+    (WCSPH(sound_speed=20.0), 0.0), (WCSPH(sound_speed=20.0), 0.05)],
+    ids=["dfsph", "wcsph", "wcsph-friction"])
+def test_fluid_and_a_free_body_keep_their_momentum(solver, friction):
+    """With wall friction ν_b the disc also takes the viscous force it exerts."""
+    world, water, disc = _world(solver, friction)
     linear0, angular0 = _momenta(water, disc)
     scale = float(np.linalg.norm(linear0))
     world.run(frames=10)  # 0.2 s: the disc ploughs into the block
@@ -60,6 +64,8 @@ def test_fluid_and_a_free_body_keep_their_momentum(solver):
     assert np.linalg.norm(disc.velocity[0]) < 0.9 * np.linalg.norm([1.0, 0.1])  # it pushed
     np.testing.assert_allclose(linear, linear0, atol=1e-10 * scale)
     assert abs(angular - angular0) <= 1e-8 * scale * 0.3
+    friction_forces = water.fluid.viscous_boundary_forces()
+    assert (np.abs(friction_forces).max() > 0) == (friction > 0)
     books = world.couplings[1].books()
     np.testing.assert_allclose([books["impulse_x"], books["impulse_y"]],
                                disc.momentum() - disc.mass() * np.array([1.0, 0.1]),

@@ -4,10 +4,10 @@ rigid-fluid coupling for incompressible SPH*).
 The bodies' boundary samples are moved with them before every fluid step (by the
 :class:`~motes.coupling.SolidBoundary` coupling), so the fluid is pushed by them and its
 density and divergence terms see their velocities; right after the fluid step this
-coupling hands the bodies the pressure force the fluid put on each of their samples — pair
-by pair minus what the samples did to the fluid, so the two are equal and opposite and
-fluid plus bodies keep their momentum — as loads at the samples (force and torque) for the
-step the bodies take next.
+coupling hands the bodies the pressure and friction forces the fluid put on each of their
+samples — pair by pair minus what the samples did to the fluid, so the two are equal and
+opposite and fluid plus bodies keep their momentum — as loads at the samples (force and
+torque) for the step the bodies take next.
 """
 
 from __future__ import annotations
@@ -25,7 +25,7 @@ __all__ = ["RigidFluid"]
 
 
 class RigidFluid(Coupling):
-    """Pressure forces of an SPH fluid on rigid bodies.
+    """Pressure and viscous forces of an SPH fluid on rigid bodies.
 
     Parameters
     ----------
@@ -58,7 +58,8 @@ class RigidFluid(Coupling):
         hood = self.fluid.fluid.neighbourhood
         if hood is None:
             return
-        forces = self.fluid.pressure.boundary_forces(hood)
+        forces = (self.fluid.pressure.boundary_forces(hood)
+                  + self.fluid.fluid.viscous_boundary_forces())
         dim, n = self.bodies.dim, hood.n
         owner, force, point = [], [], []
         for body, (start, size) in enumerate(self.runs):

@@ -378,3 +378,32 @@ def boundary_pair_forces(mass, coefficient, boundary_volume, n_fluid, starts, in
                 out[q, 0] = weight * gradients[q, 0]
                 out[q, 1] = weight * gradients[q, 1]
                 out[q, 2] = weight * gradients[q, 2]
+
+
+@nb.njit(parallel=True, fastmath=True, cache=True)
+def boundary_viscous_pair_forces(position, velocity, boundary_velocity, mass, boundary_volume,
+                                 n_fluid, starts, indices, gradients, h, boundary_viscosity,
+                                 dim, out):
+    """Viscous force on each boundary sample b from each fluid neighbour i, per listed pair:
+    minus ``m_i`` times the sample's term in :func:`viscosity_accelerations` (equal and
+    opposite). Fluid–fluid pairs get zero; ``out`` is (pairs, 3)."""
+    for i in nb.prange(n_fluid):
+        for q in range(starts[i], starts[i + 1]):
+            j = indices[q]
+            if j < n_fluid:
+                out[q, 0] = 0.0
+                out[q, 1] = 0.0
+                out[q, 2] = 0.0
+                continue
+            b = j - n_fluid
+            d0 = position[i, 0] - position[j, 0]
+            d1 = position[i, 1] - position[j, 1]
+            d2 = position[i, 2] - position[j, 2]
+            v0 = velocity[i, 0] - boundary_velocity[b, 0]
+            v1 = velocity[i, 1] - boundary_velocity[b, 1]
+            v2 = velocity[i, 2] - boundary_velocity[b, 2]
+            factor = -mass[i] * 2.0 * (dim + 2) * boundary_viscosity * boundary_volume[b] * (
+                v0 * d0 + v1 * d1 + v2 * d2) / (d0 * d0 + d1 * d1 + d2 * d2 + 0.01 * h * h)
+            out[q, 0] = factor * gradients[q, 0]
+            out[q, 1] = factor * gradients[q, 1]
+            out[q, 2] = factor * gradients[q, 2]

@@ -103,6 +103,8 @@ class SPHFluid:
     _boundary_velocity: NDArray[np.float64] = field(init=False, repr=False)
     _boundary_moved: bool = field(init=False, repr=False, default=False)
     _search: NeighborSearch = field(init=False, repr=False)
+    _viscous_velocity: NDArray[np.float64] | None = field(init=False, repr=False,
+                                                          default=None)
 
     def __post_init__(self) -> None:
         if not (self.spacing > 0 and self.rest_density > 0):
@@ -274,11 +276,41 @@ class SPHFluid:
                 self.rest_density, out)
         if self.viscosity == 0 and self.boundary_viscosity == 0:
             return
+        # What the samples' friction did is asked for after the step (by moving bodies),
+        # when these velocities have moved on.
+        self._viscous_velocity = velocity.copy()
         _kernels.viscosity_accelerations(
             self.position, velocity, self._boundary_velocity, self.mass, self.density,
             self._volume, self.n,
             self.lists.starts, self.lists.indices, self.pair_gradients(), self.support,
             self.viscosity, self.boundary_viscosity, self.dim, out)
+
+    def viscous_boundary_forces(self) -> NDArray[np.float64]:
+        """The wall friction's force on each boundary sample in the last
+        :meth:`nonpressure_accelerations`, shape (m, 3), N (N/m in 2-D): pair by pair minus
+        what the sample did to the particle, so a moving body feels the drag it exerts."""
+        hood = self.neighbourhood
+        if hood is None or self.boundary_viscosity == 0 or self._viscous_velocity is None:
+            return np.zeros((len(self._boundary), 3))
+        pairs = np.empty((hood.indices.shape[0], 3))
+        _kernels.boundary_viscous_pair_forces(
+            hood.position, self._viscous_velocity, self._boundary_velocity, hood.mass,
+            self._volume, hood.n, hood.starts, hood.indices, hood.gradients, self.support,
+            self.boundary_viscosity, self.dim, pairs)
+        return hood.onto_samples(pairs)
+
+    def viscous_step_limit(self) -> float:
+        """Largest stable step of the explicit viscosity, ``0.125 spacing² / ν``, s (Morris,
+        Fox & Zhu 1997, whose smoothing length is motes' spacing), ∞ without one.
+
+        Forward Euler on this Laplacian is stable below ``0.153 spacing² / ν`` (its largest
+        eigenvalue on a 2-D lattice, ``13.1 ν / spacing²``, is for compressive modes,
+        which the pressure solve also damps). The wall friction ``ν_b`` is left out: it
+        damps each particle against the samples on its own, and the built-in scenes that
+        set it high (``sponge``, ``dunk``: ν_b = 5e-3 at 5 mm) run stably at three times
+        this step.
+        """
+        return 0.125 * self.spacing**2 / self.viscosity if self.viscosity > 0 else math.inf
 
     def smoothed(self, velocity: NDArray[np.float64]) -> NDArray[np.float64]:
         """XSPH velocities (n, 3) (``velocity`` itself when ``xsph`` is 0)."""

@@ -67,3 +67,11 @@ class Neighbourhood:
     def n(self) -> int:
         """Fluid particles."""
         return int(self.mass.shape[0])
+
+    def onto_samples(self, pairs: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Sum per-pair vectors (pairs, 3) onto the boundary samples of the pairs, (m, 3)
+        (fluid–fluid pairs are ignored)."""
+        out = np.zeros((len(self.boundary_volume), 3))
+        touching = self.indices >= self.n
+        np.add.at(out, self.indices[touching] - self.n, pairs[touching])
+        return out

@@ -394,10 +394,7 @@ def _sample_forces(hood: Neighbourhood, coefficient: NDArray[np.float64]
     _kernels.boundary_pair_forces(hood.mass, np.ascontiguousarray(coefficient),
                                   hood.boundary_volume, hood.n, hood.starts, hood.indices,
                                   hood.gradients, pairs)
-    forces = np.zeros((len(hood.boundary_volume), 3))
-    touching = hood.indices >= hood.n
-    np.add.at(forces, hood.indices[touching] - hood.n, pairs[touching])
-    return forces
+    return hood.onto_samples(pairs)
 
 
 PRESSURE_SOLVERS: dict[str, type[PressureSolver]] = {"wcsph": WCSPH, "dfsph": DFSPH}

@@ -11,8 +11,9 @@ Per step, from positions x and velocities v at time t:
    equation; DFSPH: the constant-density solve);
 6. ``x' = x + Δt v̂*`` (v̂ the XSPH-smoothed velocity, or v* itself), ``v' = v*``;
 7. the next step from the CFL rule ``Δt = λ · spacing / max|v'|`` (Koschier et al. 2019,
-   λ = 0.4), clamped to ``[min_step, max_step]``, to the solver's own limit and to
-   ``growth ×`` the last step.
+   λ = 0.4), clamped to ``[min_step, max_step]``, to the solver's own limit, to the
+   explicit viscosity's (:meth:`SPHFluid.viscous_step_limit`) and to ``growth ×`` the
+   last step.
 
 The stepper is ``adaptive`` in the driver's sense: every step is accepted and proposes
 the next step size, and frame times are still hit exactly.
@@ -105,8 +106,8 @@ class SPHStepper(Stepper):
     def next_step(self, max_speed: float, last: float = math.inf) -> float:
         """The CFL step for the fastest particle speed, within the bounds, s."""
         limit = self.courant * self.fluid.spacing / max_speed if max_speed > 0 else math.inf
-        limit = min(limit, self.pressure.max_step(self.fluid.spacing), self.max_step,
-                    self.growth * last)
+        limit = min(limit, self.pressure.max_step(self.fluid.spacing),
+                    self.fluid.viscous_step_limit(), self.max_step, self.growth * last)
         return max(self.min_step, limit)
 
     def reset(self) -> None:
