@@ -67,3 +67,23 @@ def test_periodic_box_must_hold_twice_the_radius():
     domain = Domain(lower=(0, 0), upper=(1, 1), periodic=(True, True))
     with pytest.raises(ValueError, match="twice the search radius"):
         NeighborSearch(domain=domain).build(np.zeros((3, 2)), 0.6)
+
+
+@pytest.mark.parametrize("first", ["lattice", "crowd"])
+def test_a_crowd_too_big_for_memory_is_a_clear_error_not_a_memory_error(monkeypatch, first):
+    """2,000 particles squeezed into one spot need 4e6 pairs: over a budget of 1e6 the build
+    stops after counting, with the crowd's place in the message — from the first build, and
+    after a build of spread-out particles whose row length would otherwise be reused."""
+    import motes.neighbors.grid as grid
+
+    monkeypatch.setattr(grid, "pair_budget", lambda: 1_000_000)
+    search = NeighborSearch()
+    side = np.arange(20) * 0.1
+    spread = np.stack(np.meshgrid(side, side, side[:5]), axis=-1).reshape(-1, 3)
+    if first == "lattice":
+        assert len(search.build(spread, 0.15).indices) > 0
+    crowd = np.full((2000, 3), 0.5)
+    with pytest.raises(grid.CrowdedError, match=r"3,998,000 neighbour pairs .* around the "
+                                                r"particle at \(0\.5, 0\.5, 0\.5\)"):
+        search.build(crowd, 0.15)
+    assert issubclass(grid.CrowdedError, FloatingPointError)  # the world's "blew up"

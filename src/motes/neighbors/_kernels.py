@@ -92,9 +92,10 @@ def _visit(p, sorted_position, cell_of_sorted, offsets, order, table, periodic, 
 
 
 @nb.njit(parallel=True, fastmath=False, cache=True)
-def build_lists(position, cell_of, offsets, order, table, periodic, box, radius):
+def build_lists(position, cell_of, offsets, order, table, periodic, box, radius, max_pairs):
     """CSR neighbour lists ``(starts (n+1,), neighbours)`` by a counting pass and a filling
-    pass, with the nearest image taken per pair (works for any number of cells).
+    pass, with the nearest image taken per pair (works for any number of cells). With more
+    than ``max_pairs`` pairs the counting pass ends it: ``neighbours`` comes back empty.
 
     No fastmath: both passes must decide every pair alike, and with contraction or
     reassociation a pair at exactly the radius (lattices have many) could be inside in
@@ -114,6 +115,8 @@ def build_lists(position, cell_of, offsets, order, table, periodic, box, radius)
         counts[order[p] + 1] = _visit(p, sorted_position, cell_of_sorted, offsets, order, table,
                                       periodic, box, radius_sq, dummy, 0, 0, False)
     starts = np.cumsum(counts)
+    if starts[-1] > max_pairs:
+        return starts, np.empty(0, dtype=np.int64)
     neighbours = np.empty(starts[-1], dtype=np.int64)
     for p in nb.prange(n):
         _visit(p, sorted_position, cell_of_sorted, offsets, order, table, periodic, box,

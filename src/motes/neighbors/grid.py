@@ -9,6 +9,7 @@ until some particle has moved more than ``skin/2`` since the build (then no pair
 
 from __future__ import annotations
 
+import os
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -17,8 +18,25 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from motes.neighbors import _kernels
+from motes.ode.driver import NonFiniteStateError
 
-__all__ = ["Domain", "NeighborList", "NeighborSearch"]
+__all__ = ["CrowdedError", "Domain", "NeighborList", "NeighborSearch", "pair_budget"]
+
+
+class CrowdedError(NonFiniteStateError):
+    """Particles crowded together past what neighbour lists can hold in memory: a state
+    that blew up (thousands of particles squeezed into one spot), stopped before the
+    lists exhaust the machine's memory."""
+
+
+def pair_budget() -> int:
+    """Most neighbour pairs one build may hold: a quarter of this machine's memory at
+    8 bytes a pair (2**28 where the memory size is unknown)."""
+    try:
+        memory = os.sysconf("SC_PHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
+    except (AttributeError, ValueError, OSError):
+        return 2**28
+    return max(2**20, memory // 32)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -238,7 +256,10 @@ class NeighborSearch:
         table, shifts = self._tables[1]
         width = 2 * reach + 1
         self._built_with = self._capacity
-        fast = self._capacity > 0 and not np.any(periodic & (cells < width))
+        budget = pair_budget()
+        # Rows as long as the longest list of the last build, unless they would not fit.
+        fast = (self._capacity > 0 and n * self._capacity <= budget
+                and not np.any(periodic & (cells < width)))
         lists, longest = None, -1
         if fast:
             # Positions in cell order, so every candidate cell is a contiguous block.
@@ -248,10 +269,23 @@ class NeighborSearch:
             if longest <= self._capacity:
                 lists = _kernels.compact_rows(counts, rows, self._capacity)
         starts, indices = lists if lists is not None else _kernels.build_lists(
-            position, cell_of, offsets, order, table, periodic, box, radius)
+            position, cell_of, offsets, order, table, periodic, box, radius, budget)
+        if starts[-1] > indices.shape[0]:
+            raise _crowded(position, starts)
         # Next time, one pass into rows a little longer than the longest list seen.
         if longest < 0:
             longest = int(np.max(np.diff(starts))) if n else 0
         self._capacity = int(1.25 * longest) + 8
         self.builds += 1
         return NeighborList(starts=starts, indices=indices, radius=radius)
+
+
+def _crowded(position: NDArray[np.float64], starts: NDArray[np.int64]) -> CrowdedError:
+    """The error for lists too long to build, naming where the crowd is."""
+    counts = np.diff(starts)
+    worst = int(np.argmax(counts))
+    where = ", ".join(f"{v:.4g}" for v in position[worst])
+    return CrowdedError(
+        f"{len(position):,} particles would need {int(starts[-1]):,} neighbour pairs "
+        f"({8 * int(starts[-1]) / 2**30:.1f} GiB), {int(counts[worst]):,} of them around the "
+        f"particle at ({where}): particles have crowded together")
