@@ -74,3 +74,19 @@ def test_density_solve_removes_the_compression_of_a_falling_step():
     predicted = np.maximum(fluid.density / fluid.rest_density - 1 + DT * divergence, 0)
     assert predicted.mean() <= solver.density_tolerance
     assert solver.summary()["density_iterations"] >= solver.min_iterations
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_a_solve_whose_modes_pass_the_spectrum_recovers_instead_of_diverging(dim):
+    """Chebyshev's weights for [0.01, 1.2] amplify the block's modes between 2.4 and 2.5
+    (above the bound: as in an impact's crowd); the solve notices the rising error, goes
+    back to its best pressure, widens the spectrum and still meets the tolerance."""
+    fluid = _block(dim)
+    hood = fluid.neighbourhood
+    assert hood is not None
+    solver = DFSPH(spectrum=(0.01, 1.2), density_tolerance=1e-6, max_iterations=300)
+    velocity = np.zeros((fluid.n, 3))
+    velocity[:, dim - 1] = -9.81 * DT
+    solver.density_solve(hood, velocity, DT)
+    assert solver.summary()["predicted_density_error"] <= 1e-6
+    assert solver.summary()["density_iterations"] < 300

@@ -171,7 +171,10 @@ class DFSPH(PressureSolver):
         five iterations reduce the worst mode by just 16 %, Jacobi's 0.4 per iteration
         does better on local errors), hence Jacobi first. In a resting column 20 spacings
         tall the density solve averages 16 iterations where Jacobi alone took 79 and hit
-        its limit every third step.
+        its limit every third step. Where a crowd has modes above ``high`` (an impact:
+        the 195,000-particle dam break's block landing on the floor) the error grows; a
+        solve whose error passes twice its best goes back to its best pressure and goes
+        on with ``high`` 1.5 times larger.
     warm_start : float
         Fraction of the last step's pressure the density solve starts from (the
         divergence solve starts from half that).
@@ -306,6 +309,7 @@ class DFSPH(PressureSolver):
         centre, half_width = (high + low) / 2, (high - low) / 2
         sigma = centre / half_width
         rho, direction = 0.0, self.relaxation * residual * self._alpha
+        best, best_pressure = error, pressure.copy()
         while iterations < self.max_iterations and (
                 iterations < min_iterations or error > tolerance):
             updated = np.maximum(pressure + direction, 0.0)
@@ -315,6 +319,19 @@ class DFSPH(PressureSolver):
             iterations += 1
             residual = residual_of()
             error, last_error = error_of(residual), error
+            if error < best:
+                best, best_pressure = error, pressure.copy()
+            elif error > 2.0 * best and iterations >= self.jacobi_iterations:
+                # Diverging: a crowd (an impact) has modes above the assumed spectrum,
+                # which Chebyshev's weights amplify. Back to the best pressure, and on
+                # over a spectrum half as wide again.
+                push(best_pressure - pressure)
+                pressure = best_pressure.copy()
+                residual = residual_of()
+                error = best
+                high *= 1.5
+                centre, half_width = (high + low) / 2, (high - low) / 2
+                sigma, rho = centre / half_width, 0.0
             preconditioned = residual * self._alpha
             if iterations < self.jacobi_iterations:
                 direction = self.relaxation * preconditioned
