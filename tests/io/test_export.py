@@ -95,6 +95,28 @@ def test_usd_read_by_pxr(run_folder):
         assert len(points.GetWidthsAttr().Get(time)) == n
 
 
+@pytest.mark.skipif(not usd_available(), reason="usd-core not installed")
+def test_usd_camera_shows_what_the_movie_shows(run_folder):
+    """The stage's camera, as usd-core's own frustum maps it, holds the run's bounds in
+    view and fills it: orthographic onto a 2-D run's plane, perspective in 3-D."""
+    from pxr import Gf, Usd, UsdGeom
+
+    from motes.app.cli.common import stage_props
+
+    export_run(run_folder, ("usd",), props=stage_props(run_folder))
+    stage = Usd.Stage.Open(str(run_folder / "export" / "motes.usdc"))
+    camera = UsdGeom.Camera(stage.GetPrimAtPath("/motes/camera"))
+    dim = int(run_info(run_folder)["dim"])
+    assert camera.GetProjectionAttr().Get() == ("orthographic" if dim == 2 else "perspective")
+    frustum = camera.GetCamera(Usd.TimeCode.Default()).frustum
+    to_screen = frustum.ComputeViewMatrix() * frustum.ComputeProjectionMatrix()
+    lower, upper = np.asarray(run_info(run_folder)["bounds"], dtype=np.float64)
+    corners = np.stack(np.meshgrid(*zip(lower, upper, strict=True)), -1).reshape(-1, 3)
+    screen = np.array([to_screen.Transform(Gf.Vec3d(*map(float, c))) for c in corners])
+    assert np.all(np.abs(screen[:, :2]) <= 1.0)
+    assert np.abs(screen[:, :2]).max() > 0.8
+
+
 def test_unknown_format_is_refused(run_folder):
     with pytest.raises(ValueError, match="unknown export format"):
         export_run(run_folder, ("obj",))

@@ -50,6 +50,9 @@ class StageProps:
     ----------
     camera : tuple of (position, target, up, fov) or None
         The scene's camera (m, m, unit vector, vertical degrees), as ``/motes/camera``.
+    orthographic : tuple of (width, height) or None
+        The camera is orthographic, showing this much of the world, m (a 2-D run's view
+        of its plane); ``fov`` is then unused.
     segments : ndarray, shape (s, 2, 3)
         Line segments (the tank's edges), as the linear curves ``/motes/tank``.
     spheres : ndarray, shape (k, 4)
@@ -61,6 +64,7 @@ class StageProps:
 
     camera: tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64],
                   float] | None = None
+    orthographic: tuple[float, float] | None = None
     segments: NDArray[np.float64] = field(default_factory=lambda: np.zeros((0, 2, 3)))
     spheres: NDArray[np.float64] = field(default_factory=lambda: np.zeros((0, 4)))
     surfaces: Callable[[FrameData], Sequence[Surface]] | None = None
@@ -196,10 +200,20 @@ def _props(stage: Any, props: StageProps) -> None:
     if props.camera is not None:
         position, target, up, fov = props.camera
         camera = UsdGeom.Camera.Define(stage, "/motes/camera")
-        aperture = 24.0  # mm, vertical; the focal length gives the scene's field of view
-        camera.CreateVerticalApertureAttr(aperture)
-        camera.CreateHorizontalApertureAttr(aperture * 16.0 / 9.0)
-        camera.CreateFocalLengthAttr(0.5 * aperture / np.tan(np.radians(fov) / 2.0))
+        if props.orthographic is not None:
+            # The filmback of an orthographic camera is the view itself, in tenths of a
+            # scene unit (UsdGeomCamera's units; a metre here).
+            width, height = props.orthographic
+            camera.CreateProjectionAttr(UsdGeom.Tokens.orthographic)
+            camera.CreateHorizontalApertureAttr(10.0 * width)
+            camera.CreateVerticalApertureAttr(10.0 * height)
+            distance = float(np.linalg.norm(np.asarray(target) - np.asarray(position)))
+            camera.CreateClippingRangeAttr(Gf.Vec2f(0.01 * distance, 100.0 * distance))
+        else:
+            aperture = 24.0  # mm, vertical; the focal length gives the field of view
+            camera.CreateVerticalApertureAttr(aperture)
+            camera.CreateHorizontalApertureAttr(aperture * 16.0 / 9.0)
+            camera.CreateFocalLengthAttr(0.5 * aperture / np.tan(np.radians(fov) / 2.0))
         look = Gf.Matrix4d().SetLookAt(Gf.Vec3d(*map(float, position)),
                                        Gf.Vec3d(*map(float, target)),
                                        Gf.Vec3d(*map(float, up))).GetInverse()

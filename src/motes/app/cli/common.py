@@ -142,7 +142,8 @@ def finish(out: Path, render: MovieFormat, export: str | None, quiet: bool,
 
 
 def stage_props(out: Path) -> Any:
-    """The camera (3-D runs) and the tank's edges of a run, for its USD stage."""
+    """The camera (orthographic for 2-D runs) and the tank's edges of a run, for its USD
+    stage."""
     import numpy as np
 
     from motes.io.export_usd import StageProps
@@ -154,14 +155,15 @@ def stage_props(out: Path) -> Any:
     dim = int(info["dim"])
     segments = np.asarray(info.get("segments", np.zeros((0, 2, 3))), dtype=np.float64)
     spheres = np.asarray(info.get("spheres", np.zeros((0, 4))), dtype=np.float64)
-    if dim != 3:  # a 2-D run's orthographic view has no USD lens worth writing
-        return StageProps(segments=segments.reshape(-1, 2, 3), spheres=spheres.reshape(-1, 4))
     scene = parse_scene(str(info["scene"]), "run.h5").scene
     camera = make_camera(MovieSettings.from_scene(scene.render.model_dump(mode="json")),
                          np.asarray(info["bounds"], dtype=np.float64), dim)
+    view = camera.view_height
     return StageProps(camera=(camera.position, camera.target, camera.up, camera.fov),
+                      orthographic=((view * camera.width / camera.height, view)
+                                    if camera.projection == "orthographic" else None),
                       segments=segments.reshape(-1, 2, 3), spheres=spheres.reshape(-1, 4),
-                      surfaces=stage_surfaces(out, camera.position))
+                      surfaces=stage_surfaces(out, camera.position) if dim == 3 else None)
 
 
 def stage_surfaces(out: Path, eye: Any) -> Any:
