@@ -8,6 +8,7 @@ to add one). :data:`CASES` is the registry, in the order the report lists them;
 """
 
 from motes.lab.validation.case import Figure, Outcome, Series, UnavailableError, ValidationCase
+from motes.lab.validation.chains import HangingChain
 from motes.lab.validation.flocks import VicsekTransition
 from motes.lab.validation.fluids import (
     ArchimedesSlab,
@@ -40,7 +41,7 @@ CASES: dict[str, type[ValidationCase]] = {case.name: case for case in (
     Hydrostatic, DamBreakMPS, DamBreakMartinMoyce, ArchimedesSlab,
     Sorptivity, PondedSlab, CapillaryRise,
     VicsekTransition,
-    TorqueFreeTumbling, IncLineFriction, MeshInertia,
+    TorqueFreeTumbling, IncLineFriction, MeshInertia, HangingChain,
     SurfaceVolume,
 )}
 """Every validation case by name, in report order."""
