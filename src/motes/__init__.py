@@ -33,6 +33,9 @@ _EXPORTS: dict[str, str] = {
     "Sphere": "motes.contact.colliders",
     "Box": "motes.contact.colliders",
     "sweep": "motes.sweeps",
+    "run": "motes.app.notebook",
+    "open": "motes.app.notebook",
+    "Run": "motes.app.notebook",
 }
 
 __all__ = [
@@ -51,16 +54,20 @@ __all__ = [
     "ParticleSystem",
     "Particles",
     "Plane",
+    "Run",
     "Simulation",
     "Sphere",
     "World",
     "__version__",
     "get_stepper",
     "integrate",
+    "open",
+    "run",
     "sweep",
 ]
 
 if TYPE_CHECKING:
+    from motes.app.notebook import Run, open, run
     from motes.contact.colliders import Box, Plane, Sphere
     from motes.forces import CallableForce, DampedSprings, Gravity, LinearDrag
     from motes.ode import (

@@ -10,7 +10,7 @@ import numpy as np
 
 from motes.lab.methods import fixed_step_stepper, lab_methods
 from motes.lab.problems import PROBLEMS, HarmonicOscillator, KeplerOrbit
-from motes.lab.study import StudyTable
+from motes.lab.study import Inline, StudyTable
 from motes.ode.integrate import integrate
 
 __all__ = ["ConvergenceStudy", "MethodConvergence", "fit_order", "run_convergence"]
@@ -43,7 +43,7 @@ class AdaptiveRun:
 
 
 @dataclass(kw_only=True)
-class ConvergenceStudy:
+class ConvergenceStudy(Inline):
     """Results of :func:`run_convergence`."""
 
     system: str

@@ -19,7 +19,7 @@ from typing import Any, ClassVar
 import numpy as np
 from numpy.typing import NDArray
 
-from motes.lab.study import StudyTable
+from motes.lab.study import Inline, StudyTable
 
 __all__ = ["KOSHIZUKA_OKA_MPS", "MARTIN_MOYCE", "DamBreakStudy", "FrontCurve", "front_curve",
            "martin_moyce", "plot_study", "refinement_study", "run_dam_break", "study_json"]
@@ -126,7 +126,7 @@ def refinement_study(resolutions: Sequence[int] = (20, 40, 80), solver: str = "d
 
 
 @dataclass(frozen=True)
-class DamBreakStudy:
+class DamBreakStudy(Inline):
     """Front curves under refinement against Martin & Moyce."""
 
     curves: list[FrontCurve]

@@ -16,7 +16,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from motes.lab.methods import fixed_step_stepper, lab_methods
-from motes.lab.study import StudyTable
+from motes.lab.study import Inline, StudyTable
 from motes.ode.integrate import integrate
 
 __all__ = ["FieldStudy", "rotation_field", "run_field"]
@@ -32,7 +32,7 @@ def _oscillator_form(t: float, y: NDArray[np.float64]) -> NDArray[np.float64]:
 
 
 @dataclass(kw_only=True)
-class FieldStudy:
+class FieldStudy(Inline):
     """Trajectories of each method from (1, 0)."""
 
     dt: float

@@ -18,7 +18,7 @@ from typing import Any, ClassVar
 import numpy as np
 
 from motes.lab.methods import fixed_step_stepper, lab_methods
-from motes.lab.study import StudyTable
+from motes.lab.study import Inline, StudyTable
 from motes.ode.base import Stepper
 from motes.ode.integrate import FunctionSystem
 
@@ -51,7 +51,7 @@ class MethodStability:
 
 
 @dataclass(kw_only=True)
-class StabilityStudy:
+class StabilityStudy(Inline):
     """Results of :func:`run_stability`."""
 
     k: float

@@ -19,7 +19,7 @@ import numpy as np
 
 from motes.cloth import cloth_grid
 from motes.forces import DampedSprings, Gravity
-from motes.lab.study import StudyTable
+from motes.lab.study import Inline, StudyTable
 from motes.particles.system import ParticleSystem
 from motes.state import FieldSpec, Particles
 from motes.world.simulation import Simulation, SimulationError
@@ -66,7 +66,7 @@ class MethodStiffness:
 
 
 @dataclass
-class StiffnessStudy:
+class StiffnessStudy(Inline):
     """Every method at every step size on one cloth."""
 
     stiffness: float

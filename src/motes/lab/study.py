@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, ClassVar, Protocol
 
-__all__ = ["Study", "StudyTable"]
+__all__ = ["Inline", "Study", "StudyTable"]
 
 
 @dataclass(frozen=True)
@@ -42,3 +42,16 @@ class Study(Protocol):
 
     def plot(self, path: Path) -> None:
         """Write the study's figure (PNG)."""
+
+
+class Inline:
+    """Mixin: a study shown in Jupyter as its tables and its figure (:meth:`_repr_html_`)."""
+
+    def _repr_html_(self) -> str:
+        from motes.render.inline import figure_html, table_html
+
+        study: Study = self  # type: ignore[assignment]
+        parts = [table_html(t.columns, t.rows, t.title, t.notes) for t in study.tables()]
+        if study.has_plot:
+            parts.append(figure_html(study.plot, type(self).__name__, width=640))
+        return "".join(parts)

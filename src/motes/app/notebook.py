@@ -1,0 +1,218 @@
+"""motes in Jupyter: ``motes.run(...)`` and ``motes.open(...)`` give a :class:`Run`.
+
+A :class:`Run` is a run folder (``run.h5``, ``diagnostics.csv``, the movie) with a rich
+display: the movie, the diagnostics against time and the scene's summary, inline and
+offline. :meth:`Run.view` embeds the browser viewer (``motes view``) in the notebook,
+served on loopback from a thread of the kernel, so it ends with the kernel. Nothing here
+is imported by ``import motes``; IPython is needed only for the progress bar.
+"""
+
+from __future__ import annotations
+
+import csv
+import html
+import threading
+import time
+import tomllib
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from motes.io.runfile import FrameData, read_frame, run_info
+from motes.render.inline import figure_html, movie_html, table_html
+
+__all__ = ["Run", "Viewer", "open", "run"]
+
+
+@dataclass(frozen=True)
+class Run:
+    """A finished (or growing) run folder.
+
+    Parameters
+    ----------
+    folder : Path
+        The run's output folder (holding ``run.h5``).
+    """
+
+    folder: Path
+
+    @property
+    def info(self) -> dict[str, Any]:
+        """The run's attributes (scene, dim, fps, frame count, …), re-read each time."""
+        return run_info(self.folder)
+
+    @property
+    def diagnostics(self) -> dict[str, NDArray[np.float64]]:
+        """``diagnostics.csv`` by column, one value per frame."""
+        with (self.folder / "diagnostics.csv").open(newline="") as file:
+            rows = list(csv.DictReader(file))
+        if not rows:
+            return {}
+        return {name: np.array([float(row[name]) for row in rows]) for name in rows[0]}
+
+    def frame(self, index: int) -> FrameData:
+        """Frame ``index`` (negative counts from the end): arrays and the other models'."""
+        count = int(self.info["frame_count"])
+        if not -count <= index < count:
+            raise IndexError(f"frame {index} is not in this run's {count} frames")
+        return read_frame(self.folder, index % count)
+
+    @property
+    def movie(self) -> Path | None:
+        """The movie ``motes run`` rendered (MP4 or GIF), if any."""
+        for name in ("movie.mp4", "movie.gif"):
+            if (self.folder / name).is_file():
+                return self.folder / name
+        return None
+
+    def plot(self, path: Path, columns: Sequence[str] = ()) -> None:
+        """Write the diagnostics against time (PNG): ``columns``, or the energies and the
+        particle count where the run has them."""
+        from motes.render.plots import figure
+
+        table = self.diagnostics
+        shown = [c for c in (columns or ("kinetic", "potential", "particles")) if c in table]
+        unknown = sorted(set(columns) - set(table))
+        if unknown:
+            raise KeyError(f"no diagnostics column {', '.join(unknown)} (has "
+                           f"{', '.join(table)})")
+        with figure(path, size=(6.4, 3.2)) as (_fig, ax):
+            for name in shown:
+                ax.plot(table["time"], table[name], label=name)
+            ax.set_xlabel("t (s)")
+            if shown:
+                ax.legend(fontsize=8)
+
+    def _repr_html_(self) -> str:
+        info = self.info
+        scene = tomllib.loads(str(info.get("scene", "")))
+        name = str(scene.get("name", self.folder.name))
+        rows = [("model", info.get("model", "")), ("dimensions", info.get("dim", "")),
+                ("frames", f"{info.get('frame_count', 0)} at {info.get('fps', 0):g} fps"),
+                ("folder", self.folder.as_posix())]
+        parts = [f"<h4>motes run: {html.escape(name)}</h4>",
+                 f"<p>{html.escape(str(scene.get('description', '')))}</p>",
+                 table_html(("", ""), rows)]
+        if self.movie is not None:
+            parts.append(movie_html(self.movie))
+        if (self.folder / "diagnostics.csv").is_file() and self.diagnostics:
+            parts.append(figure_html(self.plot, "diagnostics", width=640))
+        return "".join(parts)
+
+    def view(self, *, height: int = 540) -> Viewer:
+        """The browser viewer of this run, embedded (shown when it is a cell's value)."""
+        from motes.view.server import serve
+
+        server = serve(self.folder, "127.0.0.1", 0)
+        server.start_background()
+        return Viewer(server, height)
+
+
+class Viewer:
+    """A viewer server on loopback shown as an ``<iframe>``; :meth:`close` stops it (it
+    stops with the kernel in any case: its threads are daemons)."""
+
+    def __init__(self, server: Any, height: int) -> None:
+        self.server, self.height = server, height
+
+    @property
+    def url(self) -> str:
+        return str(self.server.url)
+
+    def close(self) -> None:
+        """Stop serving and free the port."""
+        self.server.shutdown()
+        self.server.server_close()
+
+    def _repr_html_(self) -> str:
+        return (f'<iframe src="{html.escape(self.url)}" width="100%" height="{self.height}" '
+                f'style="border:0"></iframe>')
+
+
+def open(folder: str | Path) -> Run:  # motes.open, as the issue names it (not the builtin)
+    """The run in ``folder`` (refused with one line if it holds none)."""
+    folder = Path(folder)
+    if not (folder / "run.h5").is_file():
+        raise FileNotFoundError(f"{folder}: no run.h5 here (not a motes run folder)")
+    run_info(folder)  # readable, or a clear error now
+    return Run(folder)
+
+
+def run(scene: str, *, output: str | Path | None = None, frames: int | None = None,
+        duration: float | None = None, overrides: Sequence[str] = (), seed: int | None = None,
+        movie: str = "mp4", force: bool | None = None, progress: bool = True) -> Run:
+    """Simulate a scene as ``motes run`` does and return its :class:`Run`.
+
+    Parameters
+    ----------
+    scene : str
+        A built-in scene's name or a scene file.
+    output : path, optional
+        Output folder; ``motes-out/<scene name>`` by default.
+    frames, duration : optional
+        Length of the run (frames, or simulated seconds), instead of the scene's.
+    overrides : sequence of str
+        ``key.path=value`` assignments, as ``--set``.
+    seed : int, optional
+    movie : {"mp4", "gif", "none"}
+    force : bool, optional
+        Replace a run already in ``output``. By default only the default folder is
+        replaced (re-running a cell), an explicit ``output`` never.
+    progress : bool
+        A progress bar in the notebook (plain lines elsewhere).
+    """
+    from motes.app.runner import run_scene
+    from motes.io.lock import output_lock
+    from motes.scene.load import load_scene
+
+    if movie not in ("mp4", "gif", "none"):
+        raise ValueError(f"movie must be mp4, gif or none, got {movie!r}")
+    loaded = load_scene(scene, tuple(overrides), seed=seed)
+    out = Path(output) if output is not None else Path("motes-out") / loaded.scene.name
+    replace = output is None if force is None else force
+    with output_lock(out):
+        run_scene(loaded, out, frames=frames, duration=duration,
+                  progress=_progress() if progress else None, force=replace)
+        if movie != "none":
+            from motes.render.movie import MovieSettings, render_run
+            from motes.scene.scenery import scenery_factory
+
+            settings = MovieSettings.from_scene(loaded.scene.render.model_dump(mode="json"))
+            render_run(out, settings, movie, scenery=scenery_factory(out, settings.color_by))
+    return Run(out)
+
+
+def _progress() -> Any:
+    """A per-frame callback drawing an HTML ``<progress>`` bar in the cell's output (at
+    most four updates a second), or printing a line every two seconds outside IPython."""
+    started, last = time.perf_counter(), [0.0]
+    lock = threading.Lock()
+    try:
+        from IPython import get_ipython
+        from IPython.display import HTML, display
+    except ImportError:
+        get_ipython = None  # type: ignore[assignment]
+    if get_ipython is None or get_ipython() is None:
+        def plain(world: Any, total: int) -> None:
+            now = time.perf_counter()
+            if now - last[0] >= 2.0 or world.frame == total:
+                last[0] = now
+                print(f"frame {world.frame}/{total}  t={world.t:.4g} s", flush=True)
+        return plain
+    handle = display(HTML(""), display_id=True)
+
+    def bar(world: Any, total: int) -> None:
+        now = time.perf_counter()
+        with lock:
+            if now - last[0] < 0.25 and world.frame != total:
+                return
+            last[0] = now
+        rate = world.frame / max(now - started, 1e-9)
+        handle.update(HTML(
+            f'<progress value="{world.frame}" max="{total}" style="width:60%"></progress> '
+            f"frame {world.frame}/{total} · t = {world.t:.3g} s · {rate:.1f} frames/s"))
+    return bar

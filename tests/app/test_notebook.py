@@ -1,0 +1,100 @@
+"""motes in Jupyter: a Run's rich display is valid HTML with the movie and the plot, its
+viewer serves the run on loopback until closed, and lab studies show inline."""
+
+from __future__ import annotations
+
+import base64
+import urllib.error
+import urllib.request
+from html.parser import HTMLParser
+
+import pytest
+
+import motes
+from motes.lab import run_stability
+
+
+class _Tags(HTMLParser):
+    """Every start tag with its attributes; fails on a tag closed that was never opened."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.tags: list[tuple[str, dict[str, str | None]]] = []
+        self.open: list[str] = []
+
+    def handle_starttag(self, tag, attrs):
+        self.tags.append((tag, dict(attrs)))
+        if tag not in ("img", "br"):
+            self.open.append(tag)
+
+    def handle_startendtag(self, tag, attrs):  # <img …/>
+        self.tags.append((tag, dict(attrs)))
+
+    def handle_endtag(self, tag):
+        assert self.open and self.open.pop() == tag, f"</{tag}> closes nothing open"
+
+
+def _parsed(text: str) -> _Tags:
+    parser = _Tags()
+    parser.feed(text)
+    parser.close()
+    assert parser.open == [], f"unclosed {parser.open}"
+    return parser
+
+
+@pytest.fixture(scope="module")
+def fountain(tmp_path_factory):
+    out = tmp_path_factory.mktemp("nb") / "fountain"
+    return motes.run("fountain", output=out, frames=4, progress=False)
+
+
+def test_a_run_shows_its_movie_its_diagnostics_and_its_scene(fountain):
+    parsed = _parsed(fountain._repr_html_())
+    videos = [a for t, a in parsed.tags if t == "video"]
+    assert len(videos) == 1 and videos[0]["src"].startswith("data:video/mp4;base64,")
+    movie = base64.b64decode(videos[0]["src"].split(",", 1)[1])
+    assert movie == (fountain.folder / "movie.mp4").read_bytes()
+    images = [a for t, a in parsed.tags if t == "img"]
+    assert len(images) == 1 and base64.b64decode(
+        images[0]["src"].split(",", 1)[1]).startswith(b"\x89PNG")
+    assert ("table", {}) in parsed.tags
+    assert "motes run: fountain" in fountain._repr_html_()
+
+
+def test_open_reads_a_run_and_refuses_a_folder_without_one(fountain, tmp_path):
+    again = motes.open(fountain.folder)
+    assert again.info["frame_count"] == 5  # the initial frame and four more
+    assert again.frame(-1).index == 4
+    assert len(again.diagnostics["time"]) == 5
+    with pytest.raises(FileNotFoundError, match=r"no run\.h5 here"):
+        motes.open(tmp_path)
+    with pytest.raises(IndexError, match="not in this run's 5 frames"):
+        again.frame(5)
+
+
+def test_the_embedded_viewer_serves_on_loopback_until_closed(fountain):
+    viewer = fountain.view()
+    try:
+        assert viewer.url.startswith("http://127.0.0.1:")
+        frame = [a for t, a in _parsed(viewer._repr_html_()).tags if t == "iframe"]
+        assert frame == [{"src": viewer.url, "width": "100%", "height": "540",
+                          "style": "border:0"}]
+        with urllib.request.urlopen(viewer.url, timeout=10) as reply:
+            assert reply.status == 200
+    finally:
+        viewer.close()
+    with pytest.raises(urllib.error.URLError):
+        urllib.request.urlopen(viewer.url, timeout=2)
+
+
+def test_a_lab_study_shows_its_tables_and_its_figure():
+    parsed = _parsed(run_stability(methods=["euler"], steps=20)._repr_html_())
+    assert sum(t == "table" for t, _ in parsed.tags) >= 1
+    assert any(t == "img" and a["src"].startswith("data:image/png;base64,")
+               for t, a in parsed.tags)
+
+
+def test_a_bad_movie_format_is_refused_before_running(tmp_path):
+    with pytest.raises(ValueError, match="movie must be mp4, gif or none"):
+        motes.run("fountain", output=tmp_path / "x", movie="avi")
+    assert not (tmp_path / "x").exists()

@@ -1,0 +1,47 @@
+"""The lecture's notebooks (examples/notebooks) run top to bottom in a fresh kernel, each
+within its time budget, and are stored without outputs."""
+
+from __future__ import annotations
+
+import os
+import time
+from pathlib import Path
+
+import pytest
+
+nbformat = pytest.importorskip("nbformat", reason="nbformat is in the dev extra")
+nbclient = pytest.importorskip("nbclient", reason="nbclient is in the dev extra")
+
+NOTEBOOKS = sorted((Path(__file__).resolve().parents[1] / "examples" / "notebooks")
+                   .glob("*.ipynb"))
+BUDGET = 120.0
+"""Seconds each notebook may take on 2 cores (the issue's "a couple of minutes")."""
+
+
+def test_there_are_notebooks():
+    assert len(NOTEBOOKS) >= 4
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.stem for p in NOTEBOOKS])
+def test_a_notebook_is_stored_without_outputs(path):
+    book = nbformat.read(path, as_version=4)
+    code = [c for c in book.cells if c.cell_type == "code"]
+    assert code and all(not c.outputs and c.execution_count is None for c in code)
+
+
+@pytest.mark.slow
+@pytest.mark.ci
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.stem for p in NOTEBOOKS])
+def test_a_notebook_runs_top_to_bottom(path, tmp_path):
+    book = nbformat.read(path, as_version=4)
+    started = time.perf_counter()
+    client = nbclient.NotebookClient(book, timeout=int(BUDGET), kernel_name="python3",
+                                     resources={"metadata": {"path": str(tmp_path)}})
+    client.execute(env={**os.environ, "NUMBA_NUM_THREADS": "2"})
+    assert time.perf_counter() - started < BUDGET
+    shown = [o for c in book.cells if c.cell_type == "code" for o in c.outputs]
+    assert not [o for o in shown if o.output_type == "error"]
+    # Every notebook ends in a picture or a movie (a figure or the run's video, inline).
+    html = "".join(o.get("data", {}).get("text/html", "") for o in shown
+                   if o.output_type in ("execute_result", "display_data"))
+    assert "data:image/png;base64," in html or "data:video/mp4;base64," in html
