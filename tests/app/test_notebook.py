@@ -98,3 +98,16 @@ def test_a_bad_movie_format_is_refused_before_running(tmp_path):
     with pytest.raises(ValueError, match="movie must be mp4, gif or none"):
         motes.run("fountain", output=tmp_path / "x", movie="avi")
     assert not (tmp_path / "x").exists()
+
+
+def test_a_scene_made_in_python_runs_as_a_file_does(tmp_path):
+    from motes.scene import scene
+
+    drop = scene("particles", name="drop", dim=3,
+                 simulation={"method": "rk4", "dt": 1e-3, "fps": 30, "frames": 3},
+                 particles=[{"kind": "box", "count": 20, "lower": [0, 0, 1],
+                             "upper": [1, 1, 2]}],
+                 forces=[{"type": "gravity", "acceleration": [0.0, 0.0, -9.81]}])
+    run = motes.run(drop, output=tmp_path / "drop", movie="none", progress=False, seed=7)
+    assert run.info["frame_count"] == 4 and run.info["seed"] == 7
+    assert run.movie is None and "<video" not in run._repr_html_()

@@ -24,6 +24,7 @@ from numpy.typing import NDArray
 
 from motes.io.runfile import FrameData, read_frame, run_info
 from motes.render.inline import figure_html, movie_html, table_html
+from motes.scene.load import LoadedScene
 
 __all__ = ["Run", "Viewer", "open", "run"]
 
@@ -142,15 +143,16 @@ def open(folder: str | Path) -> Run:  # motes.open, as the issue names it (not t
     return Run(folder)
 
 
-def run(scene: str, *, output: str | Path | None = None, frames: int | None = None,
+def run(scene: str | LoadedScene, *, output: str | Path | None = None, frames: int | None = None,
         duration: float | None = None, overrides: Sequence[str] = (), seed: int | None = None,
         movie: str = "mp4", force: bool | None = None, progress: bool = True) -> Run:
     """Simulate a scene as ``motes run`` does and return its :class:`Run`.
 
     Parameters
     ----------
-    scene : str
-        A built-in scene's name or a scene file.
+    scene : str or LoadedScene
+        A built-in scene's name, a scene file, or a scene made in Python
+        (:func:`motes.scene.scene`).
     output : path, optional
         Output folder; ``motes-out/<scene name>`` by default.
     frames, duration : optional
@@ -167,11 +169,15 @@ def run(scene: str, *, output: str | Path | None = None, frames: int | None = No
     """
     from motes.app.runner import run_scene
     from motes.io.lock import output_lock
-    from motes.scene.load import load_scene
+    from motes.scene.load import load_scene, parse_scene
 
     if movie not in ("mp4", "gif", "none"):
         raise ValueError(f"movie must be mp4, gif or none, got {movie!r}")
-    loaded = load_scene(scene, tuple(overrides), seed=seed)
+    if isinstance(scene, LoadedScene):
+        extra = (*overrides, f"seed={seed}") if seed is not None else tuple(overrides)
+        loaded = parse_scene(scene.resolved_toml(), scene.origin, extra) if extra else scene
+    else:
+        loaded = load_scene(scene, tuple(overrides), seed=seed)
     out = Path(output) if output is not None else Path("motes-out") / loaded.scene.name
     replace = output is None if force is None else force
     with output_lock(out):

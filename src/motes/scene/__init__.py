@@ -1,5 +1,12 @@
 """Scenes: TOML files validated by pydantic, built into simulations."""
 
-from motes.scene.load import LoadedScene, SceneError, builtin_scenes, load_scene, parse_scene
+from motes.scene.load import (
+    LoadedScene,
+    SceneError,
+    builtin_scenes,
+    load_scene,
+    parse_scene,
+    scene,
+)
 
-__all__ = ["LoadedScene", "SceneError", "builtin_scenes", "load_scene", "parse_scene"]
+__all__ = ["LoadedScene", "SceneError", "builtin_scenes", "load_scene", "parse_scene", "scene"]

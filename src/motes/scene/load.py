@@ -16,7 +16,7 @@ from motes.scene.kinds import SCENE_KINDS
 from motes.scene.toml_text import dumps, locate
 
 __all__ = ["LoadedScene", "SceneError", "apply_override", "builtin_scenes", "load_scene",
-           "parse_scene"]
+           "parse_scene", "scene"]
 
 
 class SceneError(ValueError):
@@ -29,6 +29,14 @@ class LoadedScene:
 
     scene: SceneBase
     origin: str
+
+    def to_toml(self, path: str | Path | None = None) -> str:
+        """The scene as TOML with every default filled in (:meth:`resolved_toml`), also
+        written to ``path`` if given; it loads back into the same scene."""
+        text = self.resolved_toml()
+        if path is not None:
+            Path(path).write_text(text, encoding="utf-8")
+        return text
 
     def resolved_toml(self) -> str:
         """The scene with every default filled in, as TOML."""
@@ -247,6 +255,26 @@ def parse_scene(text: str, origin: str, overrides: tuple[str, ...] = (),
         apply_override(data, assignment)
     if base is not None:
         _resolve_files(data, base)
+    return _validated(data, text, origin)
+
+
+def scene(model: str = "particles", **keys: Any) -> LoadedScene:
+    """A scene from keyword arguments, checked as a scene file is (one-line errors that
+    name the key), e.g. ``scene("particles", name="drop", particles=[{"kind": "box", …}],
+    forces=[{"type": "gravity", "acceleration": [0, 0, -9.81]}])``; its
+    :meth:`LoadedScene.to_toml` is the same scene as a file. Relative mesh paths start
+    from the current folder."""
+    try:
+        data = tomllib.loads(dumps({"model": model, **keys}))  # plain TOML values only
+    except (TypeError, tomllib.TOMLDecodeError) as error:
+        raise SceneError(f"scene(): {error}") from None
+    _resolve_files(data, Path.cwd())
+    return _validated(data, "", "scene()")
+
+
+def _validated(data: dict[str, Any], text: str, origin: str) -> LoadedScene:
+    """The scene model of ``data``; errors name ``origin``, and the line in ``text`` where
+    the text has the key."""
     model_name = data.get("model", "particles")
     if not isinstance(model_name, str) or model_name not in SCENE_KINDS:
         line = locate(text, ("model",))
