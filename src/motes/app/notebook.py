@@ -72,11 +72,13 @@ class Run:
 
     def plot(self, path: Path, columns: Sequence[str] = ()) -> None:
         """Write the diagnostics against time (PNG): ``columns``, or the energies and the
-        particle count where the run has them."""
+        particle count where the run has them (the first four columns otherwise)."""
         from motes.render.plots import figure
 
         table = self.diagnostics
         shown = [c for c in (columns or ("kinetic", "potential", "particles")) if c in table]
+        if not columns and not shown:
+            shown = [c for c in table if c not in ("frame", "step", "time")][:4]
         unknown = sorted(set(columns) - set(table))
         if unknown:
             raise KeyError(f"no diagnostics column {', '.join(unknown)} (has "
