@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import os
 import time
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import pytest
@@ -29,19 +30,32 @@ def test_a_notebook_is_stored_without_outputs(path):
     assert code and all(not c.outputs and c.execution_count is None for c in code)
 
 
-@pytest.mark.slow
-@pytest.mark.ci
-@pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.stem for p in NOTEBOOKS])
-def test_a_notebook_runs_top_to_bottom(path, tmp_path):
+def _execute(path: Path, folder: Path) -> tuple[object, float]:
+    """Run one notebook in a fresh kernel whose working folder is ``folder``; the executed
+    notebook and its wall time."""
     book = nbformat.read(path, as_version=4)
     started = time.perf_counter()
     client = nbclient.NotebookClient(book, timeout=int(BUDGET), kernel_name="python3",
-                                     resources={"metadata": {"path": str(tmp_path)}})
-    client.execute(env={**os.environ, "NUMBA_NUM_THREADS": "2"})
-    assert time.perf_counter() - started < BUDGET
-    shown = [o for c in book.cells if c.cell_type == "code" for o in c.outputs]
-    assert not [o for o in shown if o.output_type == "error"]
-    # Every notebook ends in a picture or a movie (a figure or the run's video, inline).
-    html = "".join(o.get("data", {}).get("text/html", "") for o in shown
-                   if o.output_type in ("execute_result", "display_data"))
-    assert "data:image/png;base64," in html or "data:video/mp4;base64," in html
+                                     resources={"metadata": {"path": str(folder)}})
+    # Two notebooks at a time on two cores: one Numba thread each.
+    client.execute(env={**os.environ, "NUMBA_NUM_THREADS": "1"})
+    return book, time.perf_counter() - started
+
+
+@pytest.mark.slow
+@pytest.mark.ci
+def test_every_notebook_runs_top_to_bottom_within_its_budget(tmp_path):
+    """Two at a time (each kernel spends seconds starting and importing on one core)."""
+    folders = [tmp_path / path.stem for path in NOTEBOOKS]
+    for folder in folders:
+        folder.mkdir()
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        done = list(pool.map(_execute, NOTEBOOKS, folders))
+    for path, (book, seconds) in zip(NOTEBOOKS, done, strict=True):
+        assert seconds < BUDGET, f"{path.name} took {seconds:.0f} s"
+        shown = [o for c in book.cells if c.cell_type == "code" for o in c.outputs]
+        assert not [o for o in shown if o.output_type == "error"], path.name
+        # Each ends in a picture or a movie (a figure or the run's video, inline).
+        html = "".join(o.get("data", {}).get("text/html", "") for o in shown
+                       if o.output_type in ("execute_result", "display_data"))
+        assert "data:image/png;base64," in html or "data:video/mp4;base64," in html, path.name

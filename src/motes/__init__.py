@@ -36,6 +36,7 @@ _EXPORTS: dict[str, str] = {
     "run": "motes.app.notebook",
     "open": "motes.app.notebook",
     "Run": "motes.app.notebook",
+    "start": "motes.app.notebook",
 }
 
 __all__ = [
@@ -63,11 +64,12 @@ __all__ = [
     "integrate",
     "open",
     "run",
+    "start",
     "sweep",
 ]
 
 if TYPE_CHECKING:
-    from motes.app.notebook import Run, open, run
+    from motes.app.notebook import Run, open, run, start
     from motes.contact.colliders import Box, Plane, Sphere
     from motes.forces import CallableForce, DampedSprings, Gravity, LinearDrag
     from motes.ode import (

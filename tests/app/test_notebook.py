@@ -4,6 +4,7 @@ viewer serves the run on loopback until closed, and lab studies show inline."""
 from __future__ import annotations
 
 import base64
+import time
 import urllib.error
 import urllib.request
 from html.parser import HTMLParser
@@ -111,3 +112,22 @@ def test_a_scene_made_in_python_runs_as_a_file_does(tmp_path):
     run = motes.run(drop, output=tmp_path / "drop", movie="none", progress=False, seed=7)
     assert run.info["frame_count"] == 4 and run.info["seed"] == 7
     assert run.movie is None and "<video" not in run._repr_html_()
+
+
+def test_a_background_run_is_followed_live_and_waited_for(tmp_path):
+    run = motes.start("bounce", output=tmp_path / "bounce", frames=3, movie="none",
+                      overrides=["particles[0].count=200", "particles[1].count=7"])
+    viewer = None
+    try:
+        while not (run.folder / "run.h5").exists() and run.running:
+            time.sleep(0.1)
+        viewer = run.view()  # the viewer opens on a run still being written
+        with urllib.request.urlopen(viewer.url + "api/info", timeout=10) as reply:
+            assert reply.status == 200
+    finally:
+        if viewer is not None:
+            viewer.close()
+    assert run.wait(timeout=300).info["frame_count"] == 4 and not run.running
+    failed = motes.start("bounce", output=tmp_path / "bounce", frames=3, force=False)
+    with pytest.raises(RuntimeError, match="holds a run already"):
+        failed.wait(timeout=300)

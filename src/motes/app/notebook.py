@@ -3,7 +3,8 @@
 A :class:`Run` is a run folder (``run.h5``, ``diagnostics.csv``, the movie) with a rich
 display: the movie, the diagnostics against time and the scene's summary, inline and
 offline. :meth:`Run.view` embeds the browser viewer (``motes view``) in the notebook,
-served on loopback from a thread of the kernel, so it ends with the kernel. Nothing here
+served on loopback from a thread of the kernel, so it ends with the kernel; :func:`start`
+runs a scene in a process of its own, which the viewer follows live. Nothing here
 is imported by ``import motes``; IPython is needed only for the progress bar.
 """
 
@@ -11,11 +12,13 @@ from __future__ import annotations
 
 import csv
 import html
+import subprocess
+import sys
 import threading
 import time
 import tomllib
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -26,7 +29,7 @@ from motes.io.runfile import FrameData, read_frame, run_info
 from motes.render.inline import figure_html, movie_html, table_html
 from motes.scene.load import LoadedScene
 
-__all__ = ["Run", "Viewer", "open", "run"]
+__all__ = ["Run", "Viewer", "open", "run", "start"]
 
 
 @dataclass(frozen=True)
@@ -37,9 +40,26 @@ class Run:
     ----------
     folder : Path
         The run's output folder (holding ``run.h5``).
+    process : subprocess.Popen, optional
+        The ``motes run`` still writing it (:func:`start`).
     """
 
     folder: Path
+    process: subprocess.Popen[bytes] | None = field(default=None, compare=False, repr=False)
+
+    @property
+    def running(self) -> bool:
+        """Whether the run is still being simulated (or rendered) in the background."""
+        return self.process is not None and self.process.poll() is None
+
+    def wait(self, timeout: float | None = None) -> Run:
+        """Wait for a background run to end; refused with its last error line if it
+        failed."""
+        if self.process is not None and self.process.wait(timeout) != 0:
+            lines = (self.folder.parent / f".{self.folder.name}.log").read_text().splitlines()
+            raise RuntimeError(lines[-1] if lines else f"motes run exited with "
+                                                       f"{self.process.returncode}")
+        return self
 
     @property
     def info(self) -> dict[str, Any]:
@@ -192,6 +212,40 @@ def run(scene: str | LoadedScene, *, output: str | Path | None = None, frames: i
             settings = MovieSettings.from_scene(loaded.scene.render.model_dump(mode="json"))
             render_run(out, settings, movie, scenery=scenery_factory(out, settings.color_by))
     return Run(out)
+
+
+def start(scene: str | LoadedScene, *, output: str | Path | None = None,
+          frames: int | None = None, duration: float | None = None,
+          overrides: Sequence[str] = (), seed: int | None = None, movie: str = "mp4",
+          force: bool | None = None) -> Run:
+    """Start ``motes run`` in a process of its own and return its :class:`Run` at once
+    (arguments as :func:`run`): ``run.view()`` follows it live while the kernel stays
+    free; ``run.wait()`` waits for it. Its output goes to ``.<folder>.log`` beside the
+    folder."""
+    from motes.scene.load import load_scene, parse_scene
+
+    if movie not in ("mp4", "gif", "none"):
+        raise ValueError(f"movie must be mp4, gif or none, got {movie!r}")
+    if isinstance(scene, LoadedScene):
+        extra = (*overrides, f"seed={seed}") if seed is not None else tuple(overrides)
+        loaded = parse_scene(scene.resolved_toml(), scene.origin, extra) if extra else scene
+    else:
+        loaded = load_scene(scene, tuple(overrides), seed=seed)
+    out = Path(output) if output is not None else Path("motes-out") / loaded.scene.name
+    out.parent.mkdir(parents=True, exist_ok=True)
+    text = out.parent / f".{out.name}.toml"
+    loaded.to_toml(text)  # checked now: a bad scene fails here, not in the process
+    command = [sys.executable, "-m", "motes", "run", str(text), "-o", str(out),
+               "--render", movie, "--quiet"]
+    if frames is not None:
+        command += ["--frames", str(frames)]
+    if duration is not None:
+        command += ["--duration", str(duration)]
+    if (output is None if force is None else force):
+        command.append("--force")
+    with (out.parent / f".{out.name}.log").open("wb") as log:
+        process = subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT)
+    return Run(out, process)
 
 
 def _progress() -> Any:
