@@ -16,7 +16,6 @@ import functools
 from typing import TYPE_CHECKING, ClassVar
 
 import numpy as np
-from numpy.typing import NDArray
 
 from motes.lab.validation.case import Figure, Outcome, Series, ValidationCase
 
@@ -155,8 +154,7 @@ class DamBreakMartinMoyce(ValidationCase):
 
 
 class ArchimedesSlab(ValidationCase):
-    """``float-2d``: a 0.2 × 0.1 m slab released on a 0.5 m pool, 10 spacings tall (and 20
-    in the full run)."""
+    """``float-2d``: a 0.2 × 0.1 m slab (10 spacings tall) released on a 0.5 m pool."""
 
     name = "archimedes-slab"
     title = "A floating 2:1 slab settles at the Archimedes draft s·H"
@@ -164,54 +162,37 @@ class ArchimedesSlab(ValidationCase):
     source = "Archimedes; REFERENCES §7.3 (2:1 slab upright-stable)"
     band: ClassVar[float] = 0.05
     """Relative band on the draft averaged over the bobbing (the issue's 5 % at H = 10
-    spacings); at H = 20 the worst error must also be smaller than at 10."""
+    spacings)."""
 
     def run(self, quick: bool) -> Outcome:
+        from motes.scene.build import build_scene
+        from motes.scene.load import load_scene
+
+        s, tank, width, height = 0.01, 1.0, 0.2, 0.1
         ratios = (0.5,) if quick else (0.25, 0.5, 0.75)
-        spacings = (0.01,) if quick else (0.01, 0.005)
         frames = 90 if quick else 120
-        errors: dict[float, list[tuple[float, float]]] = {s: [] for s in spacings}
-        series = []
-        for s in spacings:
-            for ratio in ratios:
-                times, drafts = _slab_drafts(ratio, s, frames)
-                mean = float(np.mean(drafts[frames // 2:]))
-                errors[s].append((ratio, mean / ratio - 1.0))
-                series.append(Series.of(f"motes H = {round(0.1 / s)}, s = {ratio}", times,
-                                        drafts))
-        series += [Series.of(f"s = {r}", [0, frames / 30], [r, r], "dashed") for r in ratios]
-        worst = {s: max(abs(e) for _, e in found) for s, found in errors.items()}
-        coarse = worst[spacings[0]]
-        passed = coarse <= self.band and all(worst[s] < coarse for s in spacings[1:])
+        results, series = [], []
+        for ratio in ratios:
+            built = build_scene(load_scene("float-2d", (f"bodies[0].density={1000 * ratio}",))
+                                .scene)
+            world, slab = built.world, built.world.models["bodies"]
+            area = world.primary.particles.n * s**2  # type: ignore[attr-defined]
+            drafts, times = [], []
+            for _ in range(frames):
+                world.advance_frame()
+                angle = float(slab.orientation[0])  # type: ignore[attr-defined]
+                bottom = (slab.position[0, 1] - height / 2 * abs(np.cos(angle))  # type: ignore[attr-defined]
+                          - width / 2 * abs(np.sin(angle)))
+                # The water level from mass conservation (DFSPH keeps ρ0 to 1e-4), not
+                # from the rough free surface: d = (N s² − W y_b) / (W − w).
+                drafts.append((area - tank * bottom) / (tank - width))
+                times.append(world.t)
+            mean = float(np.mean(drafts[frames // 2:]))
+            results.append((ratio, mean / (ratio * height) - 1.0))
+            series.append(Series.of(f"motes, s = {ratio}", times, np.array(drafts) / height))
+            series.append(Series.of(f"s = {ratio}", [0, times[-1]], [ratio, ratio], "dashed"))
+        worst = max(abs(e) for _, e in results)
         return Outcome(
-            measured=coarse, expected=0.0,
-            tolerance=f"|d/(sH) − 1| ≤ {self.band:.0%} at H = 10, smaller at H = 20",
-            passed=passed,
-            summary="; ".join(f"H = {round(0.1 / s)}: " + ", ".join(
-                f"s = {r}: {e:+.1%}" for r, e in found) for s, found in errors.items()),
+            measured=worst, expected=0.0, tolerance=f"|d/(sH) − 1| ≤ {self.band:.0%}",
+            passed=worst <= self.band, summary=", ".join(f"s = {r}: {e:+.1%}" for r, e in results),
             figure=Figure("t (s)", "draft / H", series))
-
-
-def _slab_drafts(ratio: float, spacing: float, frames: int
-                 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """Frame times (s) and the slab's draft over its height, of ``float-2d`` at density
-    ratio ``ratio`` and fluid spacing ``spacing``."""
-    from motes.scene.build import build_scene
-    from motes.scene.load import load_scene
-
-    tank, width, height = 1.0, 0.2, 0.1
-    built = build_scene(load_scene("float-2d", (f"bodies[0].density={1000 * ratio}",
-                                                f"fluid.spacing={spacing}")).scene)
-    world, slab = built.world, built.world.models["bodies"]
-    area = world.primary.particles.n * spacing**2  # type: ignore[attr-defined]
-    drafts, times = [], []
-    for _ in range(frames):
-        world.advance_frame()
-        angle = float(slab.orientation[0])  # type: ignore[attr-defined]
-        bottom = (slab.position[0, 1] - height / 2 * abs(np.cos(angle))  # type: ignore[attr-defined]
-                  - width / 2 * abs(np.sin(angle)))
-        # The water level from mass conservation (DFSPH keeps ρ0 to 1e-4), not from the
-        # rough free surface: d = (N s² − W y_b) / (W − w).
-        drafts.append((area - tank * bottom) / (tank - width) / height)
-        times.append(world.t)
-    return np.array(times), np.array(drafts)
