@@ -92,3 +92,33 @@ def test_diagnostics_rows_are_appended_and_a_resume_keeps_its_rows(tmp_path):
     resumed.add({"frame": 3, "energy": 9.0})
     assert path.read_text().splitlines() == ["frame,energy", "0,0.0", "1,0.1",
                                              f"2,{0.2!r}", "3,9.0"]
+
+
+def test_a_reader_waits_out_a_writers_lock(tmp_path):
+    """A run being written holds run.h5's lock for moments; readers (the viewer following
+    a live run) try again instead of failing, and give up with HDF5's error after their
+    attempts."""
+    import subprocess
+    import sys
+    import time
+
+    import h5py
+
+    from motes.io.runfile import open_run, run_info
+
+    with h5py.File(tmp_path / "run.h5", "w") as file:
+        file.attrs["frame_count"] = 3
+    holder = subprocess.Popen([sys.executable, "-c", (
+        "import h5py, sys, time\n"
+        f"f = h5py.File({str(tmp_path / 'run.h5')!r}, 'r+')\n"
+        "print('held', flush=True)\n"
+        "time.sleep(1.0)\n")], stdout=subprocess.PIPE)
+    try:
+        assert holder.stdout is not None and holder.stdout.readline() == b"held\n"
+        with pytest.raises(OSError, match="unable to lock file"):
+            open_run(tmp_path, attempts=1)
+        started = time.perf_counter()
+        assert run_info(tmp_path)["frame_count"] == 3  # after the holder lets go
+        assert time.perf_counter() - started > 0.1
+    finally:
+        holder.wait(timeout=30)

@@ -13,6 +13,7 @@ link is mended). The layout is documented in ``docs/runfile.md``.
 
 from __future__ import annotations
 
+import time
 from collections.abc import Collection
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -25,8 +26,8 @@ from numpy.typing import NDArray
 from motes.io.atomic import atomic_path
 from motes.state import Particles
 
-__all__ = ["UNITS", "FrameData", "RunFileWriter", "frame_name", "pack_run", "read_arrays",
-           "read_frame", "run_info"]
+__all__ = ["UNITS", "FrameData", "RunFileWriter", "frame_name", "open_run", "pack_run",
+           "read_arrays", "read_frame", "run_info"]
 
 
 def frame_name(index: int) -> str:
@@ -156,9 +157,23 @@ def pack_run(out: Path, target: Path) -> Path:
     return target
 
 
+def open_run(out: Path, attempts: int = 40) -> h5py.File:
+    """``OUT/run.h5`` opened for reading. A run being written holds its file's lock for a
+    moment at each frame (HDF5's lock refuses readers then, errno 11): the open is tried
+    again every 50 ms, up to ``attempts`` times, so a viewer can follow a live run."""
+    for attempt in range(attempts):
+        try:
+            return h5py.File(Path(out) / "run.h5", "r")
+        except OSError as error:
+            if "unable to lock file" not in str(error) or attempt == attempts - 1:
+                raise
+            time.sleep(0.05)
+    raise AssertionError("unreachable")
+
+
 def run_info(out: Path) -> dict[str, Any]:
     """Root attributes of ``OUT/run.h5`` (raises FileNotFoundError/OSError if unreadable)."""
-    with h5py.File(Path(out) / "run.h5", "r") as file:
+    with open_run(out) as file:
         return {key: (value.item() if isinstance(value, np.generic) else value)
                 for key, value in file.attrs.items()}
 
@@ -181,7 +196,7 @@ def _frame_group(file: h5py.File, out: Path, index: int) -> h5py.Group:
 
 def read_frame(out: Path, index: int) -> FrameData:
     """Read frame ``index`` of a run."""
-    with h5py.File(Path(out) / "run.h5", "r") as file:
+    with open_run(out) as file:
         group = _frame_group(file, Path(out), index)
         arrays = {name: np.asarray(item) for name, item in group.items()
                   if isinstance(item, h5py.Dataset)}
@@ -199,7 +214,7 @@ def read_arrays(out: Path, index: int, names: Collection[str], model: str | None
     of one frame needs two of the frame's many arrays; this reads just those. Raises
     KeyError when the frame has no such model.
     """
-    with h5py.File(Path(out) / "run.h5", "r") as file:
+    with open_run(out) as file:
         frame = _frame_group(file, Path(out), index)
         group = frame
         if model is not None:
