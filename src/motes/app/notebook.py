@@ -191,16 +191,8 @@ def run(scene: str | LoadedScene, *, output: str | Path | None = None, frames: i
     """
     from motes.app.runner import run_scene
     from motes.io.lock import output_lock
-    from motes.scene.load import load_scene, parse_scene
 
-    if movie not in ("mp4", "gif", "none"):
-        raise ValueError(f"movie must be mp4, gif or none, got {movie!r}")
-    if isinstance(scene, LoadedScene):
-        extra = (*overrides, f"seed={seed}") if seed is not None else tuple(overrides)
-        loaded = parse_scene(scene.resolved_toml(), scene.origin, extra) if extra else scene
-    else:
-        loaded = load_scene(scene, tuple(overrides), seed=seed)
-    out = Path(output) if output is not None else Path("motes-out") / loaded.scene.name
+    loaded, out = _prepared(scene, output, overrides, seed, movie)
     replace = output is None if force is None else force
     with output_lock(out):
         run_scene(loaded, out, frames=frames, duration=duration,
@@ -222,16 +214,7 @@ def start(scene: str | LoadedScene, *, output: str | Path | None = None,
     (arguments as :func:`run`): ``run.view()`` follows it live while the kernel stays
     free; ``run.wait()`` waits for it. Its output goes to ``.<folder>.log`` beside the
     folder."""
-    from motes.scene.load import load_scene, parse_scene
-
-    if movie not in ("mp4", "gif", "none"):
-        raise ValueError(f"movie must be mp4, gif or none, got {movie!r}")
-    if isinstance(scene, LoadedScene):
-        extra = (*overrides, f"seed={seed}") if seed is not None else tuple(overrides)
-        loaded = parse_scene(scene.resolved_toml(), scene.origin, extra) if extra else scene
-    else:
-        loaded = load_scene(scene, tuple(overrides), seed=seed)
-    out = Path(output) if output is not None else Path("motes-out") / loaded.scene.name
+    loaded, out = _prepared(scene, output, overrides, seed, movie)
     out.parent.mkdir(parents=True, exist_ok=True)
     text = out.parent / f".{out.name}.toml"
     loaded.to_toml(text)  # checked now: a bad scene fails here, not in the process
@@ -246,6 +229,23 @@ def start(scene: str | LoadedScene, *, output: str | Path | None = None,
     with (out.parent / f".{out.name}.log").open("wb") as log:
         process = subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT)
     return Run(out, process)
+
+
+def _prepared(scene: str | LoadedScene, output: str | Path | None, overrides: Sequence[str],
+              seed: int | None, movie: str) -> tuple[LoadedScene, Path]:
+    """The checked scene with its overrides and seed, and its output folder
+    (``motes-out/<scene name>`` by default), for :func:`run` and :func:`start`."""
+    from motes.scene.load import load_scene, parse_scene
+
+    if movie not in ("mp4", "gif", "none"):
+        raise ValueError(f"movie must be mp4, gif or none, got {movie!r}")
+    if isinstance(scene, LoadedScene):
+        extra = (*overrides, f"seed={seed}") if seed is not None else tuple(overrides)
+        loaded = parse_scene(scene.resolved_toml(), scene.origin, extra) if extra else scene
+    else:
+        loaded = load_scene(scene, tuple(overrides), seed=seed)
+    return loaded, (Path(output) if output is not None
+                    else Path("motes-out") / loaded.scene.name)
 
 
 def _progress() -> Any:
