@@ -32,7 +32,8 @@ def _column(count: int, material: PorousMaterial, *, upright: bool,
     reservoir = np.zeros(count, dtype=bool)
     reservoir[0 if water_table == "first" else -1] = True
     return PorousBody(position=position, spacing=SPACING, material=material,
-                      gravity=(0.0, -G if upright else 0.0), reservoir=reservoir)
+                      gravity=(0.0, -G if upright else 0.0), reservoir=reservoir,
+                      side_seepage=False)
 
 
 def _wetted_length(body: PorousBody) -> float:
@@ -76,7 +77,7 @@ def test_capillary_imbibition_follows_lucas_washburn():
     slope = np.polyfit(np.log(times), np.log(lengths), 1)[0]
     assert abs(slope - 0.5) < 0.05, slope
     assert lengths[-1] < 300 * SPACING / 2  # the front never reached the far end
-    assert abs(_books(body, start)) < 1e-12 * body.capacity * body.n
+    assert abs(_books(body, start)) < 1e-12 * body.capacity.sum()
 
 
 def _stall_height(material: PorousMaterial, seconds: float) -> tuple[float, float]:
@@ -117,7 +118,7 @@ def test_ponded_slab_passes_the_darcy_flux(pond_over_slab):
     position[:, 1] = np.arange(count) * SPACING
     body = PorousBody(position=position, spacing=SPACING, material=material,
                       gravity=(0.0, -G), reservoir=np.arange(count) == count - 1,
-                      reservoir_head=material.water_density * G * pond)
+                      reservoir_head=material.water_density * G * pond, side_seepage=False)
     body.water[:] = body.capacity  # saturated from the start
     start = body.total_water()
     # Pressure above the pores' water is buffered head: it diffuses in over L²/(ρ g K d/μ).
@@ -131,7 +132,7 @@ def test_ponded_slab_passes_the_darcy_flux(pond_over_slab):
         * G * (pond + length) / (material.water_viscosity * length)
     assert flux == pytest.approx(darcy, rel=0.02)
     assert np.all(body.water == body.capacity)
-    assert abs(_books(body, start)) < 1e-9 * body.capacity * count
+    assert abs(_books(body, start)) < 1e-9 * body.capacity.sum()
 
 
 def test_total_water_is_conserved_with_buffers_and_drops():
@@ -141,7 +142,7 @@ def test_total_water_is_conserved_with_buffers_and_drops():
     body = PorousBody(position=position, spacing=SPACING, material=MATERIALS["sponge"],
                       gravity=(0.0, -G), initial_saturation=rng.uniform(0, 1, len(position)))
     # Absorbed water beyond the pores' room sits in buffers and drains.
-    body.receive(rng.integers(0, body.n, 40), np.full(40, 0.6 * body.capacity))
+    body.receive(rng.integers(0, body.n, 40), np.full(40, 0.6 * body.capacity[0]))
     start = body.total_water()
     for _ in range(400):
         body.transport(0.005)

@@ -6,7 +6,7 @@ import re
 import numpy as np
 import pytest
 
-from motes.coupling import Soaking, WetCloth, Wetting
+from motes.coupling import Soaking, Squeezing, WetCloth, Wetting
 from motes.rigid import KinematicObstacles
 from motes.scene import builtin_scenes, load_scene, parse_scene
 from motes.scene.build import build_scene
@@ -41,7 +41,7 @@ ENERGY = {"bounce": "dissipated", "jelly": "dissipated", "droplets": "conserved"
           "wicking": "dissipated", "faucet": "fed",
           "soak": "dissipated", "dunk": "driven", "ring-drop": "cohesive",
           "tow": "driven", "float-2d": "coupled", "floating-objects": "coupled",
-          "sponge-drop": "soaking", "towel": "wet-cloth"}
+          "sponge-drop": "soaking", "towel": "wet-cloth", "squeeze": "squeezed"}
 """What each built-in scene does with its total energy (a new scene must say)."""
 
 
@@ -133,6 +133,17 @@ def test_every_builtin_runs_three_frames_and_stays_physical(name):
             mass = nodes.mass[wet.first:wet.first + sheet.n]
             np.testing.assert_allclose(mass - wet.dry_mass, sheet.water + sheet.drip,
                                        rtol=0, atol=1e-12 * mass.max())
+    elif ENERGY[name] == "squeezed":
+        # A plate does work on a soft sponge: its water books hold, each node weighs its
+        # skeleton plus its sample's water, and the pressed face is where the plate is.
+        total = wetting[0].water()["total_water"]
+        assert water is not None and abs(total - water) <= 1e-12 * water
+        squeezing = next(c for c in built.world.couplings if isinstance(c, Squeezing))
+        sponge = squeezing.porous.bodies[squeezing.index]
+        held = sponge.water + sponge.buffer + sponge.drip
+        np.testing.assert_allclose(squeezing.nodes.particles.mass - squeezing.dry_mass, held,
+                                   rtol=0, atol=1e-12 * held.max())
+        np.testing.assert_array_equal(sponge.position, squeezing.nodes.particles.position)
     elif ENERGY[name] == "fed":
         # A tap feeds fluid in (the water books are checked in tests/porous).
         assert system.particles.n > 0

@@ -87,7 +87,6 @@ class Wetting(Coupling):
         self._trees = [cKDTree(body.rest_position[index])
                        for body, index in zip(self.bodies, self._surfaces, strict=True)]
         self._solids = [cKDTree(body.rest_position) for body in self.bodies]
-        self._outlets = [self._outlet_offsets(body) for body in self.bodies]
         samples = self.fluid.boundary_samples
         held = sum(body.n for body in self.bodies)
         first = len(samples) - held if self.first is None else self.first
@@ -105,12 +104,31 @@ class Wetting(Coupling):
         still[self._starts[-1] + self.bodies[-1].n:] = False
         walls = samples[still]
         self._walls = cKDTree(walls if len(walls) else np.full((1, self.fluid.dim), 1e30))
+        self._after = self._starts[-1] + self.bodies[-1].n  # rigid bodies' and cloth's
 
-    def _outlet_offsets(self, body: PorousBody) -> NDArray[np.float64]:
-        """Where a drop is let go, from its sample's centre: below the face, (dim,)."""
+    def _near(self, k: int, points: NDArray[np.float64], reach: float, surface: bool
+              ) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
+        """Distance to and index of body k's nearest (surface) sample within ``reach`` of
+        each point (inf where none): in the body's rest frame for a rigid lattice, among
+        its samples where they are for a deforming one."""
+        body = self.bodies[k]
+        if body.deforming:
+            index = self._surfaces[k] if surface else slice(None)
+            return cKDTree(body.position[index]).query(points, distance_upper_bound=reach)
+        tree = self._trees[k] if surface else self._solids[k]
+        return tree.query(body.to_rest(points), distance_upper_bound=reach)
+
+    def _outlet_offsets(self, body: PorousBody, index: NDArray[np.int64]
+                        ) -> NDArray[np.float64]:
+        """Where the drops of samples ``index`` are let go, from their centres, (m, dim):
+        a fluid spacing beyond the face they seep from — below a bottom face (along
+        gravity), or out of a side face turned with the body."""
+        faces = body.seepage
+        way = faces.outlet[index] @ body.rotation.T
         g = body.gravity
-        down = g / np.linalg.norm(g) if np.any(g) else np.zeros(body.dim)
-        return np.asarray(down * (0.5 * body.spacing + self.fluid.spacing))
+        if np.any(g):
+            way[faces.bottom[index]] = g / np.linalg.norm(g)
+        return np.asarray(way * (0.5 * body.spacing + self.fluid.spacing))
 
     def _reach(self, body: PorousBody) -> float:
         return self.reach if self.reach is not None else (
@@ -132,8 +150,7 @@ class Wetting(Coupling):
     def _absorb(self, k: int, body: PorousBody, particles: Particles, dt: float) -> bool:
         if particles.n == 0 or body.material.absorption_rate == 0:
             return False
-        distance, nearest = self._trees[k].query(body.to_rest(particles.position),
-                                                 distance_upper_bound=self._reach(body))
+        distance, nearest = self._near(k, particles.position, self._reach(body), True)
         touching = np.flatnonzero(np.isfinite(distance))
         if touching.size == 0:
             return False
@@ -164,15 +181,19 @@ class Wetting(Coupling):
             return False
         # A face under water, or resting on a wall or another body, does not drip: its
         # drop goes back into the pores.
-        outlets = body.position[ready] + self._outlets[k]
+        offsets = self._outlet_offsets(body, ready)
+        outlets = body.position[ready] + offsets
         distance, _ = self._walls.query(outlets,
                                         distance_upper_bound=self.fluid.spacing)
         blocked = np.isfinite(distance)
-        for other, solid in zip(self.bodies, self._solids, strict=True):
+        for j, other in enumerate(self.bodies):
             if other.moving:  # not in the walls' tree
-                distance, _ = solid.query(other.to_rest(outlets),
-                                          distance_upper_bound=self.fluid.spacing)
+                distance, _ = self._near(j, outlets, self.fluid.spacing, False)
                 blocked |= np.isfinite(distance)
+        moving = self.fluid.boundary_samples[self._after:]
+        if len(moving):  # inside a rigid body (a plate it rests on) or through a cloth
+            distance, _ = cKDTree(moving).query(outlets, distance_upper_bound=self.fluid.spacing)
+            blocked |= np.isfinite(distance)
         if particles.n:
             distance, _ = cKDTree(particles.position).query(
                 outlets, distance_upper_bound=self.fluid.spacing)
@@ -180,7 +201,7 @@ class Wetting(Coupling):
         if blocked.any():
             body.receive(ready[blocked], body.drip[ready[blocked]].copy())
             body.drip[ready[blocked]] = 0.0
-            ready = ready[~blocked]
+            ready, offsets = ready[~blocked], offsets[~blocked]
         if ready.size == 0:
             return False
         body.drip[ready] -= drop
@@ -188,7 +209,7 @@ class Wetting(Coupling):
                   if "color" in particles.field_names else {})
         # A drop leaves with the velocity of the sample it forms under (v + ω × r of a
         # carried body), and takes that momentum from the body's books.
-        velocity, where = body.velocity[ready], body.position[ready] + self._outlets[k]
+        velocity, where = body.velocity[ready], body.position[ready] + offsets
         particles.add(where, velocity, drop, **colors)
         body.add_inflow(np.full(ready.size, -drop), velocity, where)
         self.dripped += int(ready.size)

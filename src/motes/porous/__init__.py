@@ -1,7 +1,8 @@
 """Porous solids that soak up, carry and drip the water of an SPH fluid: lattice bodies,
 and sheets (porous cloth)."""
 
-from motes.porous.body import PorousBody, lattice_faces
+from motes.porous.body import PorousBody
+from motes.porous.faces import lattice_faces
 from motes.porous.material import MATERIALS, PorousMaterial
 from motes.porous.model import PorousModel
 from motes.porous.sheet import PorousSheet, edge_table

@@ -8,11 +8,18 @@ for). Water moves between face neighbours down the potential (Richards' equation
 ``Φ_i = p_c(S_i) + ψ_i − ρ_w g·x_i``,
 
 ``p_c`` the capillary pressure of the material (suction, ≤ 0), ``ψ_i = |g| b_i /
-d^(dim−1)`` the pressure of the buffered water's head, and ``−ρ_w g·x`` gravity's
-potential, by two-point Darcy fluxes (see :mod:`motes.porous._kernels`). Faces with no
-neighbour in gravity's direction are **seepage faces**: a saturated sample there loses
-water at the Darcy rate ``ρ_w (K/μ)(2ψ/d + ρ_w |g|) d^(dim−1)`` into its **drip** store,
-and a drop falls when that store reaches one fluid particle's mass.
+d^(dim−1)`` the pressure of the buffered water's head (plus, in a soft body squeezed
+smaller than its water, the skeleton's squeeze ``E_s b_i / (ρ_w V)``), and ``−ρ_w g·x``
+gravity's potential, by two-point Darcy fluxes (see :mod:`motes.porous._kernels`). Open
+faces that do not face up are **seepage faces** (:mod:`motes.porous.faces`): a saturated
+sample loses water through each at the Darcy rate across half a sample, ``ρ_w (K/μ)
+(2ψ/d + ρ_w g·n) d^(dim−1)`` (n the face's outward normal: a side face seeps by the
+buffered water's pressure alone), into its **drip** store, and a drop falls when that
+store reaches one fluid particle's mass.
+
+A **deforming** body's samples are the nodes of a soft body (:meth:`PorousBody.deform`):
+its skeleton keeps its volume, so a sample squeezed to a fraction J of its volume keeps
+pores of ``V (J − 1 + φ)``, and the water they lose room for is squeezed out.
 
 Finite volumes on the lattice instead of an SPH Laplacian between samples (Lenaerts et
 al. 2008, *Porous flow in particle-based fluid simulations*): the two-point flux is exact
@@ -30,31 +37,10 @@ from numpy.typing import ArrayLike, NDArray
 
 from motes.geometry.keyframes import Keyframes
 from motes.porous import _kernels
+from motes.porous.faces import coalesce_drops, lattice_faces, seepage_faces
 from motes.porous.material import PorousMaterial
 
 __all__ = ["PorousBody", "lattice_faces"]
-
-
-def lattice_faces(position: NDArray[np.float64], spacing: float) -> NDArray[np.int64]:
-    """Face neighbours of lattice samples, shape (n, 2·dim): (−x, +x, −y, +y[, −z, +z]).
-
-    −1 where a face has no neighbour (the body's surface).
-    """
-    n, dim = position.shape
-    cells = np.rint((position - position.min(axis=0)) / spacing).astype(np.int64)
-    shape = cells.max(axis=0) + 3  # one empty cell of padding on every side
-    index = np.full(tuple(shape), -1, dtype=np.int64)
-    padded = cells + 1
-    index[tuple(padded.T)] = np.arange(n)
-    if np.count_nonzero(index >= 0) != n:
-        raise ValueError("porous samples must lie on distinct lattice cells of the spacing")
-    faces = np.empty((n, 2 * dim), dtype=np.int64)
-    for axis in range(dim):
-        for side, step in enumerate((-1, 1)):
-            neighbour = padded.copy()
-            neighbour[:, axis] += step
-            faces[:, 2 * axis + side] = index[tuple(neighbour.T)]
-    return faces
 
 
 @dataclass(kw_only=True, eq=False)
@@ -84,9 +70,23 @@ class PorousBody:
     carried : bool
         The body is carried by a coupling (a porous body that is a rigid body: see
         :class:`motes.coupling.Soaking`), which places it every step (:meth:`place`).
+    deforming : bool
+        The samples are the nodes of a soft body that a coupling moves and deforms every
+        step (:meth:`deform`; :class:`motes.coupling.Squeezing`): the pores follow each
+        sample's volume, so squeezing pushes water out.
+    side_seepage : bool
+        Saturated side faces seep too (not only bottom faces); off for a column that
+        stands for a wide slab, whose sides are not faces.
+    squeeze_modulus : float
+        E_s, Pa: the pressure ``E_s b / (ρ_w V)`` at which a deforming sample's skeleton
+        squeezes the water ``b`` its shrunken pores have no room for (0: none; a soft
+        body takes its lattice's stiffness).
 
     Attributes
     ----------
+    pore_volume : ndarray, shape (n,)
+        Each sample's pore volume, m³ (m² in 2-D): ``φ V`` at rest; a deforming sample's
+        follows its volume (:meth:`deform`).
     water, buffer, drip : ndarray, shape (n,)
         Pore water, buffered water and the drop forming below a seepage face, kg (kg/m
         in 2-D).
@@ -115,6 +115,9 @@ class PorousBody:
     reservoir_head: float = 0.0
     path: Keyframes | None = None
     carried: bool = False
+    deforming: bool = False
+    squeeze_modulus: float = 0.0
+    side_seepage: bool = True
     water: NDArray[np.float64] = field(init=False)
     buffer: NDArray[np.float64] = field(init=False)
     drip: NDArray[np.float64] = field(init=False)
@@ -124,6 +127,7 @@ class PorousBody:
     rotation: NDArray[np.float64] = field(init=False, repr=False)
     translation: NDArray[np.float64] = field(init=False, repr=False)
     velocity: NDArray[np.float64] = field(init=False, repr=False)
+    pore_volume: NDArray[np.float64] = field(init=False, repr=False)
     linear_inflow: NDArray[np.float64] = field(init=False, repr=False)
     angular_inflow: NDArray[np.float64] = field(init=False, repr=False)
 
@@ -141,11 +145,14 @@ class PorousBody:
         self.faces = lattice_faces(self.position, self.spacing)
         if self.path is not None and self.path.dim != dim:
             raise ValueError(f"a {dim}-D porous body needs a {dim}-D path, got {self.path.dim}")
-        if self.path is not None and self.carried:
-            raise ValueError("a porous body follows a path or is carried, not both")
+        if sum((self.path is not None, self.carried, self.deforming)) > 1:
+            raise ValueError("a porous body follows a path, is carried or deforms: one")
+        if not self.squeeze_modulus >= 0:
+            raise ValueError(f"squeeze modulus must be ≥ 0 Pa, got {self.squeeze_modulus}")
         self.rest_position = self.position.copy()
         self.rotation, self.translation = np.eye(dim), np.zeros(dim)
         self.velocity = np.zeros((n, dim))
+        self.pore_volume = np.full(n, self.material.porosity * self.volume)
         self.linear_inflow = np.zeros(dim)
         self.angular_inflow = np.zeros(3 if dim == 3 else ())
         self.water = start * self.capacity
@@ -161,10 +168,9 @@ class PorousBody:
         # ψ = |g| b / d^(dim−1) (buffer_head), solved for the buffer b.
         self._held_buffer = (self.reservoir_head * self.spacing ** (dim - 1) / g
                              if self.reservoir_head > 0 else 0.0)
-        self.water[self.reservoir] = self.capacity
+        self.water[self.reservoir] = self.capacity[self.reservoir]
         self.buffer[self.reservoir] = self._held_buffer
-        self._seepage = self._seepage_faces()
-        self._lateral = self._lateral_faces()
+        self.seepage = seepage_faces(self.faces, self.gravity, sides=self.side_seepage)
         self._scratch = np.empty(n), np.empty(n)
 
     # -- geometry --------------------------------------------------------------------------
@@ -172,7 +178,7 @@ class PorousBody:
     @property
     def moving(self) -> bool:
         """Whether the body moves: along a path, or carried."""
-        return self.path is not None or self.carried
+        return self.path is not None or self.carried or self.deforming
 
     def move_to(self, t: float) -> None:
         """Place a kinematic body where its path has it at time t (a static or carried one
@@ -193,6 +199,25 @@ class PorousBody:
         self.position += self.translation
         if velocity is not None:
             self.velocity[...] = velocity
+
+    def deform(self, position: NDArray[np.float64], velocity: NDArray[np.float64],
+               volume_ratio: NDArray[np.float64]) -> None:
+        """Move a deforming body's samples to ``position`` (n, dim), m, at ``velocity``
+        (n, dim), m/s, each sample's volume now ``J_i V`` (``volume_ratio`` J, (n,)).
+
+        The skeleton keeps its volume ``(1 − φ) V`` and the pores take the rest, ``V (J −
+        1 + φ)`` (never below a thousandth of ``φ V``): a sample squeezed to J < 1 has
+        room for ``ρ_w V (1 − J)`` less water, which is buffered until it flows out; one
+        let go has room again, which only water that reaches it fills.
+        """
+        if not self.deforming:
+            raise ValueError("only a deforming porous body is deformed")
+        self.position[...] = position
+        self.velocity[...] = velocity
+        phi, volume = self.material.porosity, self.volume
+        self.pore_volume = volume * np.maximum(np.asarray(volume_ratio) - 1.0 + phi,
+                                               1e-3 * phi)
+        self._split(self.water + self.buffer)
 
     def to_rest(self, points: NDArray[np.float64]) -> NDArray[np.float64]:
         """World points (m, dim) in the body's rest placement, ``Rᵀ (x − t)``."""
@@ -232,29 +257,15 @@ class PorousBody:
         return float(self.spacing**self.dim)
 
     @property
-    def capacity(self) -> float:
-        """Pore water one sample holds when saturated, ``ρ_w φ V``, kg."""
-        return self.material.water_density * self.material.porosity * self.volume
+    def capacity(self) -> NDArray[np.float64]:
+        """Pore water each sample holds when saturated, ``ρ_w`` times its pore volume
+        (``φ V`` at rest), kg, shape (n,)."""
+        return self.material.water_density * self.pore_volume
 
     @property
     def surface(self) -> NDArray[np.bool_]:
         """Samples with at least one open face."""
         return np.asarray((self.faces < 0).any(axis=1))
-
-    def _seepage_faces(self) -> NDArray[np.bool_]:
-        """Samples whose face in gravity's direction is open (bottom faces)."""
-        g = self.gravity
-        if not np.any(g):
-            return np.zeros(self.n, dtype=bool)
-        axis = int(np.argmax(np.abs(g)))
-        side = 1 if g[axis] > 0 else 0
-        return np.asarray(self.faces[:, 2 * axis + side] < 0)
-
-    def _lateral_faces(self) -> list[int]:
-        """Face columns across gravity (along a bottom face)."""
-        g = self.gravity
-        axis = int(np.argmax(np.abs(g))) if np.any(g) else -1
-        return [k for k in range(2 * self.dim) if k // 2 != axis]
 
     # -- water -----------------------------------------------------------------------------
 
@@ -268,9 +279,12 @@ class PorousBody:
         return float(self.water.sum() + self.buffer.sum() + self.drip.sum())
 
     def buffer_head(self) -> NDArray[np.float64]:
-        """``ψ = |g| b / d^(dim−1)``: the pressure of the buffered water's head, Pa, (n,)."""
-        return np.asarray(np.linalg.norm(self.gravity) * self.buffer
-                          / self.spacing ** (self.dim - 1))
+        """``ψ = |g| b / d^(dim−1) + E_s b / (ρ_w V)``: the pressure of the buffered
+        water, Pa, (n,) — its head, and a deforming body's skeleton squeezing it."""
+        head = np.linalg.norm(self.gravity) / self.spacing ** (self.dim - 1)
+        if self.squeeze_modulus > 0:
+            head += self.squeeze_modulus / (self.material.water_density * self.volume)
+        return np.asarray(head * self.buffer)
 
     def potential(self) -> NDArray[np.float64]:
         """``Φ = p_c(S) + ψ − ρ_w g·x``, Pa, shape (n,)."""
@@ -280,17 +294,20 @@ class PorousBody:
     def stable_step(self) -> float:
         """Largest explicit transport step, s: every face's rate times 2·dim below 1.
 
-        The rates per face of the three terms of Φ: capillary ``K p_e / (μ φ d²)``,
-        buffered head ``ρ_w K |g| / (μ d)`` and gravity's upwinded ``n K ρ_w |g| /
-        (μ φ d)`` (n the relative-permeability exponent).
+        The rates per face of the terms of Φ: capillary ``K p_e / (μ φ d²)``, buffered
+        head ``ρ_w K |g| / (μ d)``, gravity's upwinded ``n K ρ_w |g| / (μ φ d)`` (n the
+        relative-permeability exponent) and the skeleton's squeeze ``2 K E_s / (μ d²)``
+        (twice: it drives seepage across half a sample); φ the smallest pore fraction now
+        (a squeezed sample's), though not below a tenth of the material's.
         """
         m, d = self.material, self.spacing
         g = float(np.linalg.norm(self.gravity))
         base = m.permeability / m.water_viscosity
-        rate = max(base * m.entry_suction / (m.porosity * d * d),
+        phi = max(float(self.pore_volume.min()) / self.volume, 0.1 * m.porosity)
+        rate = max(base * m.entry_suction / (phi * d * d),
                    base * m.water_density * g / d,
-                   m.relative_permeability_exponent * base * m.water_density * g
-                   / (m.porosity * d))
+                   m.relative_permeability_exponent * base * m.water_density * g / (phi * d),
+                   2 * base * self.squeeze_modulus / (d * d))
         return 0.8 / (2 * self.dim * rate) if rate > 0 else float("inf")
 
     def transport(self, dt: float) -> None:
@@ -311,47 +328,31 @@ class PorousBody:
         _kernels.face_fluxes(potential, saturation, self.faces, conductance,
                              m.relative_permeability_exponent, dt, scale, change)
         total += change
-        # Seepage: a saturated bottom sample drains into its drop at the Darcy rate.
+        # A drop hanging on a side face whose pores have room again (a squeezed sponge let
+        # go) is drawn back in by their suction; a bottom face's drop only falls.
+        back = ~self.seepage.bottom & (self.drip > 0) & (self.water < 0.99 * self.capacity)
+        if back.any():
+            total[back] += self.drip[back]
+            self.drip[back] = 0.0
+        # Seepage: a saturated sample drains through each open face that does not face
+        # up into its drop at the Darcy rate — across half a sample, driven by the
+        # buffered water's pressure, and down a bottom face by gravity too.
         g = float(np.linalg.norm(self.gravity))
-        head = self.buffer_head()
-        draining = self._seepage & (self.water >= self.capacity) & (total > 0)
-        rate = (m.water_density * m.permeability / m.water_viscosity
-                * (2 * head / self.spacing + m.water_density * g)
+        faces = self.seepage
+        draining = (faces.count > 0) & (self.water >= self.capacity) & (total > 0)
+        drive = (faces.count * 2 * self.buffer_head() / self.spacing
+                 + m.water_density * g * faces.downhill)
+        rate = (m.water_density * m.permeability / m.water_viscosity * drive
                 * self.spacing ** (self.dim - 1))
         seep = np.where(draining, np.minimum(rate * dt, total), 0.0)
         total -= seep
-        self.drip += seep
-        self._coalesce_drops()
+        self.drip = coalesce_drops(self.drip + seep, self.faces, faces)
         self._split(np.maximum(total, 0.0))
         held = self.reservoir
         if held is not None and held.any():
-            self.supplied += float((self.capacity - self.water[held]).sum()
+            self.supplied += float((self.capacity[held] - self.water[held]).sum()
                                    + (self._held_buffer - self.buffer[held]).sum())
-            self.water[held], self.buffer[held] = self.capacity, self._held_buffer
-
-    def _coalesce_drops(self) -> None:
-        """Water on a seepage face runs into the biggest drop beside it.
-
-        Each seepage sample hands its drop to the face neighbour along the face (also a
-        seepage sample) whose drop is larger, so that drops gather at a few points and
-        fall one by one instead of as a curtain from the whole face.
-        """
-        if not self._seepage.any():
-            return
-        drip, index = self.drip, np.arange(self.n)
-        target = index.copy()
-        for k in self._lateral:
-            neighbour = self.faces[:, k]
-            valid = (neighbour >= 0) & self._seepage
-            valid[valid] &= self._seepage[neighbour[valid]]
-            candidate = np.where(valid, neighbour, index)
-            bigger = drip[candidate] > drip[target]
-            target = np.where(bigger, candidate, target)
-        moving = self._seepage & (target != index)
-        if moving.any():
-            gathered = np.where(moving, 0.0, drip)
-            np.add.at(gathered, target[moving], drip[moving])
-            self.drip = gathered
+            self.water[held], self.buffer[held] = self.capacity[held], self._held_buffer
 
     def _split(self, total: NDArray[np.float64]) -> None:
         """Fill the pores first; the rest is buffered."""
@@ -368,6 +369,7 @@ class PorousBody:
 
     def get_state(self) -> dict[str, Any]:
         return {"water": self.water.copy(), "buffer": self.buffer.copy(),
+                "pore_volume": self.pore_volume.copy(), "position": self.position.copy(),
                 "drip": self.drip.copy(), "supplied": self.supplied,
                 "rotation": self.rotation.copy(), "translation": self.translation.copy(),
                 "velocity": self.velocity.copy(), "linear_inflow": self.linear_inflow.copy(),
@@ -377,6 +379,10 @@ class PorousBody:
         self.water = np.array(state["water"], dtype=np.float64)
         self.buffer = np.array(state["buffer"], dtype=np.float64)
         self.drip = np.array(state["drip"], dtype=np.float64)
+        if "pore_volume" in state:  # checkpoints before soft bodies had none
+            self.pore_volume = np.array(state["pore_volume"], dtype=np.float64)
+            if self.deforming:
+                self.position[...] = state["position"]
         self.supplied = float(state["supplied"])
         if "rotation" in state:  # checkpoints before carried bodies had none
             self.place(state["rotation"], state["translation"], state["velocity"])

@@ -41,7 +41,7 @@ def _column(count: int, material_name: str, *, upright: bool, table: str = "firs
     reservoir[0 if table == "first" else -1] = True
     return PorousBody(position=position, spacing=SPACING, material=MATERIALS[material_name],
                       gravity=np.array([0.0, -G if upright else 0.0]), reservoir=reservoir,
-                      reservoir_head=head)
+                      reservoir_head=head, side_seepage=False)
 
 
 class Sorptivity(ValidationCase):

@@ -19,6 +19,7 @@ from motes.coupling import (
     RigidFluid,
     Soaking,
     SolidBoundary,
+    Squeezing,
     WetCloth,
     Wetting,
 )
@@ -35,6 +36,7 @@ from motes.scene.fluid.bodies import SceneBodies, scene_bodies
 from motes.scene.fluid.cloth import SceneCloth, cloth_columns, cloth_volumes, scene_cloth
 from motes.scene.fluid.porous import porous_bodies, porous_columns
 from motes.scene.fluid.schema import FluidBlockSpec, FluidScene
+from motes.scene.fluid.soft import soft_models
 from motes.sph import (
     DFSPH,
     WCSPH,
@@ -150,7 +152,7 @@ def _block_lattice(scene: FluidScene, spec: FluidBlockSpec) -> NDArray[np.float6
 def _front_row(fluid: FluidModel, axis: int | None, wetting: Wetting | None = None,
                scene: FluidScene | None = None, inflows: list[Inflow] | None = None,
                outflows: list[Outflow] | None = None, rigid: Model | None = None,
-               cloth: SceneCloth | None = None
+               cloth: SceneCloth | None = None, soft: list[Squeezing] | None = None
                ) -> Callable[[World], dict[str, float | int]]:
     def row(world: World) -> dict[str, float | int]:
         values: dict[str, float | int] = {
@@ -169,6 +171,8 @@ def _front_row(fluid: FluidModel, axis: int | None, wetting: Wetting | None = No
             values["dripped_particles"] = wetting.dripped
         if rigid is not None:
             values.update(rigid.diagnostics(world.t))
+        for squeezing in soft or []:
+            values.update(squeezing.columns())
         if cloth is not None:
             columns = cloth_columns(cloth)
             values.update(columns)
@@ -305,9 +309,14 @@ def build_fluid_scene(scene: FluidScene) -> BuiltScene:
     first_rigid = first_cloth - (0 if rigid is None else sum(len(r) for r in rigid.samples))
     first_body = first_rigid - sum(body.n for body in bodies)
     porous_starts = list(first_body + np.cumsum([0, *[b.n for b in bodies[:-1]]]))
+    soft: list[Squeezing] = []
     if porous is not None:
         models.append(porous)
         solids.append((porous.boundary_samples, porous_starts))
+        for nodes, squeezing in soft_models(scene, porous, gravity):
+            models.append(nodes)
+            couplings.append(squeezing)  # before the fluid reads where the pores are
+            soft.append(squeezing)
     if rigid is not None:
         models.append(rigid.model)
         starts = list(first_rigid + np.cumsum([0, *[len(r) for r in rigid.samples[:-1]]]))
@@ -358,4 +367,5 @@ def build_fluid_scene(scene: FluidScene) -> BuiltScene:
                       segments=_tank_edges(scene),
                       frames=run.frames, checkpoint_every=run.checkpoint_every,
                       observables=_front_row(water, axis, wetting, scene, inflows, outflows,
-                                             rigid.model if rigid is not None else None, cloth))
+                                             rigid.model if rigid is not None else None, cloth,
+                                             soft))

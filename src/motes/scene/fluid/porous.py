@@ -11,7 +11,8 @@ from motes.geometry.keyframes import Keyframes
 from motes.geometry.mesh import lattice_inside, load_mesh
 from motes.porous import MATERIALS, PorousBody
 from motes.porous.model import sample_arrays
-from motes.scene.fluid.schema import FluidScene, PorousSpec
+from motes.scene.fluid.porous_spec import PorousSpec
+from motes.scene.fluid.schema import FluidScene
 from motes.sph import fluid_block
 
 __all__ = ["porous_bodies", "porous_columns", "porous_models"]
@@ -34,8 +35,12 @@ def _body(spec: PorousSpec, spacing: float, gravity: NDArray[np.float64]) -> Por
     else:
         assert spec.lower is not None and spec.upper is not None
         samples = fluid_block(spec.lower, spec.upper, step)
+    soft = spec.soft
+    squeeze = 0.0 if soft is None else (soft.squeeze_modulus if soft.squeeze_modulus
+                                        is not None else soft.stiffness / step)
     body = PorousBody(position=samples, spacing=step, material=material, gravity=gravity,
                       initial_saturation=spec.saturation, carried=spec.dynamic,
+                      deforming=soft is not None, squeeze_modulus=squeeze,
                       path=Keyframes(spec.motion) if spec.motion is not None else None)
     body.move_to(0.0)  # a motion may start away from where the body is placed
     return body

@@ -19,6 +19,8 @@ from motes.scene.common import (
 from motes.scene.fluid.body_spec import BodySpec
 from motes.scene.fluid.cloth_spec import ClothSpec
 from motes.scene.fluid.limits import box_count, check_cost, check_overlaps
+from motes.scene.fluid.porous_spec import PorousSpec, check_porous, porous_name
+from motes.scene.fluid.shape_spec import BoxOrMesh
 from motes.scene.fluid.surface_spec import SurfaceSpec
 
 if TYPE_CHECKING:
@@ -75,21 +77,10 @@ class FluidStepping(Strict):
     """Write checkpoint.h5 every this many frames (and at the end)."""
 
 
-class FluidBlockSpec(Strict):
+class FluidBlockSpec(BoxOrMesh):
     """``[[blocks]]``: fluid on the lattice filling a box (particles half a spacing in) or
     a closed triangle mesh (3-D: the lattice cells whose centres lie inside it)."""
 
-    vector_fields: ClassVar[tuple[str, ...]] = ("lower", "upper", "velocity")
-    lower: Vector | None = None
-    """Lower corner of a box, m."""
-    upper: Vector | None = None
-    """Upper corner of a box, m."""
-    mesh: str | None = None
-    """A closed OBJ or PLY mesh instead of a box (relative paths: from the scene file)."""
-    scale: Positive = 1.0
-    """Mesh scale factor."""
-    offset: list[float] = Field(default_factory=lambda: [0.0, 0.0, 0.0])
-    """Mesh translation, m."""
     velocity: Vector | None = None
     """Initial velocity, m/s (rest when omitted)."""
 
@@ -166,60 +157,6 @@ class OutflowSpec(Strict):
     """Lower corner, m."""
     upper: Vector
     """Upper corner, m."""
-
-
-class PorousSpec(Strict):
-    """``[[porous]]``: a porous solid — a box, or a closed triangle mesh (3-D) — that soaks
-    up, carries and drips the water: static, moved along ``motion``, or ``dynamic`` (a
-    box only: a rigid body whose mass is its dry mass plus the water it holds, so it
-    floats, soaks, grows heavy and settles lower; its pose and velocity are the group
-    ``models/<name>/`` in run.h5, its mass and height ``<name>_mass`` and
-    ``<name>_height`` in diagnostics.csv)."""
-
-    vector_fields: ClassVar[tuple[str, ...]] = ("lower", "upper", "velocity")
-    lower: Vector | None = None
-    """Lower corner of a box, m."""
-    upper: Vector | None = None
-    """Upper corner of a box, m."""
-    mesh: str | None = None
-    """A closed OBJ or PLY mesh instead of a box (relative paths: from the scene file)."""
-    scale: Positive = 1.0
-    """Mesh scale factor."""
-    offset: list[float] = Field(default_factory=lambda: [0.0, 0.0, 0.0])
-    """Mesh translation, m."""
-    material: Literal["sponge", "cloth", "sand", "brick"] = "sponge"
-    """Material preset (motes.porous.MATERIALS); the keys below override it."""
-    spacing: Positive | None = None
-    """Sample spacing, m (default: the fluid's)."""
-    saturation: Unit = 0.0
-    """Saturation at the start."""
-    porosity: Annotated[float, Field(gt=0.0, lt=1.0)] | None = None
-    """φ, pore volume fraction."""
-    permeability: Positive | None = None
-    """K, m²."""
-    suction: NonNegative | None = None
-    """Capillary entry suction p_e, Pa (default: Leverett's γ cos θ √(φ/K))."""
-    absorption_rate: NonNegative | None = None
-    """Chance per second that a touching fluid particle is drawn into a dry face."""
-    front: Literal["down", "up"] = "down"
-    """Which way the wet front of ``wet_front`` in diagnostics.csv travels: down from a
-    wetted top (its lowest wet sample) or up from a wetted base (its highest)."""
-    motion: list[tuple[float, list[float]]] | None = None
-    """A kinematic body: keyframes ``[t, [dx, dy(, dz)]]`` (s, m) of its translation from
-    where it is placed, linear between keys and held before the first and after the
-    last (static when omitted). The fluid is pushed and dragged by it."""
-    dynamic: bool = False
-    """A free rigid body (a box) moved by gravity, the water and contacts, heavier by the
-    water it holds."""
-    density: Positive | None = None
-    """The dry solid's bulk density (skeleton mass over total volume), kg/m³ (default:
-    the material's)."""
-    name: Annotated[str, Field(pattern=r"^[A-Za-z_][A-Za-z0-9_]{0,63}$")] | None = None
-    """A dynamic body's name in run.h5 and diagnostics.csv (default ``sponge<k>``)."""
-    velocity: Vector | None = None
-    """A dynamic body's velocity at the start, m/s."""
-    friction: NonNegative = 0.5
-    """A dynamic body's Coulomb friction against walls and bodies."""
 
 
 class FluidScene(SceneBase):
@@ -356,15 +293,9 @@ class FluidScene(SceneBase):
                 raise ValueError(f"{where}.offset must have 3 components")
             if item.lower is not None and item.upper is not None:
                 boxes.append((where, item.lower, item.upper))
-        for k, spec in enumerate(self.porous):
-            where = f"porous[{k}]"
-            if spec.dynamic and (spec.mesh is not None or spec.motion is not None):
-                raise ValueError(f"{where}: a dynamic porous body is a box, and moves by "
-                                 "itself (no mesh, no motion)")
-            if not spec.dynamic and (spec.name is not None or spec.velocity is not None):
-                raise ValueError(f"{where}: name and velocity are for dynamic = true")
-        taken = [*names, *(spec.name or f"sponge{k}" for k, spec in enumerate(self.porous)
-                           if spec.dynamic)]
+        check_porous(self.porous, self.bodies, self.dim)
+        taken = [*names, *(porous_name(spec, k) for k, spec in enumerate(self.porous)
+                           if spec.dynamic or spec.soft is not None)]
         for name in taken:
             if taken.count(name) > 1:
                 raise ValueError(f"two bodies are named {name!r}")
