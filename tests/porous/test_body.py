@@ -149,3 +149,25 @@ def test_total_water_is_conserved_with_buffers_and_drops():
         _assert_water_in_range(body)
     assert body.drip.sum() > 0  # the bottom face dripped
     assert abs(body.total_water() - start) < 1e-12 * start
+
+
+@pytest.mark.parametrize("pond_over_slab", [0.0, 1.0, 4.0])
+def test_a_pond_drives_water_through_a_saturated_slab_at_once(pond_over_slab):
+    """Pressure faces: the pond's pressure on the top face, the air's on the bottom one;
+    the steady saturated solve passes Darcy's ``K ρ_w g (H + L) / (μ L)`` through the
+    slab from the first step (no head to store), in at the top as out at the bottom."""
+    material, count = MATERIALS["sand"], 8
+    length = count * SPACING  # top face to bottom face
+    position = np.zeros((count, 2))
+    position[:, 1] = np.arange(count) * SPACING
+    body = PorousBody(position=position, spacing=SPACING, material=material,
+                      gravity=(0.0, -G), side_seepage=False, pressure_faces=True)
+    body.water[:] = body.capacity  # saturated
+    body.wet_pressure[-1, 3] = material.water_density * G * pond_over_slab * length  # +y
+    start, dt = body.total_water(), 0.01
+    body.transport(dt)
+    darcy = material.water_density * SPACING * material.permeability * material.water_density \
+        * G * (pond_over_slab + 1.0) / material.water_viscosity
+    assert body.intake.sum() / dt == pytest.approx(darcy, rel=1e-9)
+    assert body.drip.sum() / dt == pytest.approx(darcy, rel=1e-9)
+    assert abs(body.total_water() - start) < 1e-12 * start  # the intake is not yet water

@@ -83,3 +83,20 @@ def test_wet_samples_render_darker_and_glossier():
     np.testing.assert_allclose(dry, MATERIALS["sponge"].dry_color)
     np.testing.assert_allclose(wet, dry * (1 - MATERIALS["sponge"].wet_darkening))
     assert arrays["gloss"][1] > arrays["gloss"][0]
+
+
+def test_column_pressure_is_the_weight_of_the_water_above():
+    """ρ0 g h under a block h deep, half that half-way up, nothing beside it; a gap in
+    the column (a drop above the air) adds only the drop."""
+    from motes.coupling.wetting import column_pressure
+    from motes.sph import fluid_block
+
+    d, g = 0.005, 9.81
+    block = fluid_block([0.0, 0.1], [0.2, 0.2], d)
+    drop = np.array([[0.0525, 0.35]])
+    position = np.concatenate([block, drop])
+    mass = np.full(len(position), 1000.0 * d * d)
+    points = np.array([[0.0525, 0.1], [0.1025, 0.15], [0.3, 0.1], [0.0525, 0.3]])
+    pressure = column_pressure(position, mass, points, np.array([0.0, -g]), d, 1000.0)
+    np.testing.assert_allclose(pressure, [1000 * g * (0.1 + d), 1000 * g * 0.05, 0.0,
+                                          1000 * g * d], rtol=1e-12)

@@ -36,12 +36,47 @@ from numpy.typing import NDArray
 from scipy.spatial import cKDTree
 
 from motes.porous.body import PorousBody
+from motes.porous.darcy import face_normals
 from motes.porous.model import PorousModel
 from motes.sph.fluid import SPHFluid
+from motes.sph.pressure import PressureSolver
 from motes.state import Particles
 from motes.world.coupling import Coupling
 
-__all__ = ["Wetting"]
+__all__ = ["Wetting", "column_pressure"]
+
+
+def column_pressure(position: NDArray[np.float64], mass: NDArray[np.float64],
+                    points: NDArray[np.float64], gravity: NDArray[np.float64],
+                    spacing: float, density: float) -> NDArray[np.float64]:
+    """The hydrostatic pressure at ``points`` (m, dim) of the fluid above them, Pa, (m,).
+
+    The fluid particles (``position`` (n, dim), ``mass`` (n,)) are binned in columns one
+    ``spacing`` wide across gravity (which must lie along the last axis); the pressure at
+    a point is ``|g|`` times the mass above it in its column over the column's area
+    (``ρ0 |g| h`` for a column of water h deep, gaps in it not counted). Quasi-static: a
+    splash's dynamic pressure is not in it.
+    """
+    dim = position.shape[1]
+    g = float(np.linalg.norm(gravity))
+    if g == 0 or np.count_nonzero(gravity[:-1]) or len(position) == 0:
+        return np.zeros(len(points))
+    up = -np.sign(gravity[-1])
+    cells = np.floor(np.concatenate([position, points])[:, :-1] / spacing).astype(np.int64)
+    _, column = np.unique(cells, axis=0, return_inverse=True)
+    column = column.reshape(-1)
+    mine, theirs = column[: len(position)], column[len(position):]
+    height = up * position[:, -1]
+    order = np.lexsort((height, mine))  # by column, then upwards
+    mine, height, above = mine[order], height[order], np.cumsum(mass[order][::-1])[::-1]
+    above = np.append(above, 0.0)  # mass at or above each sorted particle, and none
+    # The first particle of the point's column higher than the point.
+    key = mine * 4.0 * (np.abs(height).max() + 1.0)
+    first = np.searchsorted(key + height, theirs * 4.0 * (np.abs(height).max() + 1.0)
+                            + up * points[:, -1], side="right")
+    last = np.searchsorted(mine, theirs, side="right")
+    held = above[first] - above[last]
+    return np.asarray(g * held / spacing ** (dim - 1))
 
 
 @dataclass(kw_only=True, eq=False)
@@ -65,6 +100,9 @@ class Wetting(Coupling):
         Index of the first body's first sample among the fluid's boundary samples (the
         bodies' samples follow one another there, in body order); None: they are the
         last ones.
+    pressure : PressureSolver or None
+        The fluid's pressure solver, whose last pressures press on the faces of bodies
+        with ``pressure_faces`` (None: no pressure, suction alone draws water in).
     """
 
     fluid: SPHFluid
@@ -73,6 +111,7 @@ class Wetting(Coupling):
     seed: int = 0
     reach: float | None = None
     first: int | None = None
+    pressure: PressureSolver | None = None
     name: str = "wetting"
     absorbed: int = field(init=False, default=0)
     dripped: int = field(init=False, default=0)
@@ -142,10 +181,80 @@ class Wetting(Coupling):
         particles = self.particles
         changed = False
         for k, body in enumerate(self.bodies):
-            changed = self._absorb(k, body, particles, dt) or changed
-            body.transport(dt)
+            if body.pressure_faces:
+                touching = self._press(k, body, particles)
+                body.transport(dt)
+                changed = self._take(k, body, particles, touching) or changed
+            else:
+                changed = self._absorb(k, body, particles, dt) or changed
+                body.transport(dt)
             changed = self._drip(k, body, particles) or changed
         return changed
+
+    def _press(self, k: int, body: PorousBody, particles: Particles
+               ) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+        """Put the touching fluid's pressure on body k's open faces: each touching
+        particle presses on the open face of its nearest surface sample that faces it,
+        at the hydrostatic pressure of the water above that face
+        (:func:`column_pressure`; the SPH solvers' own pressure is low in the layer next
+        to a boundary). Returns the touching particles and their samples."""
+        body.wet_pressure[...] = np.nan
+        none = np.zeros(0, dtype=np.int64)
+        if particles.n == 0:
+            return none, none
+        distance, nearest = self._near(k, particles.position, self._reach(body), True)
+        touching = np.flatnonzero(np.isfinite(distance))
+        if touching.size == 0:
+            return none, none
+        sample = self._surfaces[k][nearest[touching]]
+        toward = (particles.position[touching] - body.position[sample]) @ body.rotation
+        columns = 2 * body.dim
+        # How far each face column (−x, +x, −y, +y[, −z, +z]) faces the particle.
+        order = [k // 2 + (body.dim if k % 2 else 0) for k in range(columns)]
+        score = np.concatenate([-toward, toward], axis=1)[:, order]
+        score[body.faces[sample] >= 0] = -np.inf  # only open faces take pressure
+        face = np.argmax(score, axis=1)
+        key = sample * columns + face
+        faces = body.position[sample] + 0.5 * body.spacing * (
+            face_normals(body.dim)[face] @ body.rotation.T)
+        pressure = column_pressure(particles.position, particles.mass, faces, body.gravity,
+                                   self.fluid.spacing, self.fluid.rest_density)
+        count = np.bincount(key, minlength=body.n * columns)
+        total = np.bincount(key, weights=pressure, minlength=body.n * columns)
+        pressed = count > 0
+        flat = body.wet_pressure.reshape(-1)
+        flat[pressed] = total[pressed] / count[pressed]
+        return touching, sample
+
+    def _take(self, k: int, body: PorousBody, particles: Particles,
+              found: tuple[NDArray[np.int64], NDArray[np.int64]]) -> bool:
+        """Deliver the water body k's faces let in as whole touching particles: each sample
+        takes as many of the particles pressing on it as its booked intake pays for
+        (their mass and momentum join it; the rest of the intake waits, up to two
+        particles' worth)."""
+        touching, sample = found
+        drop = self.fluid.particle_mass
+        np.minimum(body.intake, 2 * drop, out=body.intake)
+        if touching.size == 0:
+            return False
+        order = np.argsort(sample, kind="stable")
+        touching, sample = touching[order], sample[order]
+        first = np.searchsorted(sample, sample, side="left")
+        rank = np.arange(sample.size) - first
+        paid = rank < np.floor(body.intake[sample] / drop)
+        if not paid.any():
+            return False
+        taken, into = touching[paid], sample[paid]
+        mass = particles.mass[taken].copy()
+        np.subtract.at(body.intake, into, mass)
+        np.maximum(body.intake, 0.0, out=body.intake)
+        body.receive(into, mass)
+        body.add_inflow(mass, particles.velocity[taken], particles.position[taken])
+        dead = np.zeros(particles.n, dtype=bool)
+        dead[taken] = True
+        particles.remove(dead)
+        self.absorbed += int(taken.size)
+        return True
 
     def _absorb(self, k: int, body: PorousBody, particles: Particles, dt: float) -> bool:
         if particles.n == 0 or body.material.absorption_rate == 0:
@@ -195,8 +304,10 @@ class Wetting(Coupling):
             distance, _ = cKDTree(moving).query(outlets, distance_upper_bound=self.fluid.spacing)
             blocked |= np.isfinite(distance)
         if particles.n:
-            distance, _ = cKDTree(particles.position).query(
-                outlets, distance_upper_bound=self.fluid.spacing)
+            # Under pressure drops stream: the one before need only have moved half a
+            # spacing on (elsewhere a drop waits for room, and a face under water holds).
+            gap = self.fluid.spacing * (0.5 if body.pressure_faces else 1.0)
+            distance, _ = cKDTree(particles.position).query(outlets, distance_upper_bound=gap)
             blocked |= np.isfinite(distance)
         if blocked.any():
             body.receive(ready[blocked], body.drip[ready[blocked]].copy())

@@ -37,6 +37,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from motes.geometry.keyframes import Keyframes
 from motes.porous import _kernels
+from motes.porous.darcy import face_flows
 from motes.porous.faces import coalesce_drops, lattice_faces, seepage_faces
 from motes.porous.material import PorousMaterial
 
@@ -77,6 +78,12 @@ class PorousBody:
     side_seepage : bool
         Saturated side faces seep too (not only bottom faces); off for a column that
         stands for a wide slab, whose sides are not faces.
+    pressure_faces : bool
+        Water crosses the open faces by Darcy's law across half a sample, pushed by the
+        fluid's pressure on wet faces (:attr:`wet_pressure`, set by a coupling) and seeping
+        into the air from dry ones, through the saturated samples' steady potential
+        (:mod:`motes.porous.darcy`); the intake waits in :attr:`intake` for the coupling
+        to deliver as particles. Off: absorption at the material's rate.
     squeeze_modulus : float
         E_s, Pa: the pressure ``E_s b / (ρ_w V)`` at which a deforming sample's skeleton
         squeezes the water ``b`` its shrunken pores have no room for (0: none; a soft
@@ -84,6 +91,12 @@ class PorousBody:
 
     Attributes
     ----------
+    wet_pressure : ndarray, shape (n, 2·dim)
+        The fluid's pressure on each open face under it, Pa (NaN: no fluid there), set by
+        a coupling before each transport (:attr:`pressure_faces` bodies).
+    intake : ndarray, shape (n,)
+        Water the fluid has pushed in through each sample's wet faces and a coupling has
+        not yet delivered as particles, kg.
     pore_volume : ndarray, shape (n,)
         Each sample's pore volume, m³ (m² in 2-D): ``φ V`` at rest; a deforming sample's
         follows its volume (:meth:`deform`).
@@ -118,6 +131,7 @@ class PorousBody:
     deforming: bool = False
     squeeze_modulus: float = 0.0
     side_seepage: bool = True
+    pressure_faces: bool = False
     water: NDArray[np.float64] = field(init=False)
     buffer: NDArray[np.float64] = field(init=False)
     drip: NDArray[np.float64] = field(init=False)
@@ -128,6 +142,8 @@ class PorousBody:
     translation: NDArray[np.float64] = field(init=False, repr=False)
     velocity: NDArray[np.float64] = field(init=False, repr=False)
     pore_volume: NDArray[np.float64] = field(init=False, repr=False)
+    wet_pressure: NDArray[np.float64] = field(init=False, repr=False)
+    intake: NDArray[np.float64] = field(init=False, repr=False)
     linear_inflow: NDArray[np.float64] = field(init=False, repr=False)
     angular_inflow: NDArray[np.float64] = field(init=False, repr=False)
 
@@ -153,6 +169,8 @@ class PorousBody:
         self.rotation, self.translation = np.eye(dim), np.zeros(dim)
         self.velocity = np.zeros((n, dim))
         self.pore_volume = np.full(n, self.material.porosity * self.volume)
+        self.wet_pressure = np.full((n, 2 * dim), np.nan)
+        self.intake = np.zeros(n)
         self.linear_inflow = np.zeros(dim)
         self.angular_inflow = np.zeros(3 if dim == 3 else ())
         self.water = start * self.capacity
@@ -205,10 +223,8 @@ class PorousBody:
         """Move a deforming body's samples to ``position`` (n, dim), m, at ``velocity``
         (n, dim), m/s, each sample's volume now ``J_i V`` (``volume_ratio`` J, (n,)).
 
-        The skeleton keeps its volume ``(1 − φ) V`` and the pores take the rest, ``V (J −
-        1 + φ)`` (never below a thousandth of ``φ V``): a sample squeezed to J < 1 has
-        room for ``ρ_w V (1 − J)`` less water, which is buffered until it flows out; one
-        let go has room again, which only water that reaches it fills.
+        The skeleton keeps its volume ``(1 − φ) V``, the pores take the rest, ``V (J − 1 +
+        φ)`` (at least ``φ V / 1000``): squeezed, a sample buffers the water it lost room for.
         """
         if not self.deforming:
             raise ValueError("only a deforming porous body is deformed")
@@ -322,14 +338,21 @@ class PorousBody:
         saturation, potential = self.saturation, self.potential()
         conductance = m.water_density * m.permeability * self.spacing ** (self.dim - 2) \
             / m.water_viscosity
+        flows = None
+        if self.pressure_faces:
+            full = total >= 0.98 * self.capacity  # nearly saturated: in the steady zone
+            flows = face_flows(self.faces, self.position, self.rotation, self.spacing, potential,
+                               full, self.wet_pressure, self.seepage.mask, self.gravity,
+                               m.water_density, conductance)
+            potential = flows.potential
+            self.intake += flows.intake * dt
         scale, change = self._scratch
         _kernels.donor_scale(potential, total, saturation, self.faces, conductance,
                              m.relative_permeability_exponent, dt, scale)
         _kernels.face_fluxes(potential, saturation, self.faces, conductance,
                              m.relative_permeability_exponent, dt, scale, change)
         total += change
-        # A drop hanging on a side face whose pores have room again (a squeezed sponge let
-        # go) is drawn back in by their suction; a bottom face's drop only falls.
+        # Pores with room again (a squeezed sponge let go) suck back a side face's drop.
         back = ~self.seepage.bottom & (self.drip > 0) & (self.water < 0.99 * self.capacity)
         if back.any():
             total[back] += self.drip[back]
@@ -344,9 +367,13 @@ class PorousBody:
                  + m.water_density * g * faces.downhill)
         rate = (m.water_density * m.permeability / m.water_viscosity * drive
                 * self.spacing ** (self.dim - 1))
+        if flows is not None:  # Darcy across the dry faces' half samples instead
+            rate = flows.seepage
         seep = np.where(draining, np.minimum(rate * dt, total), 0.0)
         total -= seep
-        self.drip = coalesce_drops(self.drip + seep, self.faces, faces)
+        # A body under pressure drips from every outlet (a stream, not a few drops).
+        self.drip = (self.drip + seep if flows is not None
+                     else coalesce_drops(self.drip + seep, self.faces, faces))
         self._split(np.maximum(total, 0.0))
         held = self.reservoir
         if held is not None and held.any():
@@ -370,6 +397,7 @@ class PorousBody:
     def get_state(self) -> dict[str, Any]:
         return {"water": self.water.copy(), "buffer": self.buffer.copy(),
                 "pore_volume": self.pore_volume.copy(), "position": self.position.copy(),
+                "intake": self.intake.copy(),
                 "drip": self.drip.copy(), "supplied": self.supplied,
                 "rotation": self.rotation.copy(), "translation": self.translation.copy(),
                 "velocity": self.velocity.copy(), "linear_inflow": self.linear_inflow.copy(),
@@ -381,6 +409,7 @@ class PorousBody:
         self.drip = np.array(state["drip"], dtype=np.float64)
         if "pore_volume" in state:  # checkpoints before soft bodies had none
             self.pore_volume = np.array(state["pore_volume"], dtype=np.float64)
+            self.intake = np.array(state["intake"], dtype=np.float64)
             if self.deforming:
                 self.position[...] = state["position"]
         self.supplied = float(state["supplied"])

@@ -56,6 +56,8 @@ class SeepageFaces:
         for a bottom sample, else out of its open side faces.
     lateral : list of int
         Face columns across gravity (along a bottom face).
+    mask : ndarray of bool, shape (n, 2·dim)
+        Which of each sample's faces seep.
     """
 
     count: NDArray[np.int64]
@@ -63,6 +65,7 @@ class SeepageFaces:
     bottom: NDArray[np.bool_]
     outlet: NDArray[np.float64]
     lateral: list[int]
+    mask: NDArray[np.bool_]
 
 
 def seepage_faces(faces: NDArray[np.int64], gravity: NDArray[np.float64], *,
@@ -99,7 +102,7 @@ def seepage_faces(faces: NDArray[np.int64], gravity: NDArray[np.float64], *,
     axis = int(np.argmax(np.abs(g))) if np.any(g) else -1
     return SeepageFaces(count=seeping.sum(axis=1).astype(np.int64), downhill=downhill,
                         bottom=bottom, outlet=outlet,
-                        lateral=[k for k in range(columns) if k // 2 != axis])
+                        lateral=[k for k in range(columns) if k // 2 != axis], mask=seeping)
 
 
 def coalesce_drops(drip: NDArray[np.float64], faces: NDArray[np.int64],

@@ -41,6 +41,7 @@ def _body(spec: PorousSpec, spacing: float, gravity: NDArray[np.float64]) -> Por
     body = PorousBody(position=samples, spacing=step, material=material, gravity=gravity,
                       initial_saturation=spec.saturation, carried=spec.dynamic,
                       deforming=soft is not None, squeeze_modulus=squeeze,
+                      pressure_faces=spec.intake == "darcy",
                       path=Keyframes(spec.motion) if spec.motion is not None else None)
     body.move_to(0.0)  # a motion may start away from where the body is placed
     return body

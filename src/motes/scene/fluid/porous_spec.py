@@ -64,6 +64,12 @@ class PorousSpec(BoxOrMesh):
     """K, m²."""
     suction: NonNegative | None = None
     """Capillary entry suction p_e, Pa (default: Leverett's γ cos θ √(φ/K))."""
+    intake: Literal["rate", "darcy"] = "rate"
+    """How the touching fluid gets in: ``rate`` — drawn at the material's absorption rate
+    in proportion to the free pore space; ``darcy`` — pushed across the open faces by
+    Darcy's law, by the fluid's pressure and the pores' suction, and through the saturated
+    part at once (so a block under deep water soaks faster, and a saturated wall passes
+    water under a head); its dry faces seep by Darcy too."""
     absorption_rate: NonNegative | None = None
     """Chance per second that a touching fluid particle is drawn into a dry face."""
     front: Literal["down", "up"] = "down"
