@@ -39,7 +39,6 @@ from motes.porous.body import PorousBody
 from motes.porous.darcy import face_normals
 from motes.porous.model import PorousModel
 from motes.sph.fluid import SPHFluid
-from motes.sph.pressure import PressureSolver
 from motes.state import Particles
 from motes.world.coupling import Coupling
 
@@ -100,9 +99,6 @@ class Wetting(Coupling):
         Index of the first body's first sample among the fluid's boundary samples (the
         bodies' samples follow one another there, in body order); None: they are the
         last ones.
-    pressure : PressureSolver or None
-        The fluid's pressure solver, whose last pressures press on the faces of bodies
-        with ``pressure_faces`` (None: no pressure, suction alone draws water in).
     """
 
     fluid: SPHFluid
@@ -111,7 +107,6 @@ class Wetting(Coupling):
     seed: int = 0
     reach: float | None = None
     first: int | None = None
-    pressure: PressureSolver | None = None
     name: str = "wetting"
     absorbed: int = field(init=False, default=0)
     dripped: int = field(init=False, default=0)

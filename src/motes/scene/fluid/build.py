@@ -337,7 +337,7 @@ def build_fluid_scene(scene: FluidScene) -> BuiltScene:
     wetting = None
     if porous is not None:
         wetting = Wetting(fluid=fluid, particles=particles, porous=porous, seed=scene.seed,
-                          first=first_body, pressure=pressure)
+                          first=first_body)
         couplings.append(wetting)
     if cloth is not None:
         couplings += _cloth_couplings(water, cloth, first_cloth, models)
