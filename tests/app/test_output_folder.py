@@ -26,6 +26,8 @@ from motes.io.runfile import RunFileWriter, read_frame, run_info
 from motes.scene import load_scene
 
 JELLY = ("simulation.checkpoint_every=4",)
+"""A checkpoint every four frames (the fault tests below run ``bounce``, which is cheap,
+where a slow first frame is not what they need)."""
 
 
 def _motes(*args, cwd=None):
@@ -126,14 +128,14 @@ def test_a_resume_killed_in_its_first_frame_leaves_a_run_that_resumes_bit_for_bi
 
 
 def test_resume_without_its_frames_refuses_naming_the_file(tmp_path):
-    run_scene(load_scene("jelly", JELLY), tmp_path, frames=4)
+    run_scene(load_scene("bounce", JELLY), tmp_path, frames=4)
     (tmp_path / "frames" / "000002.h5").unlink()
     with pytest.raises(FileNotFoundError, match=r"frame 2 .*frames/000002\.h5"):
         resume_run(tmp_path, frames=6)
 
 
 def test_a_damaged_checkpoint_is_refused(tmp_path):
-    run_scene(load_scene("jelly", JELLY), tmp_path, frames=4)
+    run_scene(load_scene("bounce", JELLY), tmp_path, frames=4)
     path = tmp_path / "checkpoint.h5"
     data = bytearray(path.read_bytes())
     data[len(data) // 2] ^= 0x01  # one flipped bit, anywhere past the seal
@@ -143,7 +145,7 @@ def test_a_damaged_checkpoint_is_refused(tmp_path):
 
 
 def test_a_damaged_frame_is_an_error_not_other_numbers(tmp_path):
-    run_scene(load_scene("jelly", JELLY), tmp_path, frames=2)
+    run_scene(load_scene("bounce", JELLY), tmp_path, frames=2)
     path = tmp_path / "frames" / "000001.h5"
     with h5py.File(path) as file:
         offset = file["frame/position"].id.get_chunk_info(0).byte_offset

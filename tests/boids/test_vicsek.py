@@ -53,6 +53,7 @@ def test_full_noise_is_disordered_like_random_headings():
     assert _mean_polarization(2.0 * np.pi) == pytest.approx(expected, rel=0.10)
 
 
+@pytest.mark.slow  # 20 s; the validation suite's vicsek-transition runs in CI
 def test_polarisation_falls_monotonically_with_noise():
     """N = 300, L = 7, v = 0.03, r = 1: v_a decreases with η, and is above 0.5 for η ≤ 2."""
     noises = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 2.0 * np.pi]

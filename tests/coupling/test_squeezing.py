@@ -40,7 +40,8 @@ def test_volume_ratio_of_a_uniform_compression(dim):
         2 * 5 * 4 + 2 * 16 if dim == 2 else 3 * 100 + 6 * 80 + 4 * 64)
 
 
-@pytest.mark.parametrize(("dim", "squeeze"), [(2, 0.4), (3, 0.4)])
+@pytest.mark.parametrize(("dim", "squeeze"), [
+    (2, 0.4), pytest.param(3, 0.4, marks=pytest.mark.slow)])  # 3-D: 10 s
 def test_squeezing_releases_the_volume_it_loses(dim, squeeze):
     sponge = pressed_sponge(dim, squeeze)
     body, nodes = sponge.body, sponge.nodes

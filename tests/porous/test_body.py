@@ -109,6 +109,7 @@ def test_capillary_rise_stalls_at_the_models_own_equilibrium():
 
 
 # H = L here; the validation suite's ponded-darcy case (tests/lab) also runs H = 4 L.
+@pytest.mark.slow  # 25 s; ponded-darcy in the validation suite and the pressure faces below
 @pytest.mark.parametrize("pond_over_slab", [1.0])
 def test_ponded_slab_passes_the_darcy_flux(pond_over_slab):
     material, count = MATERIALS["sponge"], 8

@@ -68,5 +68,6 @@ def test_a_dunked_sponge_keeps_the_books_carries_water_out_and_drips(tmp_path):
             assert not inside.any(), name
 
 
+@pytest.mark.slow  # 17 s; dunk's first frames resume bit for bit in tests/io/test_resume.py
 def test_a_resumed_dunk_continues_bit_for_bit_mid_motion(resumes_bit_for_bit):
     resumes_bit_for_bit("dunk", COARSE, split=30, total=36)  # split going down
