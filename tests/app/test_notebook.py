@@ -114,6 +114,7 @@ def test_a_scene_made_in_python_runs_as_a_file_does(tmp_path):
     assert run.movie is None and "<video" not in run._repr_html_()
 
 
+@pytest.mark.slow  # 19 s (a subprocess and its start-up); motes.run's tests stay in CI
 def test_a_background_run_is_followed_live_and_waited_for(tmp_path):
     run = motes.start("bounce", output=tmp_path / "bounce", frames=3, movie="none",
                       overrides=["particles[0].count=200", "particles[1].count=7"])
