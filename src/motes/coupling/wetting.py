@@ -139,6 +139,25 @@ class Wetting(Coupling):
         walls = samples[still]
         self._walls = cKDTree(walls if len(walls) else np.full((1, self.fluid.dim), 1e30))
         self._after = self._starts[-1] + self.bodies[-1].n  # rigid bodies' and cloth's
+        for body, start in zip(self.bodies, self._starts, strict=True):
+            if body.pressure_faces and not body.moving:
+                others = still.copy()
+                others[start:start + body.n] = False
+                body.closed[...] = self._against(body, samples[others])
+
+    def _against(self, body: PorousBody, solids: NDArray[np.float64]) -> NDArray[np.bool_]:
+        """Open faces of a static body that lie against a wall or another solid (a
+        solid sample within a fluid spacing of the point half a spacing beyond the face):
+        no water crosses them, (n, 2·dim)."""
+        closed = np.zeros(body.faces.shape, dtype=bool)
+        if len(solids) == 0:
+            return closed
+        normals = face_normals(body.dim) @ body.rotation.T
+        beyond = (body.position[:, None, :] + (0.5 * body.spacing + 0.5 * self.fluid.spacing)
+                  * normals[None, :, :])
+        distance, _ = cKDTree(solids).query(beyond.reshape(-1, body.dim),
+                                            distance_upper_bound=self.fluid.spacing)
+        return np.asarray(np.isfinite(distance).reshape(closed.shape) & (body.faces < 0))
 
     def _near(self, k: int, points: NDArray[np.float64], reach: float, surface: bool
               ) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
@@ -316,6 +335,9 @@ class Wetting(Coupling):
         # A drop leaves with the velocity of the sample it forms under (v + ω × r of a
         # carried body), and takes that momentum from the body's books.
         velocity, where = body.velocity[ready], body.position[ready] + offsets
+        if body.pressure_faces:  # pushed out at the flux's speed
+            way = offsets / np.linalg.norm(offsets, axis=1, keepdims=True)
+            velocity = velocity + way * body.outflow_speed[ready, None]
         particles.add(where, velocity, drop, **colors)
         body.add_inflow(np.full(ready.size, -drop), velocity, where)
         self.dripped += int(ready.size)

@@ -95,8 +95,7 @@ class PorousBody:
         The fluid's pressure on each open face under it, Pa (NaN: no fluid there), set by
         a coupling before each transport (:attr:`pressure_faces` bodies).
     intake : ndarray, shape (n,)
-        Water the fluid has pushed in through each sample's wet faces and a coupling has
-        not yet delivered as particles, kg.
+        Water pushed in through each sample's wet faces, not yet delivered as particles, kg.
     pore_volume : ndarray, shape (n,)
         Each sample's pore volume, m³ (m² in 2-D): ``φ V`` at rest; a deforming sample's
         follows its volume (:meth:`deform`).
@@ -143,6 +142,8 @@ class PorousBody:
     velocity: NDArray[np.float64] = field(init=False, repr=False)
     pore_volume: NDArray[np.float64] = field(init=False, repr=False)
     wet_pressure: NDArray[np.float64] = field(init=False, repr=False)
+    closed: NDArray[np.bool_] = field(init=False, repr=False)
+    outflow_speed: NDArray[np.float64] = field(init=False, repr=False)
     intake: NDArray[np.float64] = field(init=False, repr=False)
     linear_inflow: NDArray[np.float64] = field(init=False, repr=False)
     angular_inflow: NDArray[np.float64] = field(init=False, repr=False)
@@ -170,6 +171,8 @@ class PorousBody:
         self.velocity = np.zeros((n, dim))
         self.pore_volume = np.full(n, self.material.porosity * self.volume)
         self.wet_pressure = np.full((n, 2 * dim), np.nan)
+        self.closed = np.zeros((n, 2 * dim), dtype=bool)  # open faces against a solid
+        self.outflow_speed = np.zeros(n)  # m/s out of seeping faces (pressure faces)
         self.intake = np.zeros(n)
         self.linear_inflow = np.zeros(dim)
         self.angular_inflow = np.zeros(3 if dim == 3 else ())
@@ -199,8 +202,7 @@ class PorousBody:
         return self.path is not None or self.carried or self.deforming
 
     def move_to(self, t: float) -> None:
-        """Place a kinematic body where its path has it at time t (a static or carried one
-        stays)."""
+        """Put a kinematic body where its path has it at time t (others stay)."""
         if self.path is None:
             return
         self.translation = self.path.at(t)
@@ -308,13 +310,9 @@ class PorousBody:
                 - self.material.water_density * (self.position @ self.gravity))
 
     def stable_step(self) -> float:
-        """Largest explicit transport step, s: every face's rate times 2·dim below 1.
-
-        The rates per face of the terms of Φ: capillary ``K p_e / (μ φ d²)``, buffered
-        head ``ρ_w K |g| / (μ d)``, gravity's upwinded ``n K ρ_w |g| / (μ φ d)`` (n the
-        relative-permeability exponent) and the skeleton's squeeze ``2 K E_s / (μ d²)``
-        (twice: it drives seepage across half a sample); φ the smallest pore fraction now
-        (a squeezed sample's), though not below a tenth of the material's.
+        """Largest explicit transport step, s: each face's fastest rate — capillary ``K p_e /
+        (μ φ d²)``, head ``ρ_w K |g| / (μ d)``, gravity's ``n K ρ_w |g| / (μ φ d)``, squeeze
+        ``2 K E_s / (μ d²)`` (φ the smallest pore fraction now, ≥ φ/10) — times 2·dim below 1.
         """
         m, d = self.material, self.spacing
         g = float(np.linalg.norm(self.gravity))
@@ -342,10 +340,13 @@ class PorousBody:
         if self.pressure_faces:
             full = total >= 0.98 * self.capacity  # nearly saturated: in the steady zone
             flows = face_flows(self.faces, self.position, self.rotation, self.spacing, potential,
-                               full, self.wet_pressure, self.seepage.mask, self.gravity,
+                               full, self.wet_pressure, self.seepage.mask & ~self.closed,
+                               self.gravity,
                                m.water_density, conductance)
             potential = flows.potential
             self.intake += flows.intake * dt
+            # Water leaves a seeping face at Darcy's flux speed (its drops with it).
+            self.outflow_speed = flows.seepage / (m.water_density * self.spacing ** (self.dim - 1))
         scale, change = self._scratch
         _kernels.donor_scale(potential, total, saturation, self.faces, conductance,
                              m.relative_permeability_exponent, dt, scale)
