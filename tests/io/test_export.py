@@ -200,6 +200,7 @@ def porous_folder(tmp_path_factory):
     return out
 
 
+@pytest.mark.slow  # 16 s (its fluid run); the USD camera and colour tests stay in CI
 @pytest.mark.skipif(not usd_available(), reason="usd-core not installed")
 def test_usd_is_one_valid_stage_with_a_prim_per_model(porous_folder):
     from pxr import Usd, UsdGeom, UsdValidation
