@@ -55,7 +55,7 @@ def _clip(x, y, z, limit):
     return x, y, z
 
 
-@nb.njit(inline="always")
+@nb.njit(cache=True)
 def _allocate(a0, a1, a2, budget, r0, r1, r2, priority):
     """Add one acceleration request; in priority mode trim it to the budget left.
 
@@ -96,7 +96,7 @@ def _perpendicular(x, y, z, h0, h1, h2):
     return p0 / norm, p1 / norm, p2 / norm
 
 
-@nb.njit(inline="always")
+@nb.njit(cache=True)
 def _avoid(x0, x1, x2, h0, h1, h2, reach, margin, spheres, planes, boxes, walls, dim):
     """Steer-to-avoid (Reynolds 1987): the most urgent obstacle ahead within ``reach``.
 
@@ -349,7 +349,7 @@ def steer(position, velocity, mass, ids, leader, starts, indices, periodic, box,
         out[i, 2] += mass[i] * a2
 
 
-@nb.njit(inline="always")
+@nb.njit(cache=True)
 def _goal_velocity(x0, x1, x2, goals, max_speed, dim, periodic, box):
     """The velocity the goals ask for: toward the nearest seek/arrive goal, away from flee ones.
 
