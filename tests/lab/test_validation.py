@@ -19,15 +19,24 @@ from motes.lab.validation.suite import run_suite
 runner = CliRunner()
 
 
+LONGEST = ("archimedes-slab", "soak-in-green-ampt", "ponded-darcy")
+"""The quick suite's longest cases (32, 8 and 7 s of its ~85): CI runs the rest."""
+
+
 @pytest.mark.slow
-@pytest.mark.ci
-def test_the_quick_suite_passes_and_writes_its_report(tmp_path):
+@pytest.mark.parametrize("cases", [
+    pytest.param(tuple(c for c in CASES if c not in LONGEST), marks=pytest.mark.ci,
+                 id="all-but-the-longest"),
+    pytest.param(tuple(CASES), id="all")])
+def test_the_quick_suite_passes_and_writes_its_report(tmp_path, cases):
     out = tmp_path / "report"
-    result = runner.invoke(app, ["lab", "validation", "--quick", "--json", "-o", str(out)])
+    chosen = [] if cases == tuple(CASES) else [f"--case={c}" for c in cases]
+    result = runner.invoke(app, ["lab", "validation", "--quick", "--json", "-o", str(out),
+                                 *chosen])
     data = json.loads(result.stdout[result.stdout.index("{"):])
     failed = [c for c in data["cases"] if c["status"] in ("fail", "error")]
     assert result.exit_code == 0, failed
-    assert len(data["cases"]) == len(CASES) >= 14
+    assert len(data["cases"]) == len(cases) >= 14
     assert all(c["source"] and c["reference"] for c in data["cases"])
     passed = [c["name"] for c in data["cases"] if c["status"] == "pass"]
     assert len(passed) >= 14, data["counts"]
