@@ -3,10 +3,10 @@
 * **Squeeze release** (the issue's check): water and the sponge's skeleton are both
   incompressible, so squeezing a saturated sponge from volume V₀ to V = f V₀ (measured
   here as the convex hull of its nodes, apart from the code's own volume measure) must
-  release ``ρ_w (V₀ − V)`` of water — ``(1 − f)/φ`` of its pore water. Tolerance 10 %
-  (the issue's band); with φ = 0.9 this is 11 % more than the issue's ``(1 − f)``, which
-  holds in the limit φ → 1 (reported beside it). Gravity is off, so nothing drains but
-  what the squeeze pushes out.
+  release ``ρ_w (V₀ − V)`` of water — ``(1 − f)/φ`` of its pore water; with pores that
+  keep a fixed share φ of the volume (``pores = "proportional"``, the issue's model) it
+  is ``(1 − f)``. Tolerance 10 % (the issue's band). Gravity is off, so nothing drains
+  but what the squeeze pushes out.
 * The water books (pores, buffered, dripping) hold to 1e-12 through squeeze and release;
   node mass minus dry mass is the water held; let go, the sponge takes nothing back (no
   water touches it) and its saturation falls as its pores open.
@@ -40,21 +40,23 @@ def test_volume_ratio_of_a_uniform_compression(dim):
         2 * 5 * 4 + 2 * 16 if dim == 2 else 3 * 100 + 6 * 80 + 4 * 64)
 
 
-@pytest.mark.parametrize(("dim", "squeeze"), [
-    (2, 0.4), pytest.param(3, 0.4, marks=pytest.mark.slow)])  # 3-D: 10 s
-def test_squeezing_releases_the_volume_it_loses(dim, squeeze):
-    sponge = pressed_sponge(dim, squeeze)
+@pytest.mark.parametrize(("dim", "squeeze", "pores"), [
+    (2, 0.4, "skeleton"), (2, 0.4, "proportional"),
+    pytest.param(3, 0.4, "skeleton", marks=pytest.mark.slow)])  # 3-D: 10 s
+def test_squeezing_releases_the_volume_it_loses(dim, squeeze, pores):
+    sponge = pressed_sponge(dim, squeeze, pores)
     body, nodes = sponge.body, sponge.nodes
     start = body.total_water()
     hull0 = hull_volume(nodes.particles.position)
     t, released = sponge.run(1.6)
     f = hull_volume(nodes.particles.position) / hull0
-    pores = start  # saturated: all of it in the pores
-    expected = (1.0 - f) / body.material.porosity
+    pore_water = start  # saturated: all of it in the pores
+    # The skeleton kept: the volume lost; the pores a fixed share φ: that share of it.
+    expected = (1.0 - f) / (body.material.porosity if pores == "skeleton" else 1.0)
     assert 0.4 < f < 0.75
-    assert released / pores == pytest.approx(expected, rel=0.10)
-    print(f"dim {dim}: f = {f:.3f}, released {released / pores:.4f} of the pore water; "
-          f"(1 − f)/φ = {expected:.4f}, the issue's (1 − f) = {1 - f:.4f}")
+    assert released / pore_water == pytest.approx(expected, rel=0.10)
+    print(f"dim {dim} {pores}: f = {f:.3f}, released {released / pore_water:.4f} of the "
+          f"pore water against {expected:.4f}")
     assert abs(body.total_water() + released - start) < 1e-12 * start
     assert float(body.buffer.sum()) < 0.01 * released  # what the squeeze freed has left
     dry = body.material.solid_density * body.volume

@@ -9,8 +9,9 @@ In its publish phase, before every step and at every frame's end:
    move to the nodes (their velocity the nodes'); each sample's volume ratio J (current
    over rest volume of the lattice cells it is a corner of:
    :func:`motes.porous.lattice.volume_ratio`) sets its pores to ``V (J − 1 + φ)`` (the
-   skeleton keeps its volume), so squeezing a sample buffers the water its pores lose room
-   for, which the skeleton's squeeze drives out through the open faces
+   skeleton keeps its volume; or ``φ J V``, ``pores = "proportional"``), so squeezing a
+   sample buffers the water its pores lose room for, which the skeleton's squeeze drives
+   out through the open faces
    (:meth:`motes.porous.PorousBody.deform`). Released, the pores open again and fill only
    from water that touches the body.
 2. **Mass follows the water.** Each node weighs its dry skeleton ``ρ_s V`` plus its
@@ -53,11 +54,20 @@ class Squeezing(Coupling):
         Its nodes, one per sample, in sample order (particles ``0 … n − 1``).
     name : str
         The body's name (diagnostics columns ``<name>_mass``, ``<name>_volume``).
+    pores : {"skeleton", "proportional"}
+        How the pores follow a sample's volume J V: ``skeleton`` — the skeleton keeps its
+        volume ``(1 − φ) V`` and the pores take the rest, ``V (J − 1 + φ)`` (a squeeze to
+        f gives up ``(1 − f)/φ`` of the pore water); ``proportional`` — the pores keep
+        their share, ``φ J V`` (the skeleton shrinks with them: ``(1 − f)``; the model of
+        "letting φ drop with compression" in the literature's simplest form).
     """
 
     def __init__(self, porous: PorousModel, body: int, nodes: ParticleModel, *,
-                 name: str) -> None:
+                 name: str, pores: str = "skeleton") -> None:
+        if pores not in ("skeleton", "proportional"):
+            raise ValueError(f"pores must be 'skeleton' or 'proportional', got {pores!r}")
         self.porous, self.index, self.nodes, self.name = porous, int(body), nodes, name
+        self.pores = pores
         sponge = porous.bodies[self.index]
         if not sponge.deforming:
             raise ValueError(f"porous body {body} must be deforming to be squeezed")
@@ -80,7 +90,9 @@ class Squeezing(Coupling):
             raise NonFiniteStateError(
                 f"soft body {self.name} folded at t = {t:.4g} s (a lattice cell turned "
                 "inside out): squeeze it less, or stiffen its springs")
-        sponge.deform(particles.position, particles.velocity, self.volume_ratio())
+        ratio, phi = self.volume_ratio(), sponge.material.porosity
+        pores = ratio - 1.0 + phi if self.pores == "skeleton" else phi * ratio
+        sponge.deform(particles.position, particles.velocity, pores * sponge.volume)
         sponge.take_inflow()  # not handed on yet (see the module's note)
         particles.mass[...] = self.dry_mass + sponge.water + sponge.buffer + sponge.drip
 

@@ -221,20 +221,16 @@ class PorousBody:
             self.velocity[...] = velocity
 
     def deform(self, position: NDArray[np.float64], velocity: NDArray[np.float64],
-               volume_ratio: NDArray[np.float64]) -> None:
+               pore_volume: NDArray[np.float64]) -> None:
         """Move a deforming body's samples to ``position`` (n, dim), m, at ``velocity``
-        (n, dim), m/s, each sample's volume now ``J_i V`` (``volume_ratio`` J, (n,)).
-
-        The skeleton keeps its volume ``(1 − φ) V``, the pores take the rest, ``V (J − 1 +
-        φ)`` (at least ``φ V / 1000``): squeezed, a sample buffers the water it lost room for.
-        """
+        (n, dim), m/s, their pores now ``pore_volume`` (n,), m³ (m² in 2-D); a sample
+        squeezed smaller than its water buffers what it lost room for."""
         if not self.deforming:
             raise ValueError("only a deforming porous body is deformed")
         self.position[...] = position
         self.velocity[...] = velocity
-        phi, volume = self.material.porosity, self.volume
-        self.pore_volume = volume * np.maximum(np.asarray(volume_ratio) - 1.0 + phi,
-                                               1e-3 * phi)
+        self.pore_volume = np.maximum(np.asarray(pore_volume, dtype=np.float64),
+                                      1e-3 * self.material.porosity * self.volume)
         self._split(self.water + self.buffer)
 
     def to_rest(self, points: NDArray[np.float64]) -> NDArray[np.float64]:

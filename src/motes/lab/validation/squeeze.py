@@ -64,9 +64,10 @@ class PressedSponge:
         return t, left
 
 
-def pressed_sponge(dim: int, squeeze: float) -> PressedSponge:
+def pressed_sponge(dim: int, squeeze: float, pores: str = "skeleton") -> PressedSponge:
     """A 2-D (10 × 6 samples) or 3-D (6 × 6 × 5) saturated sponge whose top face is pressed
-    down by ``squeeze`` of its height over 1 s, held until 1.6 s and let go by 2.6 s."""
+    down by ``squeeze`` of its height over 1 s, held until 1.6 s and let go by 2.6 s; its
+    pores follow its volume by ``pores`` (:class:`motes.coupling.Squeezing`)."""
     from motes.coupling import Squeezing
     from motes.forces import DampedSprings
     from motes.geometry.keyframes import Keyframes
@@ -98,7 +99,8 @@ def pressed_sponge(dim: int, squeeze: float) -> PressedSponge:
     system = ParticleSystem(particles=particles, forces=[springs],
                             projections=[MovingPins(held, position[held].copy(), keys)])
     nodes = ParticleModel(system, "backward_euler", STEP, name="sponge")
-    return PressedSponge(body, nodes, Squeezing(PorousModel([body]), 0, nodes, name="sponge"))
+    return PressedSponge(body, nodes, Squeezing(PorousModel([body]), 0, nodes, name="sponge",
+                                                pores=pores))
 
 
 def hull_volume(points: np.ndarray) -> float:
@@ -111,31 +113,43 @@ def hull_volume(points: np.ndarray) -> float:
 class SqueezeRelease(ValidationCase):
     name = "squeeze-release"
     title = "A saturated soft sponge pressed to a fraction f of its volume releases ρ_w ΔV"
-    reference = "volume conservation: released = ρ_w (V₀ − V) = (1 − f)/φ of the pore water"
+    reference = ("released = ρ_w (V₀ − V) = (1 − f)/φ of the pore water (skeleton kept), "
+                 "(1 − f) (pores a fixed share)")
     source = "incompressible water and skeleton (REFERENCES §8; Lenaerts et al. 2008)"
     band: ClassVar[float] = 0.10
     squeeze: ClassVar[float] = 0.4
 
     def run(self, quick: bool) -> Outcome:
-        dims = (2,) if quick else (2, 3)
+        runs = ([(2, "skeleton"), (2, "proportional")] if quick else
+                [(d, p) for p in ("skeleton", "proportional") for d in (2, 3)])
         fractions, released, expected = [], [], []
-        for dim in dims:
-            sponge = pressed_sponge(dim, self.squeeze)
+        for dim, model in runs:
+            sponge = pressed_sponge(dim, self.squeeze, model)
             pores = sponge.body.total_water()  # saturated: all of it in the pores
             start = hull_volume(sponge.nodes.particles.position)
             _, left = sponge.run(1.6)
             f = hull_volume(sponge.nodes.particles.position) / start
             fractions.append(f)
             released.append(left / pores)
-            expected.append((1.0 - f) / sponge.body.material.porosity)
+            phi = sponge.body.material.porosity if model == "skeleton" else 1.0
+            expected.append((1.0 - f) / phi)
         errors = [r / e - 1.0 for r, e in zip(released, expected, strict=True)]
         worst = max(errors, key=abs)
         return Outcome(
-            measured=worst, expected=0.0, tolerance=f"±{self.band:.0%} of (1 − f)/φ",
+            measured=worst, expected=0.0,
+            tolerance=f"±{self.band:.0%} of (1 − f)/φ (skeleton) or (1 − f) (proportional)",
             passed=abs(worst) <= self.band,
-            summary=", ".join(f"{d}-D: f = {f:.3f}, released {r:.4f} ({e:+.1%})" for d, f, r, e
-                              in zip(dims, fractions, released, errors, strict=True)),
+            summary=", ".join(f"{d}-D {m}: f = {f:.3f}, released {r:.4f} ({e:+.1%})"
+                              for (d, m), f, r, e in zip(runs, fractions, released, errors,
+                                                         strict=True)),
             figure=Figure("volume fraction f", "released / pore water", [
-                Series.of("motes", fractions, released, "points"),
+                Series.of("motes, skeleton", [f for (_, m), f in zip(runs, fractions,
+                          strict=True) if m == "skeleton"],
+                          [r for (_, m), r in zip(runs, released, strict=True)
+                           if m == "skeleton"], "points"),
+                Series.of("motes, proportional", [f for (_, m), f in zip(runs, fractions,
+                          strict=True) if m == "proportional"],
+                          [r for (_, m), r in zip(runs, released, strict=True)
+                           if m == "proportional"], "points"),
                 Series.of("(1 − f)/φ", [0.5, 1.0], [0.5 / 0.9, 0.0], "dashed"),
                 Series.of("(1 − f), constant φ", [0.5, 1.0], [0.5, 0.0], "dashed")]))

@@ -38,6 +38,10 @@ class SoftSpec(Strict):
     moved_by: str | None = None
     """A ``[[bodies]]`` entry that is not dynamic and has a ``motion``: the ``moved``
     faces follow its keyframes."""
+    pores: Literal["skeleton", "proportional"] = "skeleton"
+    """How the pores follow the volume: ``skeleton`` — the skeleton keeps its volume, so
+    squeezing to a fraction f of the volume gives up ρ_w (V₀ − V), (1 − f)/φ of the pore
+    water; ``proportional`` — the pores keep their share φ of the volume, (1 − f)."""
     squeeze_modulus: Positive | None = None
     """E_s, Pa: the pressure at which the skeleton squeezes water its shrunken pores have
     no room for, per unit of that water's volume over a sample's (default: stiffness /

@@ -85,7 +85,7 @@ def soft_models(scene: FluidScene, porous: PorousModel, gravity: NDArray[np.floa
             continue
         name = porous_name(spec, k)
         nodes = _nodes(scene, spec, spec.soft, porous.bodies[k], gravity, name)
-        squeezing = Squeezing(porous, k, nodes, name=name)
+        squeezing = Squeezing(porous, k, nodes, name=name, pores=spec.soft.pores)
         squeezing.publish(0.0)
         found.append((nodes, squeezing))
     return found
