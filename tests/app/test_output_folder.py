@@ -47,6 +47,7 @@ def test_a_held_folder_refuses_a_second_writer(tmp_path):
         pass
 
 
+@pytest.mark.slow  # 12 s (two processes); the folder lock's own refusal tests stay in CI
 def test_two_runs_into_one_folder_the_second_refuses_the_first_finishes(tmp_path):
     out = tmp_path / "out"
     first = _motes("run", "jelly", "-o", str(out), "--frames", "120", "--render", "none",

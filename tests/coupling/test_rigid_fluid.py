@@ -53,7 +53,7 @@ def _momenta(water, disc):
 @pytest.mark.parametrize(("solver", "friction"), [
     pytest.param(DFSPH(), 0.0, marks=pytest.mark.slow),  # 14 s
     pytest.param(WCSPH(sound_speed=20.0), 0.0, marks=pytest.mark.slow),  # friction's covers
-    (WCSPH(sound_speed=20.0), 0.05)],
+    pytest.param(WCSPH(sound_speed=20.0), 0.05, marks=pytest.mark.slow)],  # 33 s
     ids=["dfsph", "wcsph", "wcsph-friction"])
 def test_fluid_and_a_free_body_keep_their_momentum(solver, friction):
     """With wall friction ν_b the disc also takes the viscous force it exerts."""

@@ -52,7 +52,8 @@ def test_meshes_and_spheres_share_one_depth_buffer():
     assert far[centre, centre, 0] < 30  # the one behind it is hidden
 
 
-@pytest.mark.parametrize("projection", ["orthographic", "perspective"])
+@pytest.mark.parametrize("projection", [
+    pytest.param("orthographic", marks=pytest.mark.slow), "perspective"])  # 10 s each
 def test_water_absorbs_by_the_thickness_it_is_crossed(projection):
     # Through d metres of water at normal incidence a pixel is, by construction of the
     # look, (1 − F0)(B e^(−σd) + T (1 − e^(−σd))) + F0 · sky; the thickness d comes only
