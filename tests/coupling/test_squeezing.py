@@ -35,7 +35,8 @@ def test_volume_ratio_of_a_uniform_compression(dim):
     rest = cell_volumes(position, cells)
     assert len(cells) == 4**dim and np.allclose(rest, SPACING**dim, rtol=1e-12)
     squashed = position * np.r_[np.ones(dim - 1), 0.7]
-    assert np.allclose(volume_ratio(squashed, cells, rest), 0.7, rtol=1e-12)
+    assert np.allclose(volume_ratio(cell_volumes(squashed, cells), cells, rest, len(squashed)),
+                       0.7, rtol=1e-12)
     assert len(lattice_springs(position, SPACING)) == (
         2 * 5 * 4 + 2 * 16 if dim == 2 else 3 * 100 + 6 * 80 + 4 * 64)
 

@@ -77,20 +77,24 @@ class Squeezing(Coupling):
         self.rest_volume = cell_volumes(sponge.rest_position, self.cells)
         self.dry_mass = np.full(sponge.n, sponge.material.solid_density * sponge.volume)
 
-    def volume_ratio(self) -> NDArray[np.float64]:
-        """Each sample's J now, (n,)."""
-        return volume_ratio(self.nodes.particles.position, self.cells, self.rest_volume)
+    def volume_ratio(self, volume: NDArray[np.float64] | None = None) -> NDArray[np.float64]:
+        """Each sample's J now, (n,) (from the cells' ``volume`` when already measured)."""
+        particles = self.nodes.particles
+        if volume is None:
+            volume = cell_volumes(particles.position, self.cells)
+        return volume_ratio(volume, self.cells, self.rest_volume, particles.n)
 
     def publish(self, t: float) -> None:
         sponge = self.porous.bodies[self.index]
         particles = self.nodes.particles
+        volume = cell_volumes(particles.position, self.cells)
         # A spring lattice pressed to about half its height can fold (a cell turns
         # inside out); its pores would then be meaningless, so stop with the reason.
-        if np.any(cell_volumes(particles.position, self.cells) <= 0):
+        if np.any(volume <= 0):
             raise NonFiniteStateError(
                 f"soft body {self.name} folded at t = {t:.4g} s (a lattice cell turned "
                 "inside out): squeeze it less, or stiffen its springs")
-        ratio, phi = self.volume_ratio(), sponge.material.porosity
+        ratio, phi = self.volume_ratio(volume), sponge.material.porosity
         pores = ratio - 1.0 + phi if self.pores == "skeleton" else phi * ratio
         sponge.deform(particles.position, particles.velocity, pores * sponge.volume)
         sponge.take_inflow()  # not handed on yet (see the module's note)

@@ -36,7 +36,7 @@ from numpy.typing import NDArray
 from scipy.spatial import cKDTree
 
 from motes.porous.body import PorousBody
-from motes.porous.darcy import face_normals
+from motes.porous.faces import face_normals
 from motes.porous.model import PorousModel
 from motes.sph.fluid import SPHFluid
 from motes.state import Particles
@@ -222,15 +222,12 @@ class Wetting(Coupling):
             return none, none
         sample = self._surfaces[k][nearest[touching]]
         toward = (particles.position[touching] - body.position[sample]) @ body.rotation
-        columns = 2 * body.dim
-        # How far each face column (−x, +x, −y, +y[, −z, +z]) faces the particle.
-        order = [k // 2 + (body.dim if k % 2 else 0) for k in range(columns)]
-        score = np.concatenate([-toward, toward], axis=1)[:, order]
+        columns, normals = 2 * body.dim, face_normals(body.dim)
+        score = toward @ normals.T  # how far each face (in the rest frame) faces it
         score[body.faces[sample] >= 0] = -np.inf  # only open faces take pressure
         face = np.argmax(score, axis=1)
         key = sample * columns + face
-        faces = body.position[sample] + 0.5 * body.spacing * (
-            face_normals(body.dim)[face] @ body.rotation.T)
+        faces = body.position[sample] + 0.5 * body.spacing * (normals[face] @ body.rotation.T)
         pressure = column_pressure(particles.position, particles.mass, faces, body.gravity,
                                    self.fluid.spacing, self.fluid.rest_density)
         count = np.bincount(key, minlength=body.n * columns)

@@ -337,8 +337,7 @@ class PorousBody:
             full = total >= 0.98 * self.capacity  # nearly saturated: in the steady zone
             flows = face_flows(self.faces, self.position, self.rotation, self.spacing, potential,
                                full, self.wet_pressure, self.seepage.mask & ~self.closed,
-                               self.gravity,
-                               m.water_density, conductance)
+                               self.gravity, m.water_density, conductance)
             potential = flows.potential
             self.intake += flows.intake * dt
             # Water leaves a seeping face at Darcy's flux speed (its drops with it).

@@ -22,17 +22,10 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from motes.porous.faces import face_normals
 from motes.porous.saturated import saturated_potential
 
-__all__ = ["FaceFlows", "face_flows", "face_normals"]
-
-
-def face_normals(dim: int) -> NDArray[np.float64]:
-    """Outward unit normals of the face columns (−x, +x, −y, +y[, −z, +z]), (2·dim, dim)."""
-    normals = np.zeros((2 * dim, dim))
-    for k in range(2 * dim):
-        normals[k, k // 2] = 1.0 if k % 2 else -1.0
-    return normals
+__all__ = ["FaceFlows", "face_flows"]
 
 
 @dataclass(frozen=True)

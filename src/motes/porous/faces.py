@@ -13,7 +13,15 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["SeepageFaces", "coalesce_drops", "lattice_faces", "seepage_faces"]
+__all__ = ["SeepageFaces", "coalesce_drops", "face_normals", "lattice_faces", "seepage_faces"]
+
+
+def face_normals(dim: int) -> NDArray[np.float64]:
+    """Outward unit normals of the face columns (−x, +x, −y, +y[, −z, +z]), (2·dim, dim)."""
+    normals = np.zeros((2 * dim, dim))
+    for k in range(2 * dim):
+        normals[k, k // 2] = 1.0 if k % 2 else -1.0
+    return normals
 
 
 def lattice_faces(position: NDArray[np.float64], spacing: float) -> NDArray[np.int64]:
@@ -81,9 +89,7 @@ def seepage_faces(faces: NDArray[np.int64], gravity: NDArray[np.float64], *,
     dim = columns // 2
     g = np.asarray(gravity, dtype=np.float64)
     down = g / np.linalg.norm(g) if np.any(g) else np.zeros(dim)
-    normals = np.zeros((columns, dim))
-    for k in range(columns):
-        normals[k, k // 2] = 1.0 if k % 2 else -1.0
+    normals = face_normals(dim)
     along = normals @ down  # (2·dim,): n_k·ĝ
     open_ = faces < 0
     seeping = open_ & ((along >= -1e-12) if sides else (along > 1e-12))[None, :]

@@ -95,14 +95,14 @@ def cell_volumes(position: NDArray[np.float64], cells: NDArray[np.int64]
     return np.asarray(np.linalg.det(edges).sum(axis=1) / 6.0)
 
 
-def volume_ratio(position: NDArray[np.float64], cells: NDArray[np.int64],
-                 rest_volume: NDArray[np.float64]) -> NDArray[np.float64]:
-    """Each sample's ``J_i``: current over rest volume of the cells it is a corner of,
+def volume_ratio(volume: NDArray[np.float64], cells: NDArray[np.int64],
+                 rest_volume: NDArray[np.float64], n: int) -> NDArray[np.float64]:
+    """Each of ``n`` samples' ``J_i``: current over rest volume of the cells it is a
+    corner of (``volume`` and ``rest_volume`` per cell, from :func:`cell_volumes`),
     shape (n,) (1 for a sample of no cell)."""
-    n = len(position)
     now, rest = np.zeros(n), np.zeros(n)
     corners = cells.ravel()
-    np.add.at(now, corners, np.repeat(cell_volumes(position, cells), cells.shape[1]))
+    np.add.at(now, corners, np.repeat(volume, cells.shape[1]))
     np.add.at(rest, corners, np.repeat(rest_volume, cells.shape[1]))
     with np.errstate(invalid="ignore", divide="ignore"):
         return np.asarray(np.where(rest > 0, now / np.where(rest > 0, rest, 1.0), 1.0))

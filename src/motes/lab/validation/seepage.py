@@ -33,10 +33,14 @@ SPACING, SLAB, BASE, WIDTH = 0.005, 0.02, 0.15, 0.2
 K, MU, RHO, G = 2e-9, 1e-3, 1000.0, 9.81  # the sponge preset
 
 
-def _scene(depth: float, frames: int) -> str:
+def _pond_scene(name: str, width: float, base: float, thickness: float, depth: float,
+                frames: int, porous: str) -> str:
+    """A 2-D tank ``width`` m wide: a sponge block from ``base`` to ``base + thickness`` m
+    across it (its extra ``porous`` keys, one per line), a pond ``depth`` m deep on it."""
+    top = base + thickness
     return f"""
 model = "fluid"
-name = "pond-through-slab"
+name = "{name}"
 dim = 2
 [fluid]
 solver = "dfsph"
@@ -44,15 +48,15 @@ spacing = {SPACING}
 viscosity = 1e-3
 [container]
 lower = [0.0, 0.0]
-upper = [{WIDTH}, 0.5]
+upper = [{width}, 0.5]
 [[blocks]]
-lower = [0.0, {BASE + SLAB}]
-upper = [{WIDTH}, {BASE + SLAB + depth}]
+lower = [0.0, {top}]
+upper = [{width}, {top + depth}]
 [[porous]]
-lower = [0.0, {BASE}]
-upper = [{WIDTH}, {BASE + SLAB}]
+lower = [0.0, {base}]
+upper = [{width}, {top}]
 material = "sponge"
-saturation = 1.0
+{porous}
 intake = "darcy"
 [simulation]
 fps = 20
@@ -68,7 +72,9 @@ def pond_depths(depth: float, frames: int) -> tuple[np.ndarray, np.ndarray, floa
     from motes.scene.build import build_scene
     from motes.scene.load import parse_scene
 
-    world = build_scene(parse_scene(_scene(depth, frames), "pond").scene).world
+    text = _pond_scene("pond-through-slab", WIDTH, BASE, SLAB, depth, frames,
+                       "saturation = 1.0")
+    world = build_scene(parse_scene(text, "pond").scene).world
     particles = world.primary.particles  # type: ignore[attr-defined]
     wetting = next(c for c in world.couplings if isinstance(c, Wetting))
     start = wetting.water()["total_water"]
@@ -115,36 +121,6 @@ class PondThroughSlab(ValidationCase):
             figure=Figure("t (s)", "ln(h + L)", series))
 
 
-def _soak_scene(depth: float, frames: int) -> str:
-    """A dry 8 cm block of slow sponge (K = 5e-10 m², p_e = 1000 Pa) under a pond."""
-    return f"""
-model = "fluid"
-name = "soak-in"
-dim = 2
-[fluid]
-solver = "dfsph"
-spacing = {SPACING}
-viscosity = 1e-3
-[container]
-lower = [0.0, 0.0]
-upper = [{SOAK_WIDTH}, 0.5]
-[[blocks]]
-lower = [0.0, {BLOCK}]
-upper = [{SOAK_WIDTH}, {BLOCK + depth}]
-[[porous]]
-lower = [0.0, 0.0]
-upper = [{SOAK_WIDTH}, {BLOCK}]
-material = "sponge"
-permeability = {SOAK_K}
-suction = 1000.0
-intake = "darcy"
-[simulation]
-fps = 20
-frames = {frames}
-max_step = 2e-3
-"""
-
-
 SOAK_K, BLOCK, SOAK_WIDTH, PHI = 5e-10, 0.08, 0.05, 0.9
 
 
@@ -156,7 +132,10 @@ def soak_in(depth: float, seconds: float) -> tuple[np.ndarray, np.ndarray, np.nd
     from motes.scene.load import parse_scene
 
     frames = round(20 * seconds)
-    world = build_scene(parse_scene(_soak_scene(depth, frames), "soak-in").scene).world
+    # A dry 8 cm block of slow sponge (K = 5e-10 m², p_e = 1000 Pa) under the pond.
+    text = _pond_scene("soak-in", SOAK_WIDTH, 0.0, BLOCK, depth, frames,
+                       f"permeability = {SOAK_K}\nsuction = 1000.0")
+    world = build_scene(parse_scene(text, "soak-in").scene).world
     particles = world.primary.particles  # type: ignore[attr-defined]
     body = next(c for c in world.couplings if isinstance(c, Wetting)).bodies[0]
     rows = []
