@@ -95,6 +95,21 @@ def test_a_lab_study_shows_its_tables_and_its_figure():
                for t, a in parsed.tags)
 
 
+def test_showing_a_run_or_a_study_leaves_the_notebooks_plotting_backend_alone(fountain):
+    """Their figures are drawn off pyplot: switching pyplot to Agg would silence the
+    notebook's own inline plots (``plt.show()`` drawing nothing)."""
+    import matplotlib as mpl
+
+    before = mpl.get_backend()
+    mpl.use("svg")  # a stand-in for the notebook's inline backend
+    try:
+        fountain._repr_html_()
+        run_stability(methods=["euler"], steps=20)._repr_html_()
+        assert mpl.get_backend() == "svg"
+    finally:
+        mpl.use(before)
+
+
 def test_a_bad_movie_format_is_refused_before_running(tmp_path):
     with pytest.raises(ValueError, match="movie must be mp4, gif or none"):
         motes.run("fountain", output=tmp_path / "x", movie="avi")

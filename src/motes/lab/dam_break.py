@@ -172,12 +172,10 @@ def study_json(curves: Sequence[FrontCurve], until: float = 3.0) -> dict[str, An
 
 def plot_study(curves: Sequence[FrontCurve], path: str | Path) -> None:
     """Z against T for every run over Martin & Moyce's points (PNG)."""
-    import matplotlib as mpl
+    from matplotlib.figure import Figure  # not pyplot: its backend is global
 
-    mpl.use("Agg")
-    import matplotlib.pyplot as plt
-
-    figure, axes = plt.subplots(figsize=(6.4, 4.2), dpi=110)
+    figure = Figure(figsize=(6.4, 4.2), dpi=110)
+    axes = figure.subplots()
     for label, (T, Z) in MARTIN_MOYCE.items():
         axes.plot(T, Z, "o", mfc="none", label=f"Martin & Moyce 1952, {label}")
     for curve in curves:
@@ -190,4 +188,3 @@ def plot_study(curves: Sequence[FrontCurve], path: str | Path) -> None:
     axes.legend(fontsize=7)
     figure.tight_layout()
     figure.savefig(path)
-    plt.close(figure)

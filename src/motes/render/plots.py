@@ -12,23 +12,20 @@ __all__ = ["figure"]
 
 @contextmanager
 def figure(path: Path, *, size: tuple[float, float] = (6.4, 4.8), dpi: int = 120) -> Iterator[Any]:
-    """Yield ``(fig, ax)`` on the non-interactive Agg canvas and save it to ``path`` on exit.
+    """Yield ``(fig, ax)`` and save the figure to ``path`` on exit.
 
-    The image is written to a temporary name and renamed, so a failed plot leaves no
-    half-written file.
+    The figure is a bare ``matplotlib.figure.Figure`` (drawn by Agg), not one of pyplot's:
+    pyplot's backend is global, and switching it to Agg here would silence a notebook's
+    own inline plots. The image is written to a temporary name and renamed, so a failed
+    plot leaves no half-written file.
     """
-    import matplotlib as mpl
+    from matplotlib.figure import Figure
 
-    mpl.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(figsize=size)
-    try:
-        yield fig, ax
-        fig.tight_layout()
-        path = Path(path)
-        partial = path.with_name(f".{path.name}.partial")
-        fig.savefig(partial, dpi=dpi, format=path.suffix.lstrip(".") or "png")
-        partial.replace(path)
-    finally:
-        plt.close(fig)
+    fig = Figure(figsize=size)
+    ax = fig.subplots()
+    yield fig, ax
+    fig.tight_layout()
+    path = Path(path)
+    partial = path.with_name(f".{path.name}.partial")
+    fig.savefig(partial, dpi=dpi, format=path.suffix.lstrip(".") or "png")
+    partial.replace(path)

@@ -14,10 +14,7 @@ __all__ = ["contact_sheet", "plot_sweep"]
 def contact_sheet(out: Path, records: list[dict[str, Any]], keys: list[str]) -> Path | None:
     """A grid of each finished run's last frame, titled by its parameters and seed."""
     import imageio.v3 as iio
-    import matplotlib as mpl
-
-    mpl.use("Agg")
-    import matplotlib.pyplot as plt
+    from matplotlib.figure import Figure  # not pyplot: its backend is global
 
     stills = [(r, out / r["run_id"] / "last.png") for r in records if r.get("status") == "ok"]
     stills = [(r, p) for r, p in stills if p.is_file()]
@@ -27,8 +24,8 @@ def contact_sheet(out: Path, records: list[dict[str, Any]], keys: list[str]) -> 
     rows = math.ceil(len(stills) / columns)
     first = iio.imread(stills[0][1])
     aspect = first.shape[0] / first.shape[1]
-    fig, axes = plt.subplots(rows, columns, figsize=(2.6 * columns, 2.6 * aspect * rows + 0.4),
-                             dpi=110, squeeze=False)
+    fig = Figure(figsize=(2.6 * columns, 2.6 * aspect * rows + 0.4), dpi=110)
+    axes = fig.subplots(rows, columns, squeeze=False)
     for ax in axes.ravel():
         ax.axis("off")
     for ax, (record, path) in zip(axes.ravel(), stills, strict=False):
@@ -38,7 +35,6 @@ def contact_sheet(out: Path, records: list[dict[str, Any]], keys: list[str]) -> 
     fig.tight_layout()
     path = out / "contact_sheet.png"
     fig.savefig(path)
-    plt.close(fig)
     return path
 
 
@@ -51,10 +47,7 @@ def plot_sweep(out: Path, records: list[dict[str, Any]], x: str, y: str) -> Path
 
     ``y`` names a diagnostic (its ``mean_`` column is used) or a full column name.
     """
-    import matplotlib as mpl
-
-    mpl.use("Agg")
-    import matplotlib.pyplot as plt
+    from matplotlib.figure import Figure  # not pyplot: its backend is global
 
     ok = [r for r in records if r.get("status") == "ok"]
     if not ok:
@@ -71,7 +64,8 @@ def plot_sweep(out: Path, records: list[dict[str, Any]], x: str, y: str) -> Path
     xs = np.array(sorted(groups))
     mean = np.array([np.mean(groups[v]) for v in xs])
     spread = np.array([np.std(groups[v]) for v in xs])
-    fig, ax = plt.subplots(figsize=(5, 3.4), dpi=120)
+    fig = Figure(figsize=(5, 3.4), dpi=120)
+    ax = fig.subplots()
     ax.fill_between(xs, mean - spread, mean + spread, alpha=0.3, label="±1 std over seeds")
     ax.plot(xs, mean, "o-", label=f"mean of {max(len(v) for v in groups.values())} seeds")
     ax.set_xlabel(x)
@@ -81,7 +75,6 @@ def plot_sweep(out: Path, records: list[dict[str, Any]], x: str, y: str) -> Path
     fig.tight_layout()
     path = out / f"sweep_{_file_part(x)}_{_file_part(y)}.png"
     fig.savefig(path)
-    plt.close(fig)
     return path
 
 

@@ -40,15 +40,13 @@ def summary_table(suite: SuiteResult) -> StudyTable:
 
 def plot_figure(figure: Figure, title: str, path: Path) -> None:
     """Draw one case's figure (PNG)."""
-    import matplotlib as mpl
-
-    mpl.use("Agg")
-    import matplotlib.pyplot as plt
+    from matplotlib.figure import Figure  # not pyplot: its backend is global
 
     styles: dict[str, dict[str, Any]] = {
         "line": {"linestyle": "-"}, "dashed": {"linestyle": "--", "color": "0.3"},
         "points": {"linestyle": "none", "marker": "o", "mfc": "none"}}
-    fig, axes = plt.subplots(figsize=(5.6, 3.6), dpi=100)
+    fig = Figure(figsize=(5.6, 3.6), dpi=100)
+    axes = fig.subplots()
     for series in figure.series:
         axes.plot(series.x, series.y, label=series.label, **styles[series.style])
     if figure.log_x:
@@ -61,7 +59,6 @@ def plot_figure(figure: Figure, title: str, path: Path) -> None:
     axes.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(path)
-    plt.close(fig)
 
 
 def _section(result: CaseResult, images: str) -> list[str]:
