@@ -55,7 +55,10 @@ def test_every_notebook_runs_top_to_bottom_within_its_budget(tmp_path):
         assert seconds < BUDGET, f"{path.name} took {seconds:.0f} s"
         shown = [o for c in book.cells if c.cell_type == "code" for o in c.outputs]
         assert not [o for o in shown if o.output_type == "error"], path.name
-        # Each ends in a picture or a movie (a figure or the run's video, inline).
-        html = "".join(o.get("data", {}).get("text/html", "") for o in shown
-                       if o.output_type in ("execute_result", "display_data"))
-        assert "data:image/png;base64," in html or "data:video/mp4;base64," in html, path.name
+        # Each ends in a picture or a movie: a figure of its own (matplotlib's inline PNG)
+        # or a Run's or a study's display (the video or the plot as data URIs).
+        data = [o.get("data", {}) for o in shown
+                if o.output_type in ("execute_result", "display_data")]
+        html = "".join(d.get("text/html", "") for d in data)
+        assert ("data:image/png;base64," in html or "data:video/mp4;base64," in html
+                or any("image/png" in d for d in data)), path.name
