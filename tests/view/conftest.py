@@ -64,10 +64,12 @@ def fluid_viewer(fluid_run: Path) -> Iterator[ViewerServer]:
 
 class GrowingRun:
     """A run being written while it is viewed: :meth:`add_frame` publishes one more frame
-    (a cloud of particles drifting along +x), as a simulation does."""
+    (a cloud of particles drifting along +x, 100 more born each frame), as a simulation
+    does."""
 
     def __init__(self, out: Path, particles: int = 400) -> None:
         rng = np.random.default_rng(3)
+        self.rng = rng
         self.out = out
         self.particles = Particles(3)
         self.particles.add(rng.random((particles, 3)), np.tile([0.5, 0.0, 0.0], (particles, 1)))
@@ -77,6 +79,8 @@ class GrowingRun:
 
     def add_frame(self) -> None:
         self.particles.position[:, 0] += 0.1
+        if self.frames:
+            self.particles.add(self.rng.random((100, 3)), np.tile([0.5, 0.0, 0.0], (100, 1)))
         self.writer.write(self.frames, self.frames / 30.0, self.particles, step=self.frames)
         self.frames += 1
 

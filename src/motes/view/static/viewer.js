@@ -282,11 +282,20 @@ function upload(data) {
 }
 const recolour = () => { Object.values(state.shown).forEach(upload); draw(); };
 
+// What the frame on screen holds: each shown model's count (an emitter's particles come and
+// go, so it is the frame's own, not the run's first), then the run's length.
+function statusLine(entries) {
+  const counts = entries.map(({ data }) => data.mesh ? "the fluid's surface"
+    : `${data.n.toLocaleString()} ${data.model === "particles" ? "particles" : `${data.model} samples`}`);
+  return `${counts.join(", ")}, ${state.info.frames} frames`;
+}
+
 // Put frame `index` on screen from entries that have all arrived.
 function display(index, entries) {
   entries.forEach((entry) => upload(entry.data));
   const time = entries.length ? entries[0].data.time : NaN;
   $("frameText").textContent = `${index} / ${state.info.frames - 1}  t = ${time.toPrecision(4)} s`;
+  $("status").textContent = statusLine(entries);
   state.time = time;
   draw();
   plot();
@@ -531,9 +540,6 @@ async function main() {
     const [low, high] = state.info.bounds;
     state.info.radius = state.info.radius || 0.004 * (Math.hypot(...high.map((v, k) => v - low[k])) || 1);
     await show(0);
-    const counts = state.info.models.map((m) => isMesh(m) ? "the fluid's surface"
-      : `${((state.info.model_info[m] || {}).particles || 0).toLocaleString()} ${m === "particles" ? "particles" : `${m} samples`}`);
-    $("status").textContent = `${counts.join(", ")}, ${state.info.frames} frames`;
   }
   state.ready = true;
   setInterval(() => refreshInfo(false).catch(() => {}), 2000); // follow a run being written
