@@ -142,3 +142,30 @@ def test_usd_export_holds_every_surface_as_a_time_sampled_mesh(runs):
     material, _ = UsdShade.MaterialBindingAPI(water.GetPrim()).ComputeBoundMaterial()
     shader = UsdShade.Shader(stage.GetPrimAtPath(material.GetPath().AppendChild("surface")))
     assert shader.GetInput("ior").Get() == pytest.approx(1.33)
+
+
+def test_a_moving_sphere_is_a_mesh_that_goes_where_its_samples_go(tmp_path):
+    """A keyframed ``[[spheres]]`` obstacle (3-D) is drawn and exported as a mesh on its
+    keyframes; the simulation moves its boundary samples by the same keys, so the mesh must
+    move as the samples' centre does, frame by frame."""
+    pytest.importorskip("pxr")
+    from pxr import Usd, UsdGeom
+
+    from motes.app.cli.common import stage_props
+    from motes.io.export import export_run
+
+    out = tmp_path / "stir"
+    sphere = ("spheres=[{center = [0.8, 0.0, 0.5], radius = 0.2, "
+              "motion = [[0.0, [0.0, 0.0, 0.0]], [0.1, [0.3, 0.0, 0.1]]]}]")
+    run_scene(load_scene("dam-break-3d", ("fluid.spacing=0.1", "simulation.frames=3",
+                                          "simulation.fps=30", sphere)), out)
+    export_run(out, ("usd",), props=stage_props(out))
+    stage = Usd.Stage.Open(str(out / "export" / "motes.usdc"))
+    mesh = UsdGeom.Mesh(stage.GetPrimAtPath("/motes/surfaces/sphere_0"))
+    assert mesh
+    drawn = [np.array(mesh.GetPointsAttr().Get(i), dtype=float).mean(axis=0) for i in range(4)]
+    simulated = [read_frame(out, i).models["obstacles"]["position"].mean(axis=0)
+                 for i in range(4)]
+    np.testing.assert_allclose(np.subtract(drawn, drawn[0]),
+                               np.subtract(simulated, simulated[0]), atol=1e-6)
+    assert np.linalg.norm(drawn[-1] - drawn[0]) > 0.3  # it did move

@@ -23,6 +23,7 @@ from scipy.spatial import cKDTree
 
 from motes.geometry.keyframes import Keyframes
 from motes.geometry.mesh import TriangleMesh, load_mesh
+from motes.geometry.primitives import sphere_mesh
 from motes.io.runfile import FrameData, read_frame, run_info
 from motes.render.camera import Camera
 from motes.render.meshes import MeshLayer
@@ -245,10 +246,20 @@ def _fluid_parts(scene: Any, out: Path
         solids.append(Solid(load_mesh(spec.path).placed(spec.scale, spec.offset),
                             motion=None if spec.motion is None else Keyframes(spec.motion),
                             name=f"mesh_{index}"))
+    for index, spec in enumerate(scene.spheres):
+        # A static sphere is drawn (and exported) as a sphere of the tank's props; a moving
+        # one is a mesh on its keyframes, as a moving mesh is.
+        if spec.motion is not None:
+            sphere = sphere_mesh(spec.radius)
+            solids.append(Solid(TriangleMesh(vertices=sphere.vertices + spec.center,
+                                             triangles=sphere.triangles),
+                                motion=Keyframes(spec.motion), name=f"sphere_{index}"))
     hidden = {sheet.model for sheet in sheets if sheet.model} | {
         solid.painted for solid in solids if solid.painted}
     if any(spec.mesh is None for spec in scene.porous):
         hidden.discard("porous")  # a porous box has no mesh: its samples stay spheres
+    if any(spec.motion is not None for spec in (*scene.spheres, *scene.meshes)):
+        hidden.add("obstacles")  # every moving sphere and mesh is drawn as its mesh
     return tuple(sheets), tuple(solids), frozenset(hidden)
 
 
