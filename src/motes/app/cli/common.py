@@ -163,7 +163,8 @@ def stage_props(out: Path) -> Any:
                       orthographic=((view * camera.width / camera.height, view)
                                     if camera.projection == "orthographic" else None),
                       segments=segments.reshape(-1, 2, 3), spheres=spheres.reshape(-1, 4),
-                      surfaces=stage_surfaces(out, camera.position) if dim == 3 else None)
+                      surfaces=(stage_surfaces(out, camera.position) if dim == 3
+                                else plane_surfaces(out)))
 
 
 def stage_surfaces(out: Path, eye: Any) -> Any:
@@ -183,6 +184,22 @@ def stage_surfaces(out: Path, eye: Any) -> Any:
         return tank + [Surface(layer.name, layer.vertices, layer.triangles, layer.colors,
                                water=layer.material == "water")
                        for layer in scenery.layers(frame) if layer.name != "tank"]
+
+    return surfaces
+
+
+def plane_surfaces(out: Path) -> Any:
+    """A 2-D run's bodies, sponges and moving discs as flat meshes in its plane, or None."""
+    from motes.io.export_usd import Surface
+    from motes.scene.plane_solids import plane_solids
+
+    solids = plane_solids(out)
+    if solids is None:
+        return None
+
+    def surfaces(frame: Any) -> list[Surface]:
+        return [Surface(layer.name, layer.vertices, layer.triangles, layer.colors)
+                for layer in solids(frame)]
 
     return surfaces
 
