@@ -45,13 +45,16 @@ def _execute(path: Path, folder: Path) -> tuple[object, float]:
 @pytest.mark.slow
 @pytest.mark.ci
 def test_every_notebook_runs_top_to_bottom_within_its_budget(tmp_path):
-    """Two at a time (each kernel spends seconds starting and importing on one core)."""
-    folders = [tmp_path / path.stem for path in NOTEBOOKS]
+    """Two at a time (each kernel spends seconds starting and importing on one core), the
+    last first: the later topics (fluids, porous bodies) take longest, and starting them
+    first keeps both lanes busy to the end."""
+    order = NOTEBOOKS[::-1]
+    folders = [tmp_path / path.stem for path in order]
     for folder in folders:
         folder.mkdir()
     with ThreadPoolExecutor(max_workers=2) as pool:
-        done = list(pool.map(_execute, NOTEBOOKS, folders))
-    for path, (book, seconds) in zip(NOTEBOOKS, done, strict=True):
+        done = list(pool.map(_execute, order, folders))
+    for path, (book, seconds) in zip(order, done, strict=True):
         assert seconds < BUDGET, f"{path.name} took {seconds:.0f} s"
         shown = [o for c in book.cells if c.cell_type == "code" for o in c.outputs]
         assert not [o for o in shown if o.output_type == "error"], path.name

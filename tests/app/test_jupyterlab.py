@@ -5,7 +5,7 @@ JupyterLab (a server of its own, on loopback, in a scratch Jupyter home) opens a
 notebook in headless chromium and runs it itself: outputs made in the page are trusted,
 whereas a stored notebook's HTML is sanitised (its iframes dropped) until the user trusts
 it. Skipped, saying why, where JupyterLab (the ``notebook`` extra) or the browser is
-missing.
+missing; a slow test (CI's time budget), run with ``pytest -m slow``.
 """
 
 from __future__ import annotations
@@ -33,7 +33,7 @@ TOKEN = "motes-test"
 FRAMES = 12
 CELL = f"""import motes
 
-run = motes.run("bounce", frames={FRAMES}, output="bounce", movie="none", progress=False)
+run = motes.run("jelly", frames={FRAMES}, output="jelly", movie="none", progress=False)
 viewer = run.view()
 viewer"""
 
@@ -99,8 +99,7 @@ def browser():
     yield from chromium(1200, 900)
 
 
-@pytest.mark.slow  # ~25 s: a JupyterLab server, a kernel and a run
-@pytest.mark.ci
+@pytest.mark.slow  # ~30 s: a JupyterLab server, a kernel and a run (over CI's time budget)
 def test_jupyterlab_shows_the_embedded_viewer_drawing_frames(lab, browser, tmp_path):
     browser.get(f"{lab}/lab/tree/viewer.ipynb?token={TOKEN}")
     wait_for(browser, KERNEL_IDLE, timeout=60)
@@ -113,7 +112,7 @@ def test_jupyterlab_shows_the_embedded_viewer_drawing_frames(lab, browser, tmp_p
     browser.switch_to.frame(frame)
     wait_for(browser, "return window.motesViewer && window.motesViewer.ready")
     first = canvas_pixels(browser)
-    assert drawn(first).sum() > 200  # the balls of frame 0
+    assert drawn(first).sum() > 200  # the jelly blocks of frame 0
     browser.execute_script(f"""
         const s = document.getElementById('frame'); s.value = {FRAMES};
         s.dispatchEvent(new Event('input'));""")
