@@ -1,5 +1,6 @@
 """A headless chromium driven by selenium, for the tests that look at a page: the viewer's
-(tests/view/test_browser.py) and JupyterLab's (tests/app/test_jupyterlab.py).
+(tests/view/test_browser.py) and JupyterLab's (tests/app/test_jupyterlab.py, which also
+starts a JupyterLab server here; tools/notebook_screenshot.py uses both).
 
 Those modules call :func:`require_chromium` first: it skips them, saying why, where
 Debian's chromium, its chromedriver or selenium is missing (``tools/install-test-browser``
@@ -10,9 +11,18 @@ from __future__ import annotations
 
 import base64
 import io
+import json
+import os
 import shutil
+import socket
+import subprocess
+import sys
 import time
+import urllib.error
+import urllib.request
 from collections.abc import Iterator
+from contextlib import contextmanager
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -81,3 +91,56 @@ def drawn(image: np.ndarray, background: np.ndarray = VIEWER_BACKGROUND) -> np.n
 def console_errors(driver: Any) -> list[dict[str, Any]]:
     """The page's SEVERE console entries since the last call."""
     return [e for e in driver.get_log("browser") if e["level"] == "SEVERE"]
+
+
+KERNEL_IDLE = """const w = window.jupyterapp && window.jupyterapp.shell.currentWidget;
+const kernel = w && w.sessionContext && w.sessionContext.session
+               && w.sessionContext.session.kernel;
+return kernel && kernel.status === 'idle';"""
+"""JavaScript: true once the JupyterLab page's current notebook has an idle kernel."""
+
+
+def _free_port() -> int:
+    with socket.socket() as probe:
+        probe.bind(("127.0.0.1", 0))
+        return int(probe.getsockname()[1])
+
+
+@contextmanager
+def jupyterlab(root: Path, home: Path, token: str) -> Iterator[str]:
+    """A JupyterLab server on loopback serving ``root``, its Jupyter home (config, runtime,
+    settings, workspaces) a scratch folder ``home`` and its page free of news and update
+    prompts; yields its base URL and stops it afterwards. The page exposes
+    ``window.jupyterapp``, so a test can run the notebook's commands."""
+    settings = home / "settings" / "@jupyterlab" / "apputils-extension"
+    settings.mkdir(parents=True, exist_ok=True)
+    (settings / "notification.jupyterlab-settings").write_text(
+        json.dumps({"fetchNews": "false", "checkForUpdates": False}))
+    env = {**os.environ, "JUPYTER_CONFIG_DIR": str(home / "config"),
+           "JUPYTER_RUNTIME_DIR": str(home / "runtime"),
+           "JUPYTERLAB_SETTINGS_DIR": str(home / "settings"),
+           "JUPYTERLAB_WORKSPACES_DIR": str(home / "workspaces")}
+    port, log = _free_port(), home / "lab.log"
+    server = subprocess.Popen(
+        [sys.executable, "-m", "jupyterlab", "--no-browser", "--allow-root",
+         "--ServerApp.ip=127.0.0.1", f"--ServerApp.port={port}",
+         "--ServerApp.port_retries=0", f"--IdentityProvider.token={token}",
+         f"--ServerApp.root_dir={root}", "--LabApp.expose_app_in_browser=True",
+         "--LabApp.check_for_updates_class=jupyterlab.NeverCheckForUpdate"],
+        env=env, cwd=root, stdout=subprocess.DEVNULL, stderr=log.open("w"))
+    url = f"http://127.0.0.1:{port}"
+    try:
+        end = time.monotonic() + 60
+        while True:
+            try:
+                urllib.request.urlopen(f"{url}/api/status?token={token}", timeout=2).close()
+                break
+            except (urllib.error.URLError, ConnectionError):
+                if server.poll() is not None or time.monotonic() > end:
+                    raise AssertionError("JupyterLab did not start:\n"
+                                         + log.read_text()[-2000:]) from None
+                time.sleep(0.25)
+        yield url
+    finally:
+        server.terminate()
+        server.wait(timeout=30)

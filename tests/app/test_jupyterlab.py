@@ -10,11 +10,6 @@ missing; a slow test (CI's time budget), run with ``pytest -m slow``.
 
 from __future__ import annotations
 
-import json
-import os
-import socket
-import subprocess
-import sys
 import time
 import urllib.error
 import urllib.request
@@ -23,7 +18,15 @@ from pathlib import Path
 import nbformat
 import pytest
 
-from tests.headless import canvas_pixels, chromium, drawn, require_chromium, wait_for
+from tests.headless import (
+    KERNEL_IDLE,
+    canvas_pixels,
+    chromium,
+    drawn,
+    jupyterlab,
+    require_chromium,
+    wait_for,
+)
 
 require_chromium()
 pytest.importorskip("jupyterlab", reason="JupyterLab is in the notebook extra "
@@ -37,61 +40,19 @@ run = motes.run("jelly", frames={FRAMES}, output="jelly", movie="none", progress
 viewer = run.view()
 viewer"""
 
-KERNEL_IDLE = """const w = window.jupyterapp && window.jupyterapp.shell.currentWidget;
-const kernel = w && w.sessionContext && w.sessionContext.session
-               && w.sessionContext.session.kernel;
-return kernel && kernel.status === 'idle';"""
-
-
-def _free_port() -> int:
-    with socket.socket() as probe:
-        probe.bind(("127.0.0.1", 0))
-        return int(probe.getsockname()[1])
-
 
 @pytest.fixture
 def lab(tmp_path: Path):
     """A JupyterLab server whose root holds ``viewer.ipynb``; its base URL."""
-    root, home = tmp_path / "root", tmp_path / "jupyter"
+    root = tmp_path / "root"
     root.mkdir()
     book = nbformat.v4.new_notebook()
     book.metadata = {"kernelspec": {"name": "python3", "display_name": "Python 3",
                                     "language": "python"}}
     book.cells = [nbformat.v4.new_code_cell(CELL)]
     nbformat.write(book, root / "viewer.ipynb")
-    # No news or update prompts over the notebook (and no network asked for).
-    settings = home / "settings" / "@jupyterlab" / "apputils-extension"
-    settings.mkdir(parents=True)
-    (settings / "notification.jupyterlab-settings").write_text(
-        json.dumps({"fetchNews": "false", "checkForUpdates": False}))
-    env = {**os.environ, "JUPYTER_CONFIG_DIR": str(home / "config"),
-           "JUPYTER_RUNTIME_DIR": str(home / "runtime"),
-           "JUPYTERLAB_SETTINGS_DIR": str(home / "settings"),
-           "JUPYTERLAB_WORKSPACES_DIR": str(home / "workspaces")}
-    port = _free_port()
-    server = subprocess.Popen(
-        [sys.executable, "-m", "jupyterlab", "--no-browser", "--allow-root",
-         "--ServerApp.ip=127.0.0.1", f"--ServerApp.port={port}",
-         "--ServerApp.port_retries=0", f"--IdentityProvider.token={TOKEN}",
-         f"--ServerApp.root_dir={root}", "--LabApp.expose_app_in_browser=True",
-         "--LabApp.check_for_updates_class=jupyterlab.NeverCheckForUpdate"],
-        env=env, cwd=root, stdout=subprocess.DEVNULL, stderr=(tmp_path / "lab.log").open("w"))
-    url = f"http://127.0.0.1:{port}"
-    try:
-        end = time.monotonic() + 60
-        while True:
-            try:
-                urllib.request.urlopen(f"{url}/api/status?token={TOKEN}", timeout=2)
-                break
-            except (urllib.error.URLError, ConnectionError):
-                if server.poll() is not None or time.monotonic() > end:
-                    raise AssertionError("JupyterLab did not start:\n"
-                                         + (tmp_path / "lab.log").read_text()[-2000:]) from None
-                time.sleep(0.25)
+    with jupyterlab(root, tmp_path / "jupyter", TOKEN) as url:
         yield url
-    finally:
-        server.terminate()
-        server.wait(timeout=30)
 
 
 @pytest.fixture
