@@ -53,6 +53,25 @@ def test_additive_clamps_per_channel_and_accumulates():
     assert many[0, 0].tolist() == [0, 0, 0]
 
 
+def test_the_hue_tonemap_keeps_an_over_bright_colour_where_clipping_whitens_it():
+    camera = frame_bounds(np.array([[0, 0, 0], [1.0, 1.0, 0]]), 2, 64, 64)
+    position = np.full((50, 2), 0.5)
+    blue = np.tile([0.3, 0.45, 1.0], (50, 1))
+    frames = {tonemap: render_frame(position, blue, np.full(50, 0.05), camera,
+                                    FrameStyle(mode="additive", background=(0, 0, 0),
+                                               intensity=0.2, tonemap=tonemap))
+              for tonemap in ("clip", "hue")}
+    assert frames["clip"][32, 32].tolist() == [255, 255, 255]  # every channel past 1
+    kept = frames["hue"][32, 32].astype(float)
+    assert kept[2] == 255
+    np.testing.assert_allclose(kept / 255, [0.3, 0.45, 1.0], atol=1.5 / 255)  # its hue
+    # Where no channel passes 1 (the faint rim) the two are the same image.
+    faint = (frames["clip"].max(axis=2) < 255) & (frames["clip"].max(axis=2) > 0)
+    assert faint.sum() > 4 and np.array_equal(frames["hue"][faint], frames["clip"][faint])
+    with pytest.raises(ValueError, match="tonemap must be one of"):
+        FrameStyle(tonemap="filmic")
+
+
 def test_alpha_mode_composites_far_to_near():
     camera = frame_bounds(BOUNDS, 3, 64, 64, position=np.array([0.5, -3.0, 0.5]),
                           target=np.array([0.5, 0.5, 0.5]))

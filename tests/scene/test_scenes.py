@@ -237,7 +237,7 @@ def test_a_folder_named_like_a_builtin_does_not_shadow_it(tmp_path, monkeypatch)
     ("bounce", "particles[0].lower=[0.0, 0.0]",
      ":15: particles[0].lower (box): must have 3 components"),
     # 10⁵ trail sparks a second, each bursting into 2,500: refused before any is emitted.
-    ("fireworks", "emitters[1].rate=100000", ":49: life.burst: emits up to 6.01e+08 particles"),
+    ("fireworks", "emitters[1].rate=100000", ":50: life.burst: emits up to 6.01e+08 particles"),
 ])
 def test_errors_name_the_line_the_key_path_and_the_items_tag(scene, override, expected):
     with pytest.raises(SceneError, match=re.escape(expected)):

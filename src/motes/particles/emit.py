@@ -133,6 +133,9 @@ class Emitter(Operator):
         Drawn size, m.
     color, color_variation : sequence of float
         Mean RGB and maximum per-channel variation.
+    palette : sequence of RGB, optional
+        Colours each particle picks one of at random (uniformly) instead of ``color``;
+        ``color_variation`` then varies about the pick.
     alpha, alpha_variation : float
         Opacity (alpha mode) or intensity factor (additive mode).
     mass : float
@@ -174,6 +177,7 @@ class Emitter(Operator):
     radius_variation: float = 0.0
     color: Sequence[float] = (1.0, 1.0, 1.0)
     color_variation: Sequence[float] = (0.0, 0.0, 0.0)
+    palette: Sequence[Sequence[float]] = ()
     alpha: float = 1.0
     alpha_variation: float = 0.0
     mass: float = 1.0
@@ -199,6 +203,10 @@ class Emitter(Operator):
             raise ValueError("emitter lifetime must be > 0 and exceed its variation")
         if self.shape == "mesh" and self.mesh is None:
             raise ValueError("shape 'mesh' needs a mesh")
+        palette = np.asarray(self.palette, dtype=np.float64)
+        if len(palette) and (palette.ndim != 2 or palette.shape[1] != 3
+                             or not np.isfinite(palette).all() or (palette < 0).any()):
+            raise ValueError("an emitter palette is a list of RGB colours, each ≥ 0")
         if self.path is not None and (len(self.path) < 2 or any(
                 b[0] <= a[0] for a, b in zip(self.path, self.path[1:], strict=False))):
             raise ValueError("an emitter path needs two or more keyframes in increasing time")
@@ -282,7 +290,11 @@ class Emitter(Operator):
             velocity += self.inherit * own_velocity
         age = rng.uniform(0.0, dt, count)
         lifetime = self._spread(self.lifetime, self.lifetime_variation, count)
-        tint = np.clip(np.asarray(self.color) + rng.uniform(-1.0, 1.0, (count, 3))
+        # A palette draws one index per particle first; without one the stream is as it was.
+        base = (np.asarray(self.palette, dtype=np.float64)[rng.integers(len(self.palette),
+                                                                         size=count)]
+                if len(self.palette) else np.asarray(self.color))
+        tint = np.clip(base + rng.uniform(-1.0, 1.0, (count, 3))
                        * np.asarray(self.color_variation), 0.0, None)
         radius = np.maximum(self._spread(self.radius, self.radius_variation, count), 0.0)
         alpha = np.clip(self._spread(self.alpha, self.alpha_variation, count), 0.0, 1.0)

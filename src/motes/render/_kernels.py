@@ -187,6 +187,18 @@ def splat_alpha(screen, colors, alpha, offsets, items, width, height, image):
 
 
 @nb.njit(parallel=True, cache=True)
+def keep_hue(image):
+    """Scale every pixel whose brightest channel passes 1 down to 1 there, in place: the
+    hue and saturation of over-bright light are kept where clipping would whiten them."""
+    for y in nb.prange(image.shape[0]):
+        for x in range(image.shape[1]):
+            top = max(image[y, x, 0], image[y, x, 1], image[y, x, 2])
+            if top > 1.0:
+                for c in range(3):
+                    image[y, x, c] /= top
+
+
+@nb.njit(parallel=True, cache=True)
 def to_uint8(image, out):
     """Clamp each channel to [0, 1] and quantise to 8 bits (rounding to nearest)."""
     for y in nb.prange(image.shape[0]):

@@ -45,6 +45,10 @@ LIGHT = np.array([-0.45, 0.55, 0.70]) / np.linalg.norm([-0.45, 0.55, 0.70])
 """Direction towards the light in camera coordinates (right, up, towards the viewer)."""
 
 
+TONEMAPS = ("clip", "hue")
+"""The ways light brighter than 1 is brought into the image (:class:`FrameStyle`)."""
+
+
 @dataclass(frozen=True, kw_only=True)
 class FrameStyle:
     """How particles are drawn.
@@ -60,6 +64,10 @@ class FrameStyle:
         Multiplies every particle's radius.
     exposure : float
         Brightness factor applied before clamping (additive and alpha).
+    tonemap : {"clip", "hue"}
+        How light brighter than 1 is shown: each channel clipped (overlapping colours burn
+        through orange to white, Reeves' look), or the pixel scaled by its brightest
+        channel, so a dense burst of blue sparks stays blue.
     """
 
     mode: str = "shaded"
@@ -68,11 +76,14 @@ class FrameStyle:
     exposure: float = 1.0
     intensity: float = 0.6
     opacity: float = 0.35
+    tonemap: str = "clip"
     _modes: tuple[str, ...] = field(default=("shaded", "additive", "alpha"), repr=False)
 
     def __post_init__(self) -> None:
         if self.mode not in self._modes:
             raise ValueError(f"render mode must be one of {self._modes}, got {self.mode!r}")
+        if self.tonemap not in TONEMAPS:
+            raise ValueError(f"tonemap must be one of {TONEMAPS}, got {self.tonemap!r}")
 
 
 def colors_from_field(values: NDArray[np.float64], colormap: str = "viridis",
@@ -170,6 +181,8 @@ def render_frame(
         _kernels.draw_segments(props.segments, camera.basis(), np.asarray(camera.position, float),
                                camera.focal, width, height, camera.projection == "orthographic",
                                np.array([0.55, 0.6, 0.68]), 0.8, image)
+    if style.tonemap == "hue":
+        _kernels.keep_hue(image)
     out = np.empty((height, width, 3), dtype=np.uint8)
     _kernels.to_uint8(image, out)
     return out

@@ -58,6 +58,7 @@ class MovieSettings:
     colormap: str = "viridis"
     radius_scale: float = 1.0
     exposure: float = 1.0
+    tonemap: str = "clip"
     projection: str | None = None
     position: tuple[float, float, float] | None = None
     target: tuple[float, float, float] | None = None
@@ -78,6 +79,7 @@ class MovieSettings:
             "colormap": render.get("colormap", "viridis"),
             "radius_scale": render.get("radius_scale", 1.0),
             "exposure": render.get("exposure", 1.0),
+            "tonemap": render.get("tonemap", "clip"),
             "projection": camera.get("projection"), "fov": camera.get("fov", 40.0),
             "position": _tuple(camera.get("position")), "target": _tuple(camera.get("target")),
             "up": _tuple(camera.get("up")),
@@ -183,7 +185,7 @@ class _RunView:
                    style=FrameStyle(mode="shaded" if settings.mode == "spheres"
                                     else settings.mode, background=settings.background,
                                     radius_scale=settings.radius_scale,
-                                    exposure=settings.exposure),
+                                    exposure=settings.exposure, tonemap=settings.tonemap),
                    props=props if drawn is None else props.inset(SHEET_INSET),
                    scenery=drawn,
                    water=WaterLook.for_size(float(np.ptp(bounds, axis=0).max()),

@@ -155,6 +155,10 @@ class RenderSettings(Strict):
     """Multiplies every particle's radius."""
     exposure: Positive = 1.0
     """Brightness factor before clamping."""
+    tonemap: Literal["clip", "hue"] = "clip"
+    """Light brighter than 1: ``clip`` each channel (overlapping colours burn to white, as
+    Reeves' fire does), or ``hue``: scale the pixel by its brightest channel, so a dense
+    burst keeps its colour."""
     camera: CameraSettings = CameraSettings()
 
 

@@ -128,6 +128,8 @@ def render_command(
     colormap: Annotated[str | None, typer.Option(help="A matplotlib colormap.")] = None,
     radius_scale: Annotated[float | None, typer.Option(help="Sprite size factor.")] = None,
     exposure: Annotated[float | None, typer.Option(help="Brightness factor.")] = None,
+    tonemap: Annotated[str | None, typer.Option(
+        help="clip (over-bright light burns to white) or hue (it keeps its colour).")] = None,
     projection: Annotated[str | None, typer.Option(help="perspective or orthographic.")] = None,
     fov: Annotated[float | None, typer.Option(help="Vertical field of view, degrees.")] = None,
     supersample: Annotated[int, typer.Option(
@@ -139,6 +141,7 @@ def render_command(
     """Re-render a run from its run.h5 without simulating."""
     from motes.io.lock import output_lock
     from motes.io.runfile import run_info
+    from motes.render.frames import TONEMAPS
     from motes.render.movie import MODES, MovieSettings, render_run
     from motes.scene.load import parse_scene
     from motes.scene.scenery import scenery_factory
@@ -150,6 +153,8 @@ def render_command(
             fail(f"--{name} must be an even number between 16 and 8192, got {value}")
     if mode is not None and mode not in MODES:
         fail(f"--mode must be one of {', '.join(MODES)}, got {mode!r}")
+    if tonemap is not None and tonemap not in TONEMAPS:
+        fail(f"--tonemap must be one of {', '.join(TONEMAPS)}, got {tonemap!r}")
     if projection is not None and projection not in ("perspective", "orthographic"):
         fail(f"--projection must be perspective or orthographic, got {projection!r}")
     if not 1 <= supersample <= 4:
@@ -166,7 +171,8 @@ def render_command(
         settings = MovieSettings.from_scene(
             scene.render.model_dump(mode="json"), mode=mode, width=width, height=height,
             color_by=color_by, colormap=colormap, radius_scale=radius_scale,
-            exposure=exposure, projection=projection, fov=fov, supersample=supersample)
+            exposure=exposure, tonemap=tonemap, projection=projection, fov=fov,
+            supersample=supersample)
         if movie is not None:
             writable_file(movie)
         try:

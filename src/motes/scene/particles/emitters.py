@@ -69,6 +69,11 @@ class EmitterSpec(Strict):
     color_variation: list[NonNegative] = Field(default_factory=lambda: [0.0, 0.0, 0.0],
                                                min_length=3, max_length=3)
     """Maximum per-channel variation of the colour."""
+    palette: list[Annotated[list[NonNegative], Field(min_length=3, max_length=3)]] = Field(
+        default_factory=list)
+    """Colours to choose from: each particle takes one of them at random instead of
+    ``color`` (then ``color_variation`` about it) — a firework's shells in a few saturated
+    colours, where a per-channel variation would mix greys."""
     alpha: Unit = 1.0
     """Opacity (alpha mode) or intensity factor (additive mode)."""
     alpha_variation: Unit = 0.0
