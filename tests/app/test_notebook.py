@@ -130,7 +130,7 @@ def test_a_scene_made_in_python_runs_as_a_file_does(tmp_path):
 
 
 @pytest.mark.slow  # 19 s (a subprocess and its start-up); motes.run's tests stay in CI
-def test_a_background_run_is_followed_live_and_waited_for(tmp_path):
+def test_a_background_run_is_followed_live_and_waited_for(tmp_path, capsys):
     run = motes.start("bounce", output=tmp_path / "bounce", frames=3, movie="none",
                       overrides=["particles[0].count=200", "particles[1].count=7"])
     viewer = None
@@ -144,6 +144,8 @@ def test_a_background_run_is_followed_live_and_waited_for(tmp_path):
         if viewer is not None:
             viewer.close()
     assert run.wait(timeout=300).info["frame_count"] == 4 and not run.running
+    # Outside IPython, wait's progress is plain lines, from the run's own log, to the end.
+    assert capsys.readouterr().out.strip().splitlines()[-1].startswith("frame 3/3  t=")
     failed = motes.start("bounce", output=tmp_path / "bounce", frames=3, force=False)
     with pytest.raises(RuntimeError, match="holds a run already"):
         failed.wait(timeout=300)

@@ -12,6 +12,8 @@ from __future__ import annotations
 
 import csv
 import html
+import os
+import re
 import subprocess
 import sys
 import threading
@@ -20,6 +22,7 @@ import tomllib
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from types import SimpleNamespace
 from typing import Any
 
 import numpy as np
@@ -30,6 +33,9 @@ from motes.render.inline import figure_html, movie_html, table_html
 from motes.scene.load import LoadedScene
 
 __all__ = ["Run", "Viewer", "open", "run", "start"]
+
+_LOGGED_FRAME = re.compile(r"frame (\d+)/(\d+)\s+t=(\S+) s")
+"""A progress line of ``motes run`` (``frame 6/100  t=0.24 s  steps=51  …``)."""
 
 
 @dataclass(frozen=True)
@@ -52,14 +58,41 @@ class Run:
         """Whether the run is still being simulated (or rendered) in the background."""
         return self.process is not None and self.process.poll() is None
 
-    def wait(self, timeout: float | None = None) -> Run:
-        """Wait for a background run to end; refused with its last error line if it
-        failed."""
-        if self.process is not None and self.process.wait(timeout) != 0:
-            lines = (self.folder.parent / f".{self.folder.name}.log").read_text().splitlines()
+    def wait(self, timeout: float | None = None, *, progress: bool = True) -> Run:
+        """Wait for a background run to end, showing how far it has got (a bar in a
+        notebook, a line every two seconds elsewhere, from the frames its log reports);
+        refused with its last error line if it failed."""
+        if self.process is None:
+            return self
+        if progress:
+            self._follow(timeout)
+        if self.process.wait(timeout) != 0:
+            lines = self._log.read_text().splitlines()
             raise RuntimeError(lines[-1] if lines else f"motes run exited with "
                                                        f"{self.process.returncode}")
         return self
+
+    @property
+    def _log(self) -> Path:
+        """Where :func:`start`'s process writes its output."""
+        return self.folder.parent / f".{self.folder.name}.log"
+
+    def _follow(self, timeout: float | None) -> None:
+        """Update a progress bar from the log's latest ``frame k/N  t=… s`` line until the
+        process ends (or ``timeout`` passes)."""
+        assert self.process is not None
+        update, shown = _progress(), (-1, -1)
+        end = None if timeout is None else time.monotonic() + timeout
+        while True:
+            done = self.process.poll() is not None
+            found = _LOGGED_FRAME.findall(self._log.read_text()) if self._log.exists() else []
+            if found and (int(found[-1][0]), int(found[-1][1])) != shown:
+                frame, total, t = found[-1]
+                shown = (int(frame), int(total))
+                update(SimpleNamespace(frame=shown[0], t=float(t)), shown[1])
+            if done or (end is not None and time.monotonic() > end):
+                return
+            time.sleep(0.25)
 
     @property
     def info(self) -> dict[str, Any]:
@@ -218,8 +251,9 @@ def start(scene: str | LoadedScene, *, output: str | Path | None = None,
     out.parent.mkdir(parents=True, exist_ok=True)
     text = out.parent / f".{out.name}.toml"
     loaded.to_toml(text)  # checked now: a bad scene fails here, not in the process
+    # Not --quiet: its frame lines in the log are what Run.wait's progress bar shows.
     command = [sys.executable, "-m", "motes", "run", str(text), "-o", str(out),
-               "--render", movie, "--quiet"]
+               "--render", movie]
     if frames is not None:
         command += ["--frames", str(frames)]
     if duration is not None:
@@ -227,7 +261,10 @@ def start(scene: str | LoadedScene, *, output: str | Path | None = None,
     if (output is None if force is None else force):
         command.append("--force")
     with (out.parent / f".{out.name}.log").open("wb") as log:
-        process = subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT)
+        # A kernel sets FORCE_COLOR, which would make the child draw a terminal's bar into
+        # its log; without it the child writes the plain frame lines Run.wait reads.
+        env = {k: v for k, v in os.environ.items() if k not in ("FORCE_COLOR", "CLICOLOR_FORCE")}
+        process = subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT, env=env)
     return Run(out, process)
 
 
