@@ -55,7 +55,7 @@ def _clip(x, y, z, limit):
     return x, y, z
 
 
-@nb.njit(inline="always")  # small and called up to seven times a boid: inlining pays
+@nb.njit(cache=True)
 def _allocate(a0, a1, a2, budget, r0, r1, r2, priority):
     """Add one acceleration request; in priority mode trim it to the budget left.
 
