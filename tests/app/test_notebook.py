@@ -60,6 +60,10 @@ def test_a_run_shows_its_movie_its_diagnostics_and_its_scene(fountain):
         images[0]["src"].split(",", 1)[1]).startswith(b"\x89PNG")
     assert ("table", {}) in parsed.tags
     assert "motes run: fountain" in fountain._repr_html_()
+    import imageio.v3 as iio
+
+    # Embedded in the notebook, the movie is at most 640 px wide (the scene's is 960 × 720).
+    assert iio.improps(fountain.folder / "movie.mp4", index=0).shape[:2] == (480, 640)
 
 
 def test_open_reads_a_run_and_refuses_a_folder_without_one(fountain, tmp_path):

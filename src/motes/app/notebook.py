@@ -11,6 +11,7 @@ is imported by ``import motes``; IPython is needed only for the progress bar.
 from __future__ import annotations
 
 import csv
+import dataclasses
 import html
 import os
 import re
@@ -200,7 +201,8 @@ def open(folder: str | Path) -> Run:  # motes.open, as the issue names it (not t
 
 def run(scene: str | LoadedScene, *, output: str | Path | None = None, frames: int | None = None,
         duration: float | None = None, overrides: Sequence[str] = (), seed: int | None = None,
-        movie: str = "mp4", force: bool | None = None, progress: bool = True) -> Run:
+        movie: str = "mp4", force: bool | None = None, progress: bool = True,
+        width: int | None = 640) -> Run:
     """Simulate a scene as ``motes run`` does and return its :class:`Run`.
 
     Parameters
@@ -221,6 +223,9 @@ def run(scene: str | LoadedScene, *, output: str | Path | None = None, frames: i
         replaced (re-running a cell), an explicit ``output`` never.
     progress : bool
         A progress bar in the notebook (plain lines elsewhere).
+    width : int or None
+        The movie's width at most, pixels (its height keeps the scene's aspect): the movie
+        is embedded in the notebook, where 640 is plenty; None keeps the scene's size.
     """
     from motes.app.runner import run_scene
     from motes.io.lock import output_lock
@@ -235,6 +240,10 @@ def run(scene: str | LoadedScene, *, output: str | Path | None = None, frames: i
             from motes.scene.scenery import scenery_factory
 
             settings = MovieSettings.from_scene(loaded.scene.render.model_dump(mode="json"))
+            if width is not None and settings.width > width:
+                height = max(16, 2 * round(settings.height * width / settings.width / 2))
+                settings = dataclasses.replace(settings, width=max(16, 2 * (width // 2)),
+                                               height=height)
             render_run(out, settings, movie, scenery=scenery_factory(out, settings.color_by))
     return Run(out)
 
