@@ -17,13 +17,12 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.spatial import cKDTree
 
 from motes.geometry.keyframes import Keyframes
 from motes.geometry.mesh import TriangleMesh
 from motes.io.runfile import FrameData, read_frame, run_info
 from motes.render.meshes import MeshLayer
-from motes.scene.scenery import Solid
+from motes.scene.scenery import Solid, paint
 
 __all__ = ["plane_solids"]
 
@@ -116,14 +115,10 @@ def _layer(solid: Solid, carried: _Carried | None, frame: FrameData) -> MeshLaye
         xy = pose[:2] + xy @ _turn(float(pose[2])).T
     elif solid.motion is not None:
         xy = xy + solid.motion.at(frame.time)[:2]
-    colors = np.tile(solid.color, (len(xy), 1))
-    samples = frame.models.get(solid.painted or "", {})
-    if "position" in samples and "color" in samples and len(samples["position"]):
-        _, nearest = cKDTree(samples["position"][:, :2]).query(xy)
-        colors = samples["color"][nearest]
+    colors, gloss = paint(solid, frame, xy)
     vertices = np.column_stack([xy, np.zeros(len(xy))])
-    return MeshLayer(vertices, solid.mesh.triangles, colors=colors,
-                     gloss=np.full(len(xy), 0.3), name=solid.name)
+    return MeshLayer(vertices, solid.mesh.triangles, colors=colors, gloss=gloss,
+                     name=solid.name)
 
 
 def plane_solids(out: Path) -> Callable[[FrameData], list[MeshLayer]] | None:

@@ -31,7 +31,8 @@ from motes.render.tank import tank_layer
 from motes.rigid.rotation import quaternion_matrix
 from motes.surface import SurfaceSettings, reconstruct
 
-__all__ = ["FluidSurface", "Scenery", "fluid_surface", "run_scenery", "scenery_factory"]
+__all__ = ["FluidSurface", "Scenery", "Solid", "fluid_surface", "paint", "run_scenery",
+           "scenery_factory"]
 
 SHEET_GLOSS = 0.12
 """Highlight strength of dry cloth; a wet one adds up to :data:`WET_GLOSS` with its
@@ -160,16 +161,25 @@ def _solid_layer(solid: Solid, frame: FrameData) -> MeshLayer | None:
         vertices = pose[:3] + vertices @ quaternion_matrix(pose[3:]).T
     elif solid.motion is not None:
         vertices = vertices + solid.motion.at(frame.time)
-    colors = np.tile(solid.color, (len(vertices), 1))
-    gloss = np.full(len(vertices), 0.3)
+    colors, gloss = paint(solid, frame, vertices)
+    return MeshLayer(vertices, solid.mesh.triangles, colors=colors, gloss=gloss,
+                     name=solid.name)
+
+
+def paint(solid: Solid, frame: FrameData, points: NDArray[np.float64]
+          ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Colours (k, 3) and gloss (k,) of a solid's drawn points (k, d), each its nearest
+    sample's of model ``solid.painted`` in ``frame`` (d its dimension), or the solid's own
+    colour where that model has none."""
+    colors = np.tile(solid.color, (len(points), 1))
+    gloss = np.full(len(points), 0.3)
     samples = frame.models.get(solid.painted or "", {})
     if "position" in samples and "color" in samples and len(samples["position"]):
-        _, nearest = cKDTree(samples["position"]).query(vertices)
+        _, nearest = cKDTree(samples["position"]).query(points)
         colors = samples["color"][nearest]
         if "gloss" in samples:
             gloss = samples["gloss"][nearest]
-    return MeshLayer(vertices, solid.mesh.triangles, colors=colors, gloss=gloss,
-                     name=solid.name)
+    return colors, gloss
 
 
 def _container(bounds: NDArray[np.float64], open_top: bool) -> TriangleMesh:
