@@ -40,3 +40,30 @@ def test_a_floating_slab_settles_at_the_archimedes_draft(ratio):
             drafts.append((area - TANK * bottom) / (TANK - WIDTH))
     assert max(tilts) < 0.05  # it stays upright
     assert np.mean(drafts) == pytest.approx(ratio * HEIGHT, rel=0.05)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("coupling", ["strong", pytest.param("weak", marks=pytest.mark.xfail(
+    reason="the added-mass instability of a weak coupling throws the slab out of the "
+           "water as the film under it closes (docs/rigid.md)", strict=True))])
+def test_a_heavy_slab_sinks_and_rests_on_the_floor(coupling):
+    # Density ratio 2 at H = 10 spacings. Bands set from the issue's "rests without
+    # jitter": over the last half second its height changes by less than a tenth of a
+    # spacing, it sinks or rises at under 1 cm/s and tilts less than 0.01 rad, and its
+    # bottom is within a spacing of the floor (one row of water stays trapped under it at
+    # this resolution). Sideways it may drift with the pool's sloshing: on that film
+    # nothing holds it (measured: up to 1.6 cm/s).
+    built = build_scene(load_scene("float-2d", ("bodies[0].density=2000",
+                                                f"fluid.body_coupling={coupling}")).scene)
+    world, slab = built.world, built.world.models["bodies"]
+    heights, tilts, speeds = [], [], []
+    for frame in range(60):  # 2 s; it reaches the floor at about 0.8 s
+        world.advance_frame()
+        assert slab.position[0, 1] < 0.56  # never thrown up out of the water
+        if frame >= 45:
+            heights.append(slab.position[0, 1])
+            tilts.append(abs(float(slab.orientation[0])))
+            speeds.append(abs(slab.velocity[0, 1]))
+    assert np.ptp(heights) < 0.1 * S
+    assert max(tilts) < 0.01 and max(speeds) < 0.01
+    assert min(heights) >= HEIGHT / 2 and max(heights) - HEIGHT / 2 < S

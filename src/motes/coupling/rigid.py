@@ -7,7 +7,10 @@ density and divergence terms see their velocities; right after the fluid step th
 coupling hands the bodies the pressure and friction forces the fluid put on each of their
 samples — pair by pair minus what the samples did to the fluid, so the two are equal and
 opposite and fluid plus bodies keep their momentum — as loads at the samples (force and
-torque) for the step the bodies take next.
+torque) for the step the bodies take next. Before every fluid step it also tells the fluid
+which samples belong to free bodies and how those move under an impulse
+(:class:`~motes.geometry.FreeBodies`), so a solver that couples strongly (DFSPH) moves the
+bodies with the pressure it solves for (Gissler et al. 2019).
 """
 
 from __future__ import annotations
@@ -17,6 +20,7 @@ from typing import Any
 
 import numpy as np
 
+from motes.geometry.samples import FreeBodies
 from motes.rigid.bodies import RigidBodies
 from motes.sph.model import FluidModel
 from motes.world.coupling import Coupling
@@ -51,6 +55,32 @@ class RigidFluid(Coupling):
         self.runs = [(int(start), int(size)) for start, size in zip(starts, sizes,
                                                                     strict=True)]
         self.impulse = np.zeros(bodies.dim)
+
+    def publish(self, t: float) -> None:
+        self.fluid.fluid.free_bodies = self.free_bodies()
+
+    def free_bodies(self) -> FreeBodies | None:
+        """The dynamic bodies (not keyframed) and their samples among the fluid's, now."""
+        bodies, dim = self.bodies, self.bodies.dim
+        free = [k for k in range(bodies.count())
+                if bodies.dynamic[k] and bodies.bodies[k].path is None]
+        if not free:
+            return None
+        sample = [np.arange(self.runs[k][0], self.runs[k][0] + self.runs[k][1]) for k in free]
+        centre = np.zeros((len(free), 3))
+        centre[:, :dim] = bodies.position[free]
+        inverse_inertia = np.zeros((len(free), 3, 3))
+        acceleration = np.zeros((len(free), 3))
+        acceleration[:, :dim] = bodies.gravity
+        for row, k in enumerate(free):
+            if dim == 2:
+                inverse_inertia[row, 2, 2] = 1.0 / float(bodies.world_inertia(k))
+            else:
+                inverse_inertia[row] = np.linalg.inv(bodies.world_inertia(k))
+        return FreeBodies(sample=np.concatenate(sample),
+                          owner=np.repeat(np.arange(len(free)), [len(s) for s in sample]),
+                          centre=centre, inverse_mass=1.0 / bodies.mass_of[free],
+                          inverse_inertia=inverse_inertia, acceleration=acceleration)
 
     def after(self, model: Any, t: float, dt: float) -> None:
         if model is not self.fluid:

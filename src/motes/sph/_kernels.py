@@ -133,7 +133,7 @@ def apply_pressure(mass, boundary_volume, n_fluid, starts, indices, gradients,
     """``v_i −= scale (Σ_j V_j (k_i + k_j) ∇W_ij + Σ_b V_b 2 k_i ∇W_ib)`` (DFSPH corrections).
 
     ``k`` is the pressure value ``κ̂`` of the solve times its time factor (see
-    motes.sph.pressure). Boundary samples carry the mirrored pressure ``k_b = k_i``
+    motes.sph.dfsph). Boundary samples carry the mirrored pressure ``k_b = k_i``
     (Akinci et al. 2012, as in the WCSPH force): a zero normal pressure gradient at the
     wall, so that the pressure next to a floor is the hydrostatic ρgH (SPlisHSPlasH's
     DFSPH counts ``k_i`` once, which treats the wall as a zero-pressure region and

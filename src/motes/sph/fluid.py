@@ -21,6 +21,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from motes.forces.pair import three_columns
+from motes.geometry.samples import FreeBodies
 from motes.neighbors.grid import NeighborList, NeighborSearch
 from motes.sph import _kernels, _surface_kernels
 from motes.sph.boundary import boundary_volumes
@@ -93,6 +94,9 @@ class SPHFluid:
                                       default_factory=lambda: np.zeros(0))
     lists: NeighborList | None = field(init=False, repr=False, default=None)
     neighbourhood: Neighbourhood | None = field(init=False, repr=False, default=None)
+    free_bodies: FreeBodies | None = field(init=False, repr=False, default=None)
+    """The free rigid bodies behind some boundary samples (set by their coupling before
+    every step), handed to the pressure solver with the neighbourhood."""
     _volume: NDArray[np.float64] = field(init=False, repr=False)
     _gradients: NDArray[np.float64] | None = field(init=False, repr=False, default=None)
     _grid_lower: NDArray[np.float64] = field(init=False, repr=False)
@@ -250,7 +254,8 @@ class SPHFluid:
             ids=np.arange(n) if ids is None else ids, boundary_volume=self._volume,
             boundary_velocity=self._boundary_velocity, starts=starts, indices=indices,
             gradients=self._gradients, support=self.support, sigma=self.sigma,
-            rest_density=self.rest_density, spacing=self.spacing, dim=self.dim)
+            rest_density=self.rest_density, spacing=self.spacing, dim=self.dim,
+            free_bodies=self.free_bodies)
         return self.neighbourhood
 
     def pair_gradients(self) -> NDArray[np.float64]:

@@ -8,6 +8,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from motes.geometry.samples import FreeBodies
+
 __all__ = ["Neighbourhood"]
 
 
@@ -46,6 +48,9 @@ class Neighbourhood:
     spacing : float
         Particle spacing, m.
     dim : int
+    free_bodies : FreeBodies or None
+        The free rigid bodies behind some samples, for a solver that couples them
+        strongly (None: every sample moves as it was told).
     """
 
     position: NDArray[np.float64]
@@ -62,6 +67,7 @@ class Neighbourhood:
     rest_density: float
     spacing: float
     dim: int
+    free_bodies: FreeBodies | None = None
 
     @property
     def n(self) -> int:

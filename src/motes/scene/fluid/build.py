@@ -70,7 +70,8 @@ def _solver(scene: FluidScene, gravity: NDArray[np.float64],
     if settings.solver == "dfsph":
         return DFSPH(density_tolerance=settings.density_tolerance,
                      divergence_tolerance=settings.divergence_tolerance,
-                     max_iterations=settings.max_iterations)
+                     max_iterations=settings.max_iterations,
+                     strong_coupling=settings.body_coupling == "strong")
     sound_speed = settings.sound_speed
     if sound_speed is None:
         # Becker & Teschner 2007: c_s ≈ 10 v_max keeps density errors near 1 %; a column

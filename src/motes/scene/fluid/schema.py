@@ -55,6 +55,10 @@ class FluidSettings(Strict):
     """DFSPH: mean Δt·Dρ/Dt/ρ0 ending the divergence solve."""
     max_iterations: Annotated[int, Field(ge=1, le=10_000)] = 100
     """DFSPH: most iterations per solve."""
+    body_coupling: Literal["strong", "weak"] = "strong"
+    """DFSPH: free rigid bodies move with the pressure inside its solves (strong; Gissler et
+    al. 2019) or feel it after the step (weak; Akinci et al. 2012, unstable for a heavy body
+    settling on the floor or a light one in a narrow gap)."""
 
 
 class FluidStepping(Strict):

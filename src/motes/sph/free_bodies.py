@@ -1,0 +1,119 @@
+"""Free rigid bodies moved inside a pressure solve (strong coupling).
+
+A weakly coupled body (Akinci et al. 2012) feels the pressure after the fluid has solved
+for it, with the body's velocity held fixed; the fluid it displaces then acts as an
+added mass the body never saw. Once that added mass exceeds the body's own — a heavy
+body on the film of fluid under it, a light one in a narrow gap — the exchange is
+unstable (Causin, Gerbeau & Nobile 2005, *Added-mass effect in the design of
+partitioned algorithms for fluid-structure problems*). Gissler et al. 2019 (*Interlinked
+SPH pressure solvers for strong fluid-rigid coupling*, ACM TOG 38(1)) let the body move
+with the pressure being solved for. :class:`BodyResponse` does that for the DFSPH solves:
+every pressure change δk the solver applies to the fluid also gives the samples of free
+bodies the equal and opposite impulse, each body the sum of them, and its samples the
+velocity of the body's new motion — which the solver's next residual then sees. The
+forces the bodies are handed after the step are the same pair forces as before, so fluid
+and bodies still keep their momentum to round-off.
+
+Symbols: ``J_ib = (2 δk_i / Δt) m_i V_b ∇W_ib`` the impulse on sample b from particle i
+(the reaction to ``Δv_i = −(1/Δt) V_b 2 δk_i ∇W_ib``, DFSPH's mirrored boundary
+pressure); ``Δv_B = Σ J / M_B``, ``Δω_B = I_B⁻¹ Σ r × J``.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import numpy as np
+from numpy.typing import NDArray
+
+if TYPE_CHECKING:
+    from motes.sph.neighbourhood import Neighbourhood
+
+__all__ = ["BodyResponse"]
+
+
+class BodyResponse:
+    """The free bodies of one fluid step and their samples' velocities through its solves.
+
+    Parameters
+    ----------
+    hood : Neighbourhood
+        The step's neighbourhood; its ``free_bodies`` must be set.
+
+    Attributes
+    ----------
+    velocity : ndarray, shape (m, 3)
+        Every boundary sample's velocity as the solver should see it now, m/s: the
+        published ones, and for free bodies' samples their bodies' motion so far.
+    linear, angular : ndarray, shape (B, 3)
+        The change of each body's velocity and angular velocity so far (all of it: the
+        fluid's pressure and :meth:`accelerate`), m/s and rad/s.
+    """
+
+    def __init__(self, hood: Neighbourhood) -> None:
+        bodies = hood.free_bodies
+        assert bodies is not None
+        n, count = hood.n, len(bodies.inverse_mass)
+        self.bodies, self.count = bodies, count
+        body_of = np.full(len(hood.boundary_volume), -1)
+        body_of[bodies.sample] = bodies.owner
+        # The listed pairs (particle i, sample b) where b belongs to a free body.
+        touching = np.flatnonzero(hood.indices >= n)
+        sample = hood.indices[touching] - n
+        keep = body_of[sample] >= 0
+        pair, sample = touching[keep], sample[keep]
+        particle = np.repeat(np.arange(n), np.diff(hood.starts))[pair]
+        self._particle, self._n, self._mass = particle, n, hood.mass
+        self._body = body_of[sample]
+        self._weight = (hood.mass[particle] * hood.boundary_volume[sample])[:, None] * (
+            hood.gradients[pair])
+        self._arm = hood.position[n + sample] - bodies.centre[self._body]
+        self._sample_arm = hood.position[n + bodies.sample] - bodies.centre[bodies.owner]
+        self.velocity = hood.boundary_velocity.copy()
+        self.linear, self.angular = np.zeros((count, 3)), np.zeros((count, 3))
+
+    def diagonal(self) -> NDArray[np.float64]:
+        """How much more a particle's own pressure changes its residual through the bodies
+        it pushes: ``c_i = 2 m_i (|g_i|²/M_B + h_iᵀ I_B⁻¹ h_i)`` with ``g_i = Σ_b V_b ∇W_ib``
+        and ``h_i = Σ_b V_b r_b × ∇W_ib`` over each body's samples, (n,) (the Jacobi
+        diagonal of the coupled system is the fluid's ``1/α_i`` plus this)."""
+        out = np.zeros(self._n)
+        if not len(self._particle):
+            return out
+        key = self._particle * self.count + self._body
+        pairs, slot = np.unique(key, return_inverse=True)
+        moment = np.cross(self._arm, self._weight)
+        push = np.stack([np.bincount(slot, self._weight[:, k], len(pairs))
+                         for k in range(3)], axis=1)  # m_i g_i per (particle, body)
+        turn = np.stack([np.bincount(slot, moment[:, k], len(pairs)) for k in range(3)],
+                        axis=1)  # m_i h_i
+        body, particle = pairs % self.count, pairs // self.count
+        spin = np.einsum("pi,pij,pj->p", turn, self.bodies.inverse_inertia[body], turn)
+        term = (np.einsum("pi,pi->p", push, push) * self.bodies.inverse_mass[body] + spin)
+        np.add.at(out, particle, 2.0 * term / self._mass[particle])
+        return out
+
+    def accelerate(self, dt: float) -> None:
+        """Move the free bodies' samples on by what everything but the fluid does in ``dt``
+        (their bodies' ``acceleration``)."""
+        self.velocity[self.bodies.sample] += dt * self.bodies.acceleration[self.bodies.owner]
+        self.linear += dt * self.bodies.acceleration
+
+    def push(self, change: NDArray[np.float64], dt: float) -> None:
+        """The bodies' answer to the pressure change ``change`` (δk per particle, the solve's
+        units) applied to the fluid by ``−(1/Δt) Σ_b V_b 2 δk_i ∇W_ib``."""
+        if not len(self._particle):
+            return
+        impulse = (2.0 / dt) * change[self._particle, None] * self._weight
+        torque = np.cross(self._arm, impulse)
+        linear = np.empty((self.count, 3))
+        angular = np.empty((self.count, 3))
+        for axis in range(3):  # bincount sums in pair order: the same on any thread count
+            linear[:, axis] = np.bincount(self._body, impulse[:, axis], self.count)
+            angular[:, axis] = np.bincount(self._body, torque[:, axis], self.count)
+        dv = linear * self.bodies.inverse_mass[:, None]
+        dw = np.einsum("bij,bj->bi", self.bodies.inverse_inertia, angular)
+        self.linear += dv
+        self.angular += dw
+        owner = self.bodies.owner
+        self.velocity[self.bodies.sample] += dv[owner] + np.cross(dw[owner], self._sample_arm)
