@@ -65,6 +65,22 @@ def test_free_fall_converges_to_the_parabola_at_first_order():
     np.testing.assert_allclose(orders, 1.0, atol=0.1)
 
 
+def test_a_released_body_is_held_until_then_and_falls_from_rest():
+    # Held (pushed or not) until t = 0.2 s, then the parabola from rest: the same first-order
+    # step as free fall, so within g·t·dt of it after another 0.3 s.
+    bodies = RigidBodies([Body(properties=shapes.sphere(0.1, 1000.0), release=0.2)],
+                         [[0.0, 0.0, 1.0]], gravity=[0.0, 0.0, -9.81], max_step=1e-3)
+    world = World([bodies], fps=10.0)
+    world.run(frames=1)
+    bodies.add_loads(np.zeros(1, np.int64), np.array([[5.0, 0.0, 0.0]]),
+                     np.array([[0.0, 0.1, 1.0]]))  # a push while held is not taken
+    world.run(frames=1)
+    np.testing.assert_array_equal(bodies.position[0], [0.0, 0.0, 1.0])
+    world.run(frames=3)
+    assert bodies.position[0, 2] == pytest.approx(1.0 - 0.5 * 9.81 * 0.3**2, abs=9.81 * 0.3e-3)
+    assert bodies.position[0, 0] == 0.0 and not np.any(bodies.angular_velocity)
+
+
 INERTIA = np.diag([1.0, 2.0, 3.0])
 
 

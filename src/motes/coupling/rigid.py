@@ -57,13 +57,12 @@ class RigidFluid(Coupling):
         self.impulse = np.zeros(bodies.dim)
 
     def publish(self, t: float) -> None:
-        self.fluid.fluid.free_bodies = self.free_bodies()
+        self.fluid.fluid.free_bodies = self.free_bodies(t)
 
-    def free_bodies(self) -> FreeBodies | None:
-        """The dynamic bodies (not keyframed) and their samples among the fluid's, now."""
+    def free_bodies(self, t: float) -> FreeBodies | None:
+        """The bodies moving by themselves at ``t`` and their samples among the fluid's."""
         bodies, dim = self.bodies, self.bodies.dim
-        free = [k for k in range(bodies.count())
-                if bodies.dynamic[k] and bodies.bodies[k].path is None]
+        free = [int(k) for k in np.flatnonzero(bodies.free(t))]
         if not free:
             return None
         sample = [np.arange(self.runs[k][0], self.runs[k][0] + self.runs[k][1]) for k in free]

@@ -94,6 +94,7 @@ class RigidBodies(Model):
         self.max_step = max_step
         self.mass_of = np.array([p.mass for p in self.properties])
         self.dynamic = np.array([body.dynamic for body in self.bodies])
+        self.release = np.array([body.release for body in self.bodies])
         self.velocity = (np.zeros_like(self.position) if velocity is None
                          else np.array(velocity, dtype=np.float64).reshape(count, self.dim))
         spin_shape: tuple[int, ...] = (count, 3) if self.dim == 3 else (count,)
@@ -228,8 +229,15 @@ class RigidBodies(Model):
         return min(self.max_step, 0.4 * self.sample_spacing / speed) if speed > 0 else (
             self.max_step)
 
+    def free(self, t: float) -> NDArray[np.bool_]:
+        """Which bodies move by themselves from time ``t``: dynamic ones, once let go."""
+        return np.asarray(self.dynamic & (self.release <= t + 1e-12 * max(1.0, abs(t))))
+
     def step(self, t: float, dt: float) -> None:
-        moving = self.dynamic
+        moving = self.free(t)
+        held = self.dynamic & ~moving
+        self.velocity[held] = 0.0  # held where placed: whatever it was handed is lost
+        self.angular_velocity[held] = 0.0
         self.velocity[moving] += dt * (self.gravity + self.force[moving]
                                        / self.mass_of[moving, None])
         for k, body in enumerate(self.bodies):
@@ -248,7 +256,7 @@ class RigidBodies(Model):
         contacts = any(shape is not None for shape in self.shapes) and (
             self.walls or self.count() > 1)
         if contacts:
-            frames = self._frames()
+            frames = self._frames(moving)
             self.contacts = resolve_contacts(frames, self.shapes, self.walls,
                                              float(np.linalg.norm(self.gravity)) * dt, dt,
                                              self.contacts)
@@ -266,7 +274,7 @@ class RigidBodies(Model):
                 self.position[k] = self.placed[k] + body.path.at(t + dt)
                 self.velocity[k] = body.path.velocity(t + dt)
         if contacts:
-            frames = self._frames()
+            frames = self._frames(moving)
             separate(frames, self.shapes, self.walls)
             self.position[...] = frames.position[:, :self.dim]
         self.force.fill(0.0)
@@ -274,12 +282,12 @@ class RigidBodies(Model):
         self.t = t + dt
         self.steps += 1
 
-    def _frames(self) -> BodyFrames:
-        """The bodies embedded in 3-D for the contact solver."""
+    def _frames(self, moving: NDArray[np.bool_]) -> BodyFrames:
+        """The bodies embedded in 3-D for the contact solver (``moving``: which are pushed)."""
         return BodyFrames.embed(
             self.position, self.velocity, np.array([self.rotation(k) for k in range(self.count())]),
             self.angular_velocity, [p.inertia for p in self.properties], self.mass_of,
-            self.dynamic, restitution=np.array([b.restitution for b in self.bodies]),
+            moving, restitution=np.array([b.restitution for b in self.bodies]),
             friction=np.array([b.friction for b in self.bodies]))
 
     def _take(self, frames: BodyFrames) -> None:

@@ -32,6 +32,8 @@ class Body:
         False: the body is moved, not pushed — fixed where it is placed, or carried along
         ``path``, turning at its constant angular velocity; it pushes fluid and other bodies
         and nothing pushes it (infinite mass in contacts).
+    release : float
+        A dynamic body is held where it is placed (as if not dynamic) until this time, s.
     path : Keyframes or None
         For a body that is not dynamic: its centre's offset over time from where it is
         placed, m.
@@ -45,6 +47,7 @@ class Body:
     restitution: float = 0.0
     friction: float = 0.5
     dynamic: bool = True
+    release: float = 0.0
     path: Keyframes | None = None
     color: tuple[float, float, float] = (0.6, 0.42, 0.25)
 
@@ -54,6 +57,9 @@ class Body:
                              "friction ≥ 0")
         if self.path is not None and self.dynamic:
             raise ValueError(f"body {self.name}: a path moves a body that is not dynamic")
+        if self.release < 0 or (self.release > 0 and not self.dynamic):
+            raise ValueError(f"body {self.name}: release is a time ≥ 0 at which a dynamic "
+                             "body is let go")
 
     @classmethod
     def of(cls, shape: Shape, *, density: float | None = None, mass: float | None = None,

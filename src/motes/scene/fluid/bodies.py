@@ -128,7 +128,7 @@ def scene_bodies(scene: FluidScene, gravity: NDArray[np.float64],
         shape = body_shape(spec, dim)
         bodies.append(Body.of(shape, density=spec.density, mass=spec.mass, name=spec.name,
                               restitution=spec.restitution, friction=spec.friction,
-                              dynamic=spec.dynamic,
+                              dynamic=spec.dynamic, release=spec.release,
                               path=Keyframes(spec.motion) if spec.motion is not None else None,
                               color=tuple(spec.color)))
         rest, volume = shape.samples(spacing)

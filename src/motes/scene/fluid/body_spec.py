@@ -56,6 +56,9 @@ class BodySpec(Strict):
     """Initial angular velocity, rad/s (2-D: a number; 3-D: a vector in the world frame)."""
     dynamic: bool = True
     """False: the body is not pushed — held where it is, or carried along ``motion``."""
+    release: NonNegative = 0.0
+    """A dynamic body is held where it is placed until this time, s, and then let go (an
+    experiment's start: the water around it at rest first)."""
     motion: list[tuple[float, list[float]]] | None = None
     """For a body that is not dynamic: keyframes ``[t, [dx, dy(, dz)]]`` (s, m) of its
     offset from ``position``, linear between keys, held outside them."""
@@ -80,6 +83,9 @@ class BodySpec(Strict):
             raise ValueError("give the body's density or its mass, one of them")
         if self.motion is not None and self.dynamic:
             raise ValueError("motion moves a body that is not dynamic: set dynamic = false")
+        if self.release > 0 and not self.dynamic:
+            raise ValueError("release lets a dynamic body go: a body that is not dynamic "
+                             "is never let go")
         if self.motion is not None and any(b[0] <= a[0]
                                            for a, b in itertools.pairwise(self.motion)):
             raise ValueError("motion times must increase strictly")
