@@ -60,36 +60,3 @@ def test_the_body_takes_the_momentum_the_fluid_loses(dim):
     expected = response.linear[0] + np.cross(response.angular[0], arm)
     np.testing.assert_allclose(response.velocity, expected, atol=1e-15)
 
-
-@pytest.mark.parametrize("dim", [2, 3])
-def test_the_coupled_diagonal_is_what_a_particles_own_pressure_does_through_the_body(dim):
-    # c_i against a finite difference: a unit δk on particle i alone moves the body, and
-    # the body's samples change i's residual Δt·div_i by −c_i (the fluid's own part, 1/α_i,
-    # is left out here: only the samples' velocities change).
-    lattice = fluid_block(np.zeros(dim), np.full(dim, 8 * S), S)
-    inside = np.all(np.abs(lattice - 4.2 * S) < 2 * S, axis=1)
-    body = lattice[inside]
-    fluid = SPHFluid(spacing=S, dim=dim, boundary=body)
-    centre = np.zeros(3)
-    centre[:dim] = body.mean(axis=0) + 0.3 * S
-    inertia = np.diag([2e-4, 3e-4, 5e-4]) if dim == 3 else np.diag([0.0, 0.0, 5e-4])
-    fluid.free_bodies = FreeBodies(
-        sample=np.arange(len(body)), owner=np.zeros(len(body), np.int64),
-        centre=centre[None], inverse_mass=np.array([1 / 0.37]),
-        inverse_inertia=np.linalg.pinv(inertia)[None], acceleration=np.zeros((1, 3)))
-    particles = lattice[~inside]
-    hood = fluid.update(particles, np.full(len(particles), fluid.particle_mass))
-    diagonal = BodyResponse(hood).diagonal()
-    dt, fluid_velocity = 1e-3, np.zeros((hood.n, 3))
-    touching = np.flatnonzero(diagonal > 0)
-    assert len(touching) > 10
-    for i in touching[:: max(1, len(touching) // 8)]:
-        response, change = BodyResponse(hood), np.zeros(hood.n)
-        change[i] = 1e-7
-        response.push(change, dt)
-        before, after = np.empty(hood.n), np.empty(hood.n)
-        for samples, out in ((hood.boundary_velocity, before), (response.velocity, after)):
-            _kernels.velocity_divergence(fluid_velocity, samples, hood.mass,
-                                         hood.boundary_volume, hood.n, hood.starts,
-                                         hood.indices, hood.gradients, hood.rest_density, out)
-        assert dt * (after[i] - before[i]) == pytest.approx(-diagonal[i] * change[i], rel=1e-9)

@@ -210,15 +210,7 @@ class DFSPH(PressureSolver):
         low, high = self.spectrum
         centre, half_width = (high + low) / 2, (high - low) / 2
         sigma = centre / half_width
-        alpha = self._alpha
-        if response is not None:
-            # The Jacobi diagonal of fluid and bodies together: a particle's pressure also
-            # moves the bodies it pushes, which changes its own residual.
-            coupled = self._alpha > 0
-            alpha = np.zeros_like(self._alpha)
-            alpha[coupled] = 1.0 / (1.0 / self._alpha[coupled]
-                                    + response.diagonal()[coupled])
-        rho, direction = 0.0, self.relaxation * residual * alpha
+        rho, direction = 0.0, self.relaxation * residual * self._alpha
         best, best_pressure = error, pressure.copy()
         while iterations < self.max_iterations and (
                 iterations < min_iterations or error > tolerance):
@@ -242,7 +234,7 @@ class DFSPH(PressureSolver):
                 high *= 1.5
                 centre, half_width = (high + low) / 2, (high - low) / 2
                 sigma, rho = centre / half_width, 0.0
-            preconditioned = residual * alpha
+            preconditioned = residual * self._alpha
             if iterations < self.jacobi_iterations:
                 direction = self.relaxation * preconditioned
             elif rho == 0.0 or error > last_error:

@@ -63,7 +63,7 @@ class BodyResponse:
         keep = body_of[sample] >= 0
         pair, sample = touching[keep], sample[keep]
         particle = np.repeat(np.arange(n), np.diff(hood.starts))[pair]
-        self._particle, self._n, self._mass = particle, n, hood.mass
+        self._particle = particle
         self._body = body_of[sample]
         self._weight = (hood.mass[particle] * hood.boundary_volume[sample])[:, None] * (
             hood.gradients[pair])
@@ -71,27 +71,6 @@ class BodyResponse:
         self._sample_arm = hood.position[n + bodies.sample] - bodies.centre[bodies.owner]
         self.velocity = hood.boundary_velocity.copy()
         self.linear, self.angular = np.zeros((count, 3)), np.zeros((count, 3))
-
-    def diagonal(self) -> NDArray[np.float64]:
-        """How much more a particle's own pressure changes its residual through the bodies
-        it pushes: ``c_i = 2 m_i (|g_i|²/M_B + h_iᵀ I_B⁻¹ h_i)`` with ``g_i = Σ_b V_b ∇W_ib``
-        and ``h_i = Σ_b V_b r_b × ∇W_ib`` over each body's samples, (n,) (the Jacobi
-        diagonal of the coupled system is the fluid's ``1/α_i`` plus this)."""
-        out = np.zeros(self._n)
-        if not len(self._particle):
-            return out
-        key = self._particle * self.count + self._body
-        pairs, slot = np.unique(key, return_inverse=True)
-        moment = np.cross(self._arm, self._weight)
-        push = np.stack([np.bincount(slot, self._weight[:, k], len(pairs))
-                         for k in range(3)], axis=1)  # m_i g_i per (particle, body)
-        turn = np.stack([np.bincount(slot, moment[:, k], len(pairs)) for k in range(3)],
-                        axis=1)  # m_i h_i
-        body, particle = pairs % self.count, pairs // self.count
-        spin = np.einsum("pi,pij,pj->p", turn, self.bodies.inverse_inertia[body], turn)
-        term = (np.einsum("pi,pi->p", push, push) * self.bodies.inverse_mass[body] + spin)
-        np.add.at(out, particle, 2.0 * term / self._mass[particle])
-        return out
 
     def accelerate(self, dt: float) -> None:
         """Move the free bodies' samples on by what everything but the fluid does in ``dt``

@@ -7,6 +7,7 @@ to add one). :data:`CASES` is the registry, in the order the report lists them;
 :mod:`motes.lab.validation.report` writes the report.
 """
 
+from motes.lab.validation.buoyancy import HeavySlabRests, NeutralBuoyancy
 from motes.lab.validation.case import Figure, Outcome, Series, UnavailableError, ValidationCase
 from motes.lab.validation.chains import HangingChain
 from motes.lab.validation.flocks import VicsekTransition
@@ -40,7 +41,8 @@ __all__ = ["CASES", "Figure", "Outcome", "Series", "UnavailableError", "Validati
 CASES: dict[str, type[ValidationCase]] = {case.name: case for case in (
     EulerOrder, MidpointOrder, RK4Order, EulerStability, KeplerInvariants,
     StepZero32000, StepZero4000, StepHundredPublished, LammpsRuns,
-    Hydrostatic, DamBreakMPS, DamBreakMartinMoyce, ArchimedesSlab,
+    Hydrostatic, DamBreakMPS, DamBreakMartinMoyce, ArchimedesSlab, NeutralBuoyancy,
+    HeavySlabRests,
     Sorptivity, PondedSlab, CapillaryRise, PondThroughSlab, GreenAmptSoakIn,
     SqueezeRelease,
     VicsekTransition,
