@@ -159,7 +159,10 @@ def apply_pressure(mass, boundary_volume, n_fluid, starts, indices, gradients,
         velocity[i, 2] -= scale * a2
 
 
-@nb.njit(parallel=True, fastmath=True, cache=True)
+# Not fastmath: with it, this kernel compiled in the process and the same kernel loaded
+# from Numba's cache gave different round-off (a WCSPH dam break's safety-net count 1,107
+# against 914), so a first run and every later one differed.
+@nb.njit(parallel=True, cache=True)
 def pressure_accelerations(mass, density, pressure, boundary_volume, n_fluid, starts,
                            indices, gradients, rest_density, out):
     """Symmetric pressure acceleration (Becker & Teschner 2007), boundary pressure mirrored.
