@@ -91,6 +91,7 @@ def _momenta(water, rigid):
     return linear, angular
 
 
+@pytest.mark.slow  # 17-24 s: CI time (checked here before each change to soaking)
 def test_fluid_and_a_soaking_sponge_keep_their_momentum():
     world, water, rigid, sponge, soaking, wetting = _sponge_in_water((0.0, 0.0))
     linear0, angular0 = _momenta(water, rigid)
