@@ -62,7 +62,7 @@ class BodyResponse:
         sample = hood.indices[touching] - n
         keep = body_of[sample] >= 0
         pair, sample = touching[keep], sample[keep]
-        particle = np.repeat(np.arange(n), np.diff(hood.starts))[pair]
+        particle = np.searchsorted(hood.starts, pair, side="right") - 1  # the CSR row
         self._particle = particle
         self._body = body_of[sample]
         self._weight = (hood.mass[particle] * hood.boundary_volume[sample])[:, None] * (
