@@ -10,7 +10,12 @@ from numpy.typing import NDArray
 
 from motes.sph import _kernels
 from motes.sph.free_bodies import BodyResponse
-from motes.sph.solver import PressureSolver, sample_forces
+from motes.sph.solver import (
+    FULL_NEIGHBOURHOOD,
+    PressureSolver,
+    hydrostatic_boundary,
+    sample_forces,
+)
 
 if TYPE_CHECKING:
     from motes.sph.neighbourhood import Neighbourhood
@@ -101,6 +106,8 @@ class DFSPH(PressureSolver):
     _ids: NDArray[np.int64] = field(init=False, repr=False,
                                     default_factory=lambda: np.zeros(0, np.int64))
     _response: BodyResponse | None = field(init=False, repr=False, default=None)
+    _hydrostatic_forces: NDArray[np.float64] | None = field(init=False, repr=False,
+                                                            default=None)
     _response_hood: Neighbourhood | None = field(init=False, repr=False, default=None)
 
     def __post_init__(self) -> None:
@@ -266,7 +273,7 @@ class DFSPH(PressureSolver):
             self.divergence_iterations = 0
             return
         # Particles near the free surface lack neighbours; their divergence is not physical.
-        active = self._count >= (20 if hood.dim == 3 else 7)
+        active = self._count >= FULL_NEIGHBOURHOOD[hood.dim]
         self.divergence_iterations, _ = self._solve(
             hood, velocity, dt, self._divergence_pressure, 0.5 * self.warm_start, None,
             self.divergence_tolerance, active, min_iterations=1, response=response)
@@ -277,10 +284,19 @@ class DFSPH(PressureSolver):
             self._factors(hood)
         if hood.n == 0:
             return
+        floor = (self._density_pressure if self._density_pressure.shape[0] == hood.n
+                 else np.zeros(hood.n))
+        hydrostatic = hydrostatic_boundary(hood, floor)
+        self._hydrostatic_forces = None
+        if hydrostatic is not None:
+            velocity += dt * hydrostatic[0]
+            self._hydrostatic_forces = hydrostatic[1]
         source = hood.density / hood.rest_density - 1.0
         response = self._free_bodies(hood)
         if response is not None:
             response.accelerate(dt)  # the bodies' gravity, as the fluid's came before
+            if self._hydrostatic_forces is not None:
+                response.kick(dt * self._hydrostatic_forces)
         self.density_iterations, self.density_residual = self._solve(
             hood, velocity, dt, self._density_pressure, self.warm_start, source,
             self.density_tolerance, None, self.min_iterations, response)
@@ -297,7 +313,10 @@ class DFSPH(PressureSolver):
         memory = self._density_pressure.copy()
         if self._divergence_pressure.shape[0] == hood.n:
             memory += self._divergence_pressure
-        return sample_forces(hood, 2.0 * memory)
+        forces = sample_forces(hood, 2.0 * memory)
+        if self._hydrostatic_forces is not None:
+            forces += self._hydrostatic_forces
+        return forces
 
     def summary(self) -> dict[str, Any]:
         return {"density_iterations": self.density_iterations,

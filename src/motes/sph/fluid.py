@@ -66,6 +66,17 @@ class SPHFluid:
         deep (:func:`~motes.sph.boundary.container_samples`), are frozen fluid: give them
         :attr:`lattice_volume` each, and a fluid block resting on them starts at ρ0 (the Akinci
         volumes of such a wall are 20–40 % larger, for its samples miss the fluid side).
+    gravity : array_like, shape (d,), optional
+        g, m/s². Given, the samples' pressure is the fluid's mirrored pressure plus its
+        hydrostatic change over the distance to the sample (Adami, Hu & Adams 2012;
+        :func:`motes.sph.solver.hydrostatic_boundary`). With the mirrored pressure alone
+        a particle beside a wall feels only its fluid neighbours' share of the pressure
+        gradient along the wall: in a resting 2-D pool the water within 3 cm of the side
+        walls sank at 20–40 mm/s, and the pool turned over for seconds.
+    hydrostatic_samples : array_like of bool, shape (m,), optional
+        Which samples take the hydrostatic part (default all). The solvers hand its
+        reaction to free rigid bodies only: leave out the samples of anything else whose
+        forces are read (cloth, squeezed sponges).
 
     Attributes
     ----------
@@ -86,6 +97,8 @@ class SPHFluid:
     surface_tension: float = 0.0
     boundary: ArrayLike = field(default_factory=lambda: np.zeros((0, 3)))
     boundary_volume: ArrayLike | None = None
+    gravity: ArrayLike | None = None
+    hydrostatic_samples: ArrayLike | None = None
     density: NDArray[np.float64] = field(init=False, repr=False,
                                          default_factory=lambda: np.zeros(0))
     position: NDArray[np.float64] = field(init=False, repr=False,
@@ -107,6 +120,8 @@ class SPHFluid:
     _boundary_velocity: NDArray[np.float64] = field(init=False, repr=False)
     _boundary_moved: bool = field(init=False, repr=False, default=False)
     _search: NeighborSearch = field(init=False, repr=False)
+    _gravity: NDArray[np.float64] | None = field(init=False, repr=False, default=None)
+    _hydrostatic: NDArray[np.bool_] | None = field(init=False, repr=False, default=None)
     _viscous_velocity: NDArray[np.float64] | None = field(init=False, repr=False,
                                                           default=None)
 
@@ -132,6 +147,15 @@ class SPHFluid:
             if self._volume.shape[0] != samples.shape[0] or np.any(self._volume <= 0):
                 raise ValueError("boundary_volume needs one positive volume per sample")
         self._boundary_velocity = np.zeros_like(self._boundary)
+        if self.gravity is not None:
+            gravity = np.asarray(self.gravity, dtype=np.float64).reshape(-1)
+            if gravity.shape != (self.dim,) or not np.all(np.isfinite(gravity)):
+                raise ValueError(f"gravity needs {self.dim} finite components")
+            self._gravity = three_columns(gravity[None, :])[0]
+        if self.hydrostatic_samples is not None:
+            self._hydrostatic = np.asarray(self.hydrostatic_samples, dtype=np.bool_).reshape(-1)
+            if self._hydrostatic.shape[0] != samples.shape[0]:
+                raise ValueError("hydrostatic_samples needs one flag per boundary sample")
         self._search = NeighborSearch(skin=0.0, cell_reach=1)
         # Bin the samples once into cells a support wide, and each step only the fluid is
         # sorted and searched (SPlisHSPlasH's static point sets); moved samples
@@ -255,7 +279,8 @@ class SPHFluid:
             boundary_velocity=self._boundary_velocity, starts=starts, indices=indices,
             gradients=self._gradients, support=self.support, sigma=self.sigma,
             rest_density=self.rest_density, spacing=self.spacing, dim=self.dim,
-            free_bodies=self.free_bodies)
+            free_bodies=self.free_bodies, gravity=self._gravity,
+            hydrostatic=self._hydrostatic)
         return self.neighbourhood
 
     def pair_gradients(self) -> NDArray[np.float64]:

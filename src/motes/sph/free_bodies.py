@@ -84,12 +84,23 @@ class BodyResponse:
         if not len(self._particle):
             return
         impulse = (2.0 / dt) * change[self._particle, None] * self._weight
-        torque = np.cross(self._arm, impulse)
+        self._move(self._body, self._arm, impulse)
+
+    def kick(self, impulse: NDArray[np.float64]) -> None:
+        """The bodies' answer to impulses (m, 3), N s, on the boundary samples (those on
+        free bodies count)."""
+        sample = self.bodies.sample
+        self._move(self.bodies.owner, self._sample_arm, impulse[sample])
+
+    def _move(self, body: NDArray[np.int64], arm: NDArray[np.float64],
+              impulse: NDArray[np.float64]) -> None:
+        """Give each body the impulses (k, 3) at lever arms (k, 3) of its own (``body``)."""
+        torque = np.cross(arm, impulse)
         linear = np.empty((self.count, 3))
         angular = np.empty((self.count, 3))
-        for axis in range(3):  # bincount sums in pair order: the same on any thread count
-            linear[:, axis] = np.bincount(self._body, impulse[:, axis], self.count)
-            angular[:, axis] = np.bincount(self._body, torque[:, axis], self.count)
+        for axis in range(3):  # bincount sums in a fixed order: the same on any thread count
+            linear[:, axis] = np.bincount(body, impulse[:, axis], self.count)
+            angular[:, axis] = np.bincount(body, torque[:, axis], self.count)
         dv = linear * self.bodies.inverse_mass[:, None]
         dw = np.einsum("bij,bj->bi", self.bodies.inverse_inertia, angular)
         self.linear += dv

@@ -51,6 +51,11 @@ class Neighbourhood:
     free_bodies : FreeBodies or None
         The free rigid bodies behind some samples, for a solver that couples them
         strongly (None: every sample moves as it was told).
+    gravity : ndarray, shape (3,), or None
+        g, m/s², for the hydrostatic part of the samples' pressure
+        (:func:`motes.sph.solver.hydrostatic_boundary`); None: mirrored pressure alone.
+    hydrostatic : ndarray of bool, shape (m,), or None
+        The samples that take it (None: all).
     """
 
     position: NDArray[np.float64]
@@ -68,6 +73,8 @@ class Neighbourhood:
     spacing: float
     dim: int
     free_bodies: FreeBodies | None = None
+    gravity: NDArray[np.float64] | None = None
+    hydrostatic: NDArray[np.bool_] | None = None
 
     @property
     def n(self) -> int:

@@ -1,5 +1,5 @@
-"""The contract of an SPH pressure solver (:class:`PressureSolver`), and the boundary
-reactions every solver reports.
+"""The contract of an SPH pressure solver (:class:`PressureSolver`), the boundary
+reactions every solver reports, and the boundary pressure's hydrostatic part they share.
 
 How to add a pressure solver
 ----------------------------
@@ -25,12 +25,16 @@ from typing import TYPE_CHECKING, Any, ClassVar
 import numpy as np
 from numpy.typing import NDArray
 
-from motes.sph import _kernels
+from motes.sph import _boundary_kernels, _kernels
 
 if TYPE_CHECKING:
     from motes.sph.neighbourhood import Neighbourhood
 
-__all__ = ["PressureSolver", "sample_forces"]
+__all__ = ["FULL_NEIGHBOURHOOD", "PressureSolver", "hydrostatic_boundary", "sample_forces"]
+
+FULL_NEIGHBOURHOOD: dict[int, int] = {2: 7, 3: 20}
+"""Fewest neighbours (fluid and samples) of a particle inside the fluid, by dimension (a
+whole support holds about 13 in 2-D and 33 in 3-D); fewer: spray or the free surface."""
 
 
 class PressureSolver(ABC):
@@ -79,3 +83,36 @@ def sample_forces(hood: Neighbourhood, coefficient: NDArray[np.float64]
                                   hood.boundary_volume, hood.n, hood.starts, hood.indices,
                                   hood.gradients, pairs)
     return hood.onto_samples(pairs)
+
+
+def hydrostatic_boundary(hood: Neighbourhood, floor: NDArray[np.float64]
+                         ) -> tuple[NDArray[np.float64], NDArray[np.float64] | None] | None:
+    """The acceleration of the samples' hydrostatic pressure beyond the mirrored one, (n, 3),
+    m/s², and with free bodies about the reaction on every sample, (m, 3), N; None when
+    the neighbourhood has no gravity.
+
+    A sample b seen from particle i carries ``p_b/ρ0 = p_i/ρ0 + g·(x_b − x_i)``, not 0 or
+    above (Adami, Hu & Adams, "A generalized wall boundary condition for smoothed particle
+    hydrodynamics", JCP 2012, eq. 27, taking i as the sample's one fluid neighbour): the
+    pressure gradient along a wall is then whole for the particles beside it. The mirrored
+    part ``p_i`` stays in each solver's own pressure term (in DFSPH, inside its solve); this
+    part depends on the geometry only and is applied as a force before the solve. ``floor``
+    (n,) is each particle's ``p_i/ρ0`` (DFSPH: the last step's, as its warm start), which
+    keeps ``p_b ≥ 0`` for samples above the free surface. Only the samples that
+    :attr:`~motes.sph.neighbourhood.Neighbourhood.hydrostatic` names take it, and only
+    particles inside the fluid (:data:`FULL_NEIGHBOURHOOD`): spray and a surge's tip are
+    not in hydrostatic balance (with them, a dam break's tip reached the floor's plane).
+    """
+    if hood.gravity is None:
+        return None
+    hydrostatic = hood.hydrostatic
+    if hydrostatic is None:
+        hydrostatic = np.ones(len(hood.boundary_volume), dtype=np.bool_)
+    out = np.zeros((hood.n, 3))
+    with_reactions = hood.free_bodies is not None
+    pairs = np.empty((hood.indices.shape[0] if with_reactions else 1, 3))
+    _boundary_kernels.hydrostatic_boundary_accelerations(
+        hood.position, hood.mass, hood.boundary_volume, hydrostatic, hood.n, hood.starts,
+        hood.indices, hood.gradients, hood.gravity, np.ascontiguousarray(floor),
+        FULL_NEIGHBOURHOOD[hood.dim], out, pairs, with_reactions)
+    return out, (hood.onto_samples(pairs) if with_reactions else None)

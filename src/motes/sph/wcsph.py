@@ -9,7 +9,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from motes.sph import _kernels
-from motes.sph.solver import PressureSolver, sample_forces
+from motes.sph.solver import PressureSolver, hydrostatic_boundary, sample_forces
 
 if TYPE_CHECKING:
     from motes.sph.neighbourhood import Neighbourhood
@@ -43,6 +43,8 @@ class WCSPH(PressureSolver):
     courant: float = 0.4
     pressure: NDArray[np.float64] = field(init=False, repr=False,
                                           default_factory=lambda: np.zeros(0))
+    _hydrostatic_forces: NDArray[np.float64] | None = field(init=False, repr=False,
+                                                            default=None)
 
     def __post_init__(self) -> None:
         if not (self.sound_speed > 0 and self.exponent > 0 and self.courant > 0):
@@ -63,6 +65,11 @@ class WCSPH(PressureSolver):
                                         hood.boundary_volume, hood.n, hood.starts,
                                         hood.indices, hood.gradients, hood.rest_density,
                                         acceleration)
+        hydrostatic = hydrostatic_boundary(hood, self.pressure / hood.rest_density)
+        self._hydrostatic_forces = None
+        if hydrostatic is not None:
+            acceleration += hydrostatic[0]
+            self._hydrostatic_forces = hydrostatic[1]
         velocity += dt * acceleration
 
     def max_step(self, spacing: float) -> float:
@@ -72,4 +79,7 @@ class WCSPH(PressureSolver):
         # a_i from sample b is −ρ0 V_b (p_i/ρ_i² + p_i/ρ0²) ∇W_ib (mirrored pressure).
         rest = hood.rest_density
         coefficient = rest * (self.pressure / hood.density**2 + self.pressure / rest**2)
-        return sample_forces(hood, coefficient)
+        forces = sample_forces(hood, coefficient)
+        if self._hydrostatic_forces is not None:
+            forces += self._hydrostatic_forces
+        return forces

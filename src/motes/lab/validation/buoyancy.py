@@ -1,9 +1,10 @@
 """Bodies in water that neither float nor stay up: Archimedes' limits of ``float-2d``.
 
-* A body of the water's own density, let go under water, stays where the water around it
-  goes: its weight and its buoyancy cancel (Archimedes). The check is its drift against
-  the water it sits in — the ring of fluid round it — because the pool itself circulates:
-  a pool set up on a square lattice rearranges for seconds (docs/rigid.md).
+* A body of the water's own density, let go under water, stays where it is: its weight
+  and its buoyancy cancel (Archimedes). The check is its drift from where it was let go
+  (the issue's), with the ring of water round it beside it: the pool is at rest since
+  the samples carry hydrostatic pressure (before, it turned over for seconds, and the
+  body went with it).
 * A slab twice as dense as water sinks and comes to rest on the floor (Archimedes: its
   weight exceeds its buoyancy; at rest the floor carries the difference). At rest means
   still: its height steady and it neither sinks nor rises (the issue's "without jitter").
@@ -27,12 +28,12 @@ class NeutralBuoyancy(ValidationCase):
     then let go."""
 
     name = "neutral-buoyancy"
-    title = "A body of the water's density, let go under water, goes where the water goes"
-    reference = "drift against the surrounding water = 0"
+    title = "A body of the water's density, let go under water, stays where it is"
+    reference = "drift = 0"
     source = "Archimedes (On Floating Bodies, I.7); the issue's 5 % of the body's height"
     band: ClassVar[float] = 0.05
-    """Largest drift against the water round it, in body heights, over the 3 s after it
-    is let go (the issue's bound)."""
+    """Largest drift from where it is let go, in body heights, over the 3 s after (the
+    issue's bound)."""
 
     def run(self, quick: bool) -> Outcome:
         from motes.scene.build import build_scene
@@ -66,13 +67,14 @@ class NeutralBuoyancy(ValidationCase):
             water.append(float(where[around, 1].mean()) - level)
             drift.append(float(body.position[0, 1] - start[1]))  # type: ignore[attr-defined,index]
         relative = np.array(drift) - np.array(water)
-        worst = float(np.abs(relative).max()) / SLAB_HEIGHT
+        worst = float(np.abs(drift).max()) / SLAB_HEIGHT
         return Outcome(
             measured=worst, expected=0.0, tolerance=f"≤ {self.band:.0%} of its height",
             passed=worst <= self.band,
-            summary=(f"largest drift against the water round it {worst:.1%} of its height; "
-                     f"the body moved {max(drift, key=abs) * 1000:+.1f} mm and that water "
-                     f"{max(water, key=abs) * 1000:+.1f} mm"),
+            summary=(f"largest drift {worst:.1%} of its height "
+                     f"({max(drift, key=abs) * 1000:+.1f} mm); the water round it moved "
+                     f"{max(water, key=abs) * 1000:+.1f} mm, the body against it at most "
+                     f"{np.abs(relative).max() * 1000:.1f} mm"),
             figure=Figure("t after release (s)", "rise (mm)", [
                 Series.of("body", times, np.array(drift) * 1000),
                 Series.of("the water round it", times, np.array(water) * 1000),

@@ -154,7 +154,10 @@ class DamBreakMartinMoyce(ValidationCase):
 
 
 class ArchimedesSlab(ValidationCase):
-    """``float-2d``: a 0.2 × 0.1 m slab (10 spacings tall) released on a 0.5 m pool."""
+    """``float-2d``: a 0.2 × 0.1 m slab (10 spacings tall) let go at rest in a 0.5 m pool
+    with its bottom s·H under the still water: it settles at its own equilibrium within a
+    heave period (~0.4 s) and bobs by ±1 % about it; dropped onto the water from above it
+    bobs by ±25 %, which leaves a few seconds' mean ±5 % to chance."""
 
     name = "archimedes-slab"
     title = "A floating 2:1 slab settles at the Archimedes draft s·H"
@@ -173,8 +176,10 @@ class ArchimedesSlab(ValidationCase):
         frames = 90 if quick else 120
         results, series = [], []
         for ratio in ratios:
-            built = build_scene(load_scene("float-2d", (f"bodies[0].density={1000 * ratio}",))
-                                .scene)
+            centre = 0.5 - ratio * height + height / 2
+            built = build_scene(load_scene("float-2d", (
+                f"bodies[0].density={1000 * ratio}", f"bodies[0].position=[0.5,{centre}]"))
+                .scene)
             world, slab = built.world, built.world.models["bodies"]
             area = world.primary.particles.n * s**2  # type: ignore[attr-defined]
             drafts, times = [], []

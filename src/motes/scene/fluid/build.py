@@ -98,10 +98,13 @@ class _Mover:
 
 def _boundary(scene: FluidScene, lattice_volume: float, bodies: list[PorousBody],
               rigid: SceneBodies | None, cloth: SceneCloth | None
-              ) -> tuple[NDArray[np.float64], NDArray[np.float64], list[_Mover]]:
+              ) -> tuple[NDArray[np.float64], NDArray[np.float64], list[_Mover],
+                         NDArray[np.bool_]]:
     """Samples and volumes: the tank's lattice walls and porous bodies are frozen fluid
     (of their own lattice), obstacles, rigid bodies and cloth Akinci's (rigid bodies',
-    then the cloth's, last); and the obstacles that move."""
+    then the cloth's, last); the obstacles that move; and which samples take the
+    hydrostatic pressure (the tank's, the obstacles' and the rigid bodies'; not the
+    porous bodies' or the cloth's)."""
     spacing, dim = scene.fluid.spacing, scene.dim
     samples, volumes = [np.zeros((0, dim))], [np.zeros(0)]
     if scene.container is not None:
@@ -122,16 +125,21 @@ def _boundary(scene: FluidScene, lattice_volume: float, bodies: list[PorousBody]
                                  volume=volume, keys=Keyframes(motion)))
         samples.append(surface)
         volumes.append(volume)
+    fixed = sum(len(part) for part in samples)
     for body in bodies:
         samples.append(body.position)
         volumes.append(np.full(body.n, body.volume))
+    porous = sum(len(part) for part in samples)
     if rigid is not None:
         samples += rigid.placed()
         volumes += rigid.volumes
+    solid = sum(len(part) for part in samples)
     if cloth is not None:
         samples += [placed[:, :dim] for placed in cloth.placed()]
         volumes += cloth_volumes(cloth, 2.0 * spacing)
-    return np.concatenate(samples), np.concatenate(volumes), movers
+    index = np.arange(sum(len(part) for part in samples))
+    hydrostatic = (index < fixed) | ((index >= porous) & (index < solid))
+    return np.concatenate(samples), np.concatenate(volumes), movers, hydrostatic
 
 
 def _block_lattice(scene: FluidScene, spec: FluidBlockSpec) -> NDArray[np.float64]:
@@ -252,13 +260,14 @@ def build_fluid_scene(scene: FluidScene) -> BuiltScene:
     rigid = scene_bodies(scene, gravity, bodies)
     cloth = scene_cloth(scene, gravity)
     lattices = [_block_lattice(scene, spec) for spec in scene.blocks]
-    samples, volumes, movers = _boundary(scene, lattice, bodies, rigid, cloth)
+    samples, volumes, movers, hydrostatic = _boundary(scene, lattice, bodies, rigid, cloth)
     pressure = _solver(scene, gravity, lattices)
     fluid = SPHFluid(spacing=settings.spacing, dim=dim, rest_density=settings.rest_density,
                      viscosity=settings.viscosity,
                      boundary_viscosity=settings.boundary_viscosity, xsph=settings.xsph,
                      surface_tension=settings.surface_tension,
-                     boundary=samples, boundary_volume=volumes)
+                     boundary=samples, boundary_volume=volumes, gravity=gravity,
+                     hydrostatic_samples=hydrostatic)
     blocks = [_outside(lattice, bodies, scene, rigid) for lattice in lattices]
     if cloth is not None:
         blocks = [block[cloth.keep(block, settings.spacing)] for block in blocks]

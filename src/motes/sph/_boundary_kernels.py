@@ -1,0 +1,49 @@
+"""Numba kernel of the boundary pressure's hydrostatic part (see motes.sph.solver)."""
+
+import numba as nb
+
+
+@nb.njit(parallel=True, cache=True)
+def hydrostatic_boundary_accelerations(position, mass, boundary_volume, hydrostatic,
+                                       n_fluid, starts, indices, gradients, gravity, floor,
+                                       min_neighbours, out, reactions, with_reactions):
+    """Add ``a_i = −Σ_b V_b max(g·(x_b − x_i), −floor_i) ∇W_ib`` over the samples b with
+    ``hydrostatic[b]`` into ``out`` (n, 3), for particles with ``min_neighbours`` or more
+    listed; with ``with_reactions``, write each pair's
+    reaction on its sample, ``−m_i`` times its term, into ``reactions`` (pairs, 3; zero
+    for the other pairs).
+
+    The part of a sample's pressure ``p_b/ρ0 = p_i/ρ0 + g·(x_b − x_i)`` (Adami, Hu & Adams
+    2012, eq. 27, with the fluid particle i as the one neighbour) beyond the mirrored
+    ``p_i/ρ0`` the solvers already apply; ``floor_i`` = ``p_i/ρ0`` keeps ``p_b ≥ 0`` above
+    the free surface. ``gradients`` from ``densities_and_gradients``.
+    """
+    g0, g1, g2 = gravity[0], gravity[1], gravity[2]
+    for i in nb.prange(n_fluid):
+        a0 = 0.0
+        a1 = 0.0
+        a2 = 0.0
+        crowded = starts[i + 1] - starts[i] >= min_neighbours
+        for q in range(starts[i], starts[i + 1]):
+            j = indices[q]
+            if with_reactions:
+                reactions[q, 0] = 0.0
+                reactions[q, 1] = 0.0
+                reactions[q, 2] = 0.0
+            if not crowded or j < n_fluid or not hydrostatic[j - n_fluid]:
+                continue
+            head = (g0 * (position[j, 0] - position[i, 0])
+                    + g1 * (position[j, 1] - position[i, 1])
+                    + g2 * (position[j, 2] - position[i, 2]))
+            head = max(head, -floor[i])
+            weight = boundary_volume[j - n_fluid] * head
+            a0 -= weight * gradients[q, 0]
+            a1 -= weight * gradients[q, 1]
+            a2 -= weight * gradients[q, 2]
+            if with_reactions:
+                reactions[q, 0] = mass[i] * weight * gradients[q, 0]
+                reactions[q, 1] = mass[i] * weight * gradients[q, 1]
+                reactions[q, 2] = mass[i] * weight * gradients[q, 2]
+        out[i, 0] += a0
+        out[i, 1] += a1
+        out[i, 2] += a2
