@@ -28,7 +28,7 @@ S, TANK, WIDTH, HEIGHT = 0.01, 1.0, 0.2, 0.1
 @pytest.mark.slow
 # s = 0.5 runs in CI as the validation suite's archimedes-slab case (tests/lab).
 @pytest.mark.parametrize("ratio", [pytest.param(0.25, marks=pytest.mark.xfail(
-    strict=True, reason="+6.3 %: its draft is 2.5 spacings, and the water level's "
+    strict=True, reason="+8.8 %: its draft is 2.5 spacings, and the water level's "
     "definition alone moves it by ±0.4 spacing (docs/rigid.md)")), 0.75])
 def test_a_floating_slab_settles_at_the_archimedes_draft(ratio):
     centre = 0.5 - ratio * HEIGHT + HEIGHT / 2
