@@ -49,7 +49,8 @@ class Hydrostatic(ValidationCase):
         walls = container_samples([0.0, 0.0], [w, 2 * h], s)
         probe = SPHFluid(spacing=s, dim=2)
         fluid = SPHFluid(spacing=s, dim=2, rest_density=self.rest, viscosity=5e-3,
-                         boundary=walls, boundary_volume=np.full(len(walls), probe.lattice_volume))
+                         boundary=walls, boundary_volume=np.full(len(walls), probe.lattice_volume),
+                         gravity=(0.0, -self.g))
         block = fluid_block([0.0, 0.0], [w, h], s)
         particles = Particles(2, capacity=len(block))
         particles.add(block, None, fluid.particle_mass)
