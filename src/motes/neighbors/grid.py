@@ -236,6 +236,9 @@ class NeighborSearch:
         """Fresh lists of every pair closer than ``radius``."""
         n, dim = position.shape
         periodic, box = self._arrays(dim)
+        # One memory layout for the kernels: a strided view (a fluid's rows inside a larger
+        # store) would compile each of them a second time (15 s for ``build_lists``).
+        position = np.ascontiguousarray(position)
         if self.domain is not None and periodic.any():
             # The kernels take one nearest-image shift per axis: start from wrapped positions.
             position = position.copy()
