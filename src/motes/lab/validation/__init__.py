@@ -33,6 +33,7 @@ from motes.lab.validation.lennard_jones import (
 from motes.lab.validation.porous import CapillaryRise, PondedSlab, Sorptivity
 from motes.lab.validation.rigid import IncLineFriction, MeshInertia, TorqueFreeTumbling
 from motes.lab.validation.seepage import GreenAmptSoakIn, PondThroughSlab
+from motes.lab.validation.settling import TerminalVelocity
 from motes.lab.validation.squeeze import SqueezeRelease
 from motes.lab.validation.surfaces import SurfaceVolume
 
@@ -42,7 +43,7 @@ CASES: dict[str, type[ValidationCase]] = {case.name: case for case in (
     EulerOrder, MidpointOrder, RK4Order, EulerStability, KeplerInvariants,
     StepZero32000, StepZero4000, StepHundredPublished, LammpsRuns,
     Hydrostatic, DamBreakMPS, DamBreakMartinMoyce, ArchimedesSlab, NeutralBuoyancy,
-    HeavySlabRests,
+    HeavySlabRests, TerminalVelocity,
     Sorptivity, PondedSlab, CapillaryRise, PondThroughSlab, GreenAmptSoakIn,
     SqueezeRelease,
     VicsekTransition,
