@@ -221,6 +221,9 @@ class MeshShape:
     dim: int = field(default=3, init=False)
     offset: NDArray[np.float64] = field(init=False, repr=False)
     planes: NDArray[np.float64] = field(init=False, repr=False)
+    corners: NDArray[np.float64] = field(init=False, repr=False)
+    """The hull's vertices (k, 3), m: the contact points, found once (Qhull took 8 ms of
+    every step of a three-body dam break when asked each time)."""
 
     def __post_init__(self) -> None:
         center = mass.mesh(self.mesh, 1.0).center
@@ -230,6 +233,7 @@ class MeshShape:
         object.__setattr__(self, "offset", center)
         hull = ConvexHull(centred.vertices)
         object.__setattr__(self, "planes", hull.equations)  # n·x + c ≤ 0 inside
+        object.__setattr__(self, "corners", np.asarray(centred.vertices[hull.vertices]))
 
     def properties(self, density: float) -> MassProperties:
         return mass.mesh(self.mesh, density)
@@ -240,7 +244,7 @@ class MeshShape:
                              vertices.max(axis=0), spacing, LAYERS)
 
     def hull(self) -> tuple[NDArray[np.float64], float]:
-        return np.asarray(self.mesh.vertices[ConvexHull(self.mesh.vertices).vertices]), 0.0
+        return self.corners, 0.0
 
     def distance(self, points: NDArray[np.float64], toward: NDArray[np.float64] | None = None
                  ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:

@@ -1,6 +1,8 @@
-"""Numba kernel of the boundary pressure's hydrostatic part (see motes.sph.solver)."""
+"""Numba kernels of the boundary samples: the pressure's hydrostatic part (see
+motes.sph.solver), and pair forces summed onto their samples."""
 
 import numba as nb
+import numpy as np
 
 
 @nb.njit(parallel=True, cache=True)
@@ -47,3 +49,31 @@ def hydrostatic_boundary_accelerations(position, mass, boundary_volume, hydrosta
         out[i, 0] += a0
         out[i, 1] += a1
         out[i, 2] += a2
+
+
+@nb.njit(cache=True)
+def sum_onto_samples(indices, n_fluid, pairs, samples):
+    """``out[j − n] += pairs[q]`` over the pairs q whose neighbour j is a sample (j ≥ n):
+    (samples, 3). Serial, in pair order, so every thread count gives the same sums."""
+    out = np.zeros((samples, 3))
+    for q in range(indices.shape[0]):
+        j = indices[q]
+        if j >= n_fluid:
+            b = j - n_fluid
+            out[b, 0] += pairs[q, 0]
+            out[b, 1] += pairs[q, 1]
+            out[b, 2] += pairs[q, 2]
+    return out
+
+
+@nb.njit(cache=True)
+def sample_bounds(points):
+    """Per-axis lowest and highest coordinates of points (m, 3), in one pass (NumPy's
+    column-wise min and max over an (m, 3) array cost 3 ms each at 100,000)."""
+    low = points[0].copy()
+    high = points[0].copy()
+    for p in range(1, points.shape[0]):
+        for k in range(3):
+            low[k] = min(low[k], points[p, k])
+            high[k] = max(high[k], points[p, k])
+    return low, high

@@ -274,12 +274,18 @@ def bin_static(points, lower, cell, dims):
         c1 = min(max(int((points[p, 1] - lower[1]) / cell), 0), dims[1] - 1)
         c2 = min(max(int((points[p, 2] - lower[2]) / cell), 0), dims[2] - 1)
         key[p] = (c0 * dims[1] + c1) * dims[2] + c2
-    order = np.argsort(key, kind="mergesort")
     offsets = np.zeros(total + 1, dtype=np.int64)
     for p in range(count):
         offsets[key[p] + 1] += 1
     for c in range(total):
         offsets[c + 1] += offsets[c]
+    # A counting sort, stable as a merge sort and O(count): moving bodies re-bin every
+    # sample each step (4.5 ms at 68,000 with argsort).
+    order = np.empty(count, dtype=np.int64)
+    filled = offsets[:-1].copy()
+    for p in range(count):
+        order[filled[key[p]]] = p
+        filled[key[p]] += 1
     return order, offsets
 
 

@@ -23,7 +23,7 @@ from numpy.typing import ArrayLike, NDArray
 from motes.forces.pair import three_columns
 from motes.geometry.samples import FreeBodies
 from motes.neighbors.grid import NeighborList, NeighborSearch
-from motes.sph import _kernels, _surface_kernels
+from motes.sph import _boundary_kernels, _kernels, _surface_kernels
 from motes.sph.boundary import boundary_volumes
 from motes.sph.kernels import KERNELS
 from motes.sph.neighbourhood import Neighbourhood
@@ -173,8 +173,9 @@ class SPHFluid:
         """Cells a support wide over the samples' box, one support beyond them: every
         fluid particle within reach of a sample lies inside the grid."""
         if len(self._boundary):
-            self._grid_lower = self._boundary.min(axis=0) - self.support
-            span = self._boundary.max(axis=0) + self.support - self._grid_lower
+            low, high = _boundary_kernels.sample_bounds(self._boundary)
+            self._grid_lower = low - self.support
+            span = high + self.support - self._grid_lower
             self._grid_dims = np.maximum(1, np.ceil(span / self.support)).astype(np.int64)
         self._grid_order, self._grid_offsets = _kernels.bin_static(
             self._boundary, self._grid_lower, self.support, self._grid_dims)

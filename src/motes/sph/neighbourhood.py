@@ -9,6 +9,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from motes.geometry.samples import FreeBodies
+from motes.sph import _boundary_kernels
 
 __all__ = ["Neighbourhood"]
 
@@ -84,7 +85,5 @@ class Neighbourhood:
     def onto_samples(self, pairs: NDArray[np.float64]) -> NDArray[np.float64]:
         """Sum per-pair vectors (pairs, 3) onto the boundary samples of the pairs, (m, 3)
         (fluid–fluid pairs are ignored)."""
-        out = np.zeros((len(self.boundary_volume), 3))
-        touching = self.indices >= self.n
-        np.add.at(out, self.indices[touching] - self.n, pairs[touching])
-        return out
+        return np.asarray(_boundary_kernels.sum_onto_samples(
+            self.indices, self.n, pairs, len(self.boundary_volume)))
