@@ -86,9 +86,10 @@ class TerminalVelocity(ValidationCase):
     """How long after release the mean starts: 25 viscous times a²/ν, past the start-up."""
 
     def run(self, quick: bool) -> Outcome:
-        # Quick: DFSPH, 4 spacings to the radius, over 2 s. Full: DFSPH at 4 and 5
-        # spacings (4 and 3 s) and WCSPH at 4 (3 s); each must be within the band.
-        runs = [("dfsph", 0.005, 2.0)] if quick else [
+        # Quick: DFSPH, 3 spacings to the radius, over 2 s (50 s here; at 4 spacings 80 s,
+        # +8.8 %). Full: DFSPH at 4 and 5 spacings (4 and 3 s) and WCSPH at 4 (3 s); each
+        # must be within the band.
+        runs = [("dfsph", self.radius / 3, 2.0)] if quick else [
             ("dfsph", 0.005, 4.0), ("dfsph", 0.004, 3.0), ("wcsph", 0.005, 3.0)]
         expected = faxen_velocity(self.radius, self.width / 2, 1000.0 * (self.ratio - 1),
                                   1000.0 * self.viscosity)
