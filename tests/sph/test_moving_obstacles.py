@@ -70,7 +70,10 @@ def test_the_towed_cylinder_follows_its_keys_and_pushes_the_water(tmp_path):
             assert gap.min() > 0.03 - 0.005, name  # none inside the cylinder
     # Towing at U, the water moves at least as much as the potential flow round the
     # cylinder, whose kinetic energy is the added mass's ½ ρ π r² U² (Kelvin: the least any
-    # flow with that boundary motion has in an unbounded fluid; walls and waves add).
+    # flow with that boundary motion has in an unbounded fluid; walls and waves add). Not
+    # rigorous here: a free surface 2 cm above the cylinder lowers its added mass (its
+    # image has the opposite sign), so this is a loose check that the water is pushed, not
+    # a bound (issue 21; a potential-flow solve of this geometry would make one).
     with open(tmp_path / "diagnostics.csv") as handle:
         rows = {int(r["frame"]): float(r["kinetic"]) for r in csv.DictReader(handle)}
     assert rows[45] > 0.5 * 1000.0 * np.pi * 0.03**2 * 0.3**2
