@@ -60,8 +60,8 @@ def explicit_rk_step(
     if system.fused_plan is None or system.pinned is not None or system.constraints is not None:
         return None
     kernels, params, offsets = system.fused_plan
-    kernel = fused_rk_kernel(chain_kernels(kernels))
+    kernel = fused_rk_kernel(chain_kernels(kernels), system.particles.dim)
     target = y if system.particles.holds_state(y) else out
-    kernel(y, system.particles.n, system.particles.dim, t, dt, tableau.a, tableau.b, tableau.c,
+    kernel(y, system.particles.n, t, dt, tableau.a, tableau.b, tableau.c,
            system.particles.mass, params, offsets, target)
     return target
