@@ -3,12 +3,15 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
-import scipy.sparse as sp
 from numpy.typing import NDArray
 
 from motes.forces.base import ForceContext
+
+if TYPE_CHECKING:  # SciPy's sparse modules are imported where used (start-up time)
+    import scipy.sparse as sp
 
 __all__ = ["AppliedLoads"]
 
@@ -48,5 +51,6 @@ class AppliedLoads:
     def jacobians(self, ctx: ForceContext, definite: bool = False
                   ) -> tuple[sp.csr_matrix, sp.csr_matrix]:
         """Constant over a step: both Jacobians are 0."""
+        import scipy.sparse as sp
         size = ctx.n * ctx.dim
         return sp.csr_matrix((size, size)), sp.csr_matrix((size, size))

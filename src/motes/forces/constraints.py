@@ -21,13 +21,15 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Protocol, runtime_checkable
+from typing import TYPE_CHECKING, Protocol, runtime_checkable
 
 import numpy as np
-import scipy.sparse as sp
 from numpy.typing import ArrayLike, NDArray
 
 from motes.linalg import CGResult, filtered_cg
+
+if TYPE_CHECKING:  # SciPy's sparse modules are imported where used (start-up time)
+    import scipy.sparse as sp
 
 __all__ = ["CircleWire", "ConstraintRows", "ConstraintSolver", "Distance", "Pin"]
 
@@ -237,6 +239,7 @@ class ConstraintSolver:
 
 def _sparse(stacked: ConstraintRows, size: int) -> sp.csr_matrix:
     """``J`` as CSR; the rows come in order, so the triplets are CSR order already."""
+    import scipy.sparse as sp
     count = len(stacked.value)
     indptr = np.zeros(count + 1, dtype=np.int64)
     np.cumsum(np.bincount(stacked.rows, minlength=count), out=indptr[1:])

@@ -4,14 +4,16 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Any, ClassVar
+from typing import TYPE_CHECKING, Any, ClassVar
 
 import numpy as np
-import scipy.sparse as sp
 from numpy.typing import NDArray
 
 from motes.forces import _kernels
 from motes.forces.base import ForceContext
+
+if TYPE_CHECKING:  # SciPy's sparse modules are imported where used (start-up time)
+    import scipy.sparse as sp
 
 __all__ = ["Attractor", "Buoyancy", "CurlNoise", "Gravity", "LinearDrag", "Vortex", "Wind"]
 
@@ -47,6 +49,7 @@ class Gravity:
     def jacobians(self, ctx: ForceContext, definite: bool = False
                   ) -> tuple[sp.csr_matrix, sp.csr_matrix]:
         """Uniform gravity depends on neither position nor velocity: both Jacobians are 0."""
+        import scipy.sparse as sp
         size = ctx.n * ctx.dim
         return sp.csr_matrix((size, size)), sp.csr_matrix((size, size))
 
@@ -89,6 +92,7 @@ class LinearDrag:
     def jacobians(self, ctx: ForceContext, definite: bool = False
                   ) -> tuple[sp.csr_matrix, sp.csr_matrix]:
         """``∂f/∂x = 0``, ``∂f/∂v = −k_d I``."""
+        import scipy.sparse as sp
         size = ctx.n * ctx.dim
         return (sp.csr_matrix((size, size)),
                 -float(self.coefficient) * sp.identity(size, format="csr"))

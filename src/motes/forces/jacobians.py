@@ -14,14 +14,16 @@ finite differences (matrix-free, along each search direction) by :mod:`motes.ode
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Protocol, runtime_checkable
+from typing import TYPE_CHECKING, Protocol, runtime_checkable
 
 import numpy as np
-import scipy.sparse as sp
 from numpy.typing import NDArray
 
 from motes.forces import _kernels
 from motes.forces.base import ForceContext
+
+if TYPE_CHECKING:  # SciPy's sparse modules are imported where used (start-up time)
+    import scipy.sparse as sp
 
 __all__ = ["BlockPattern", "DifferentiableForce", "block_matrix", "spring_jacobians"]
 
@@ -63,6 +65,7 @@ def block_matrix(pairs: NDArray[np.int64], blocks: NDArray[np.float64], n: int
     w.r.t. ``x_b`` is ``−B`` (and symmetrically for ``b``). A force assembled every step
     keeps a :class:`BlockPattern` instead (same matrix, without re-sorting the entries).
     """
+    import scipy.sparse as sp
     d = blocks.shape[1]
     rows, cols = _block_entries(pairs, d)
     return sp.csr_matrix((_block_values(blocks), (rows, cols)), shape=(n * d, n * d))
@@ -114,6 +117,7 @@ class BlockPattern:
 
     def matrix(self, blocks: NDArray[np.float64]) -> sp.csr_matrix:
         """:func:`block_matrix` of ``blocks`` (m, d, d) on this pattern."""
+        import scipy.sparse as sp
         data = np.empty(len(self.indices))
         _kernels.gather_blocks(np.ascontiguousarray(blocks, dtype=np.float64), self.starts,
                                self.sources, self.base, self.stride, data)

@@ -3,14 +3,17 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
-import scipy.sparse as sp
 from numpy.typing import ArrayLike, NDArray
 
 from motes.forces import _kernels
 from motes.forces.base import ForceContext
 from motes.forces.jacobians import BlockPattern, spring_jacobians
+
+if TYPE_CHECKING:  # SciPy's sparse modules are imported where used (start-up time)
+    import scipy.sparse as sp
 
 __all__ = ["DampedSprings"]
 

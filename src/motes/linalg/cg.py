@@ -8,12 +8,15 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
-import scipy.sparse as sp
 from numpy.typing import NDArray
 
 from motes.linalg import _kernels
+
+if TYPE_CHECKING:  # SciPy's sparse modules are imported where used (start-up time)
+    import scipy.sparse as sp
 
 __all__ = ["CGResult", "filtered_cg"]
 
@@ -59,6 +62,7 @@ def filtered_cg(apply: Callable[[NDArray[np.float64]], NDArray[np.float64]] | sp
         A floor for the residual's reference, for right-hand sides that vanish at an
         equilibrium (where a purely relative test would chase round-off).
     """
+    import scipy.sparse as sp
     size = b.shape[0]
     mask = np.ones(size) if free is None else np.asarray(free, dtype=np.float64)
     inverse = np.ones(size) if diagonal is None else 1.0 / np.where(diagonal > 0, diagonal, 1.0)

@@ -20,11 +20,13 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import scipy.sparse as sp
 from numpy.typing import NDArray
+
+if TYPE_CHECKING:  # SciPy's sparse modules are imported where used (start-up time)
+    import scipy.sparse as sp
 
 __all__ = ["ReusedFactorization"]
 
@@ -76,6 +78,7 @@ class ReusedFactorization:
         self._stale = iterations > self.refresh_iterations
 
     def _factor(self, matrix: sp.csr_matrix, mask: NDArray[np.bool_]) -> None:
+        import scipy.sparse as sp
         reduced = sp.csr_matrix(matrix)[mask][:, mask]
         self._lu = _splu(reduced)
         self._matrix, self._free, self._stale = reduced, mask.copy(), False
@@ -92,6 +95,7 @@ class ReusedFactorization:
     def set_state(self, state: dict[str, Any]) -> None:
         """Rebuild the factorisation of :meth:`get_state` (the same bits: SuperLU is
         deterministic)."""
+        import scipy.sparse as sp
         self._lu, self._matrix, self._free, self._stale = None, None, None, False
         if not state:
             return

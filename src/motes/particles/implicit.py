@@ -10,13 +10,14 @@ from __future__ import annotations
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import scipy.sparse as sp
 from numpy.typing import NDArray
 
 from motes.forces.jacobians import DifferentiableForce
 from motes.linalg import CGResult, ReusedFactorization, filtered_cg
 
-if TYPE_CHECKING:
+if TYPE_CHECKING:  # SciPy's sparse modules are imported where used (start-up time)
+    import scipy.sparse as sp
+
     from motes.particles.system import ParticleSystem
 
 __all__ = ["implicit_euler_step"]
@@ -27,6 +28,7 @@ def _inertia(particles: Any) -> sp.csr_matrix:
     the particles have the ``added_mass`` m_a (kg) and unit ``added_axis`` a (n, d)
     fields — fluid that moves with a particle along an axis only (a sheet's normal:
     :class:`motes.coupling.ClothFluid`). Forces see the masses alone."""
+    import scipy.sparse as sp
     n, d = particles.n, particles.dim
     matrix = sp.diags(np.repeat(particles.mass, d), format="csr")
     if "added_mass" not in particles.field_names:
