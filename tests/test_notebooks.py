@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import os
 import time
-from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import pytest
@@ -37,31 +36,25 @@ def _execute(path: Path, folder: Path) -> tuple[object, float]:
     started = time.perf_counter()
     client = nbclient.NotebookClient(book, timeout=int(BUDGET), kernel_name="python3",
                                      resources={"metadata": {"path": str(folder)}})
-    # Two notebooks at a time on two cores: one Numba thread each.
+    # One Numba thread: the test's other worker has the other core.
     client.execute(env={**os.environ, "NUMBA_NUM_THREADS": "1"})
     return book, time.perf_counter() - started
 
 
 @pytest.mark.slow
 @pytest.mark.ci
-def test_every_notebook_runs_top_to_bottom_within_its_budget(tmp_path):
-    """Two at a time (each kernel spends seconds starting and importing on one core), the
-    last first: the later topics (fluids, porous bodies) take longest, and starting them
-    first keeps both lanes busy to the end."""
-    order = NOTEBOOKS[::-1]
-    folders = [tmp_path / path.stem for path in order]
-    for folder in folders:
-        folder.mkdir()
-    with ThreadPoolExecutor(max_workers=2) as pool:
-        done = list(pool.map(_execute, order, folders))
-    for path, (book, seconds) in zip(order, done, strict=True):
-        assert seconds < BUDGET, f"{path.name} took {seconds:.0f} s"
-        shown = [o for c in book.cells if c.cell_type == "code" for o in c.outputs]
-        assert not [o for o in shown if o.output_type == "error"], path.name
-        # Each ends in a picture or a movie: a figure of its own (matplotlib's inline PNG)
-        # or a Run's or a study's display (the video or the plot as data URIs).
-        data = [o.get("data", {}) for o in shown
-                if o.output_type in ("execute_result", "display_data")]
-        html = "".join(d.get("text/html", "") for d in data)
-        assert ("data:image/png;base64," in html or "data:video/mp4;base64," in html
-                or any("image/png" in d for d in data)), path.name
+@pytest.mark.parametrize("path", NOTEBOOKS[::-1], ids=[p.stem for p in NOTEBOOKS[::-1]])
+def test_a_notebook_runs_top_to_bottom_within_its_budget(tmp_path, path):
+    """One test a notebook, the last first: the later topics (fluids, porous bodies) take
+    longest, and the two workers take them in turn."""
+    book, seconds = _execute(path, tmp_path)
+    assert seconds < BUDGET, f"{path.name} took {seconds:.0f} s"
+    shown = [o for c in book.cells if c.cell_type == "code" for o in c.outputs]
+    assert not [o for o in shown if o.output_type == "error"], path.name
+    # Each ends in a picture or a movie: a figure of its own (matplotlib's inline PNG)
+    # or a Run's or a study's display (the video or the plot as data URIs).
+    data = [o.get("data", {}) for o in shown
+            if o.output_type in ("execute_result", "display_data")]
+    html = "".join(d.get("text/html", "") for d in data)
+    assert ("data:image/png;base64," in html or "data:video/mp4;base64," in html
+            or any("image/png" in d for d in data)), path.name

@@ -27,13 +27,24 @@ process, more with their compiles in CI, before the two buoyancy cases were adde
 the other 17; the whole quick suite is a slow test, and the full suite makes
 docs/validation.md."""
 
+CI_GROUPS = {
+    "md-and-orders": ("euler-order", "midpoint-order", "rk4-order", "euler-stability",
+                      "kepler-invariants", "lj-step0-32000", "lj-step0-4000",
+                      "lj-step100-published", "lj-step100-lammps"),
+    "fluids": ("hydrostatic", "dam-break-mps", "dam-break-martin-moyce", "vicsek-transition"),
+    "porous-and-surfaces": ("sorptivity", "squeeze-release", "mesh-inertia", "surface-volume"),
+}
+"""CI's cases in three tests, so that its two workers share them (one test of all 17 took
+~150 s of one worker); cases that compile the same kernels stay together."""
 
-@pytest.mark.slow
-@pytest.mark.parametrize("cases", [
-    pytest.param(tuple(c for c in CASES if c not in LONGEST), marks=pytest.mark.ci,
-                 id="all-but-the-longest"),
-    pytest.param(tuple(CASES), id="all")])
-def test_the_quick_suite_passes_and_writes_its_report(tmp_path, cases):
+
+def test_ci_runs_every_case_but_the_longest_and_at_least_14():
+    chosen = [c for group in CI_GROUPS.values() for c in group]
+    assert sorted(chosen) == sorted(c for c in CASES if c not in LONGEST)
+    assert len(chosen) >= 14
+
+
+def _quick_suite(tmp_path, cases):
     out = tmp_path / "report"
     chosen = [] if cases == tuple(CASES) else [f"--case={c}" for c in cases]
     result = runner.invoke(app, ["lab", "validation", "--quick", "--json", "-o", str(out),
@@ -41,15 +52,29 @@ def test_the_quick_suite_passes_and_writes_its_report(tmp_path, cases):
     data = json.loads(result.stdout[result.stdout.index("{"):])
     failed = [c for c in data["cases"] if c["status"] in ("fail", "error")]
     assert result.exit_code == 0, failed
-    assert len(data["cases"]) == len(cases) >= 14
+    assert len(data["cases"]) == len(cases)
     assert all(c["source"] and c["reference"] for c in data["cases"])
     passed = [c["name"] for c in data["cases"] if c["status"] == "pass"]
-    assert len(passed) >= 14, data["counts"]
+    assert sorted(passed) == sorted(cases), data["counts"]
     page = (out / "validation.md").read_text()
     for case in data["cases"]:
         assert f"| {case['name']} |" in page
     figures = sorted(p.stem for p in (out / "validation").glob("*.png"))
-    assert len(figures) >= 14 and all(f"validation/{name}.png" in page for name in figures)
+    # Every case but the two LJ step-0 lines and the mesh inertia has a plot.
+    assert set(figures) <= set(cases) and len(figures) >= len(cases) - 3
+    assert all(f"validation/{name}.png" in page for name in figures)
+
+
+@pytest.mark.slow
+@pytest.mark.ci
+@pytest.mark.parametrize("cases", CI_GROUPS.values(), ids=CI_GROUPS.keys())
+def test_cis_quick_cases_pass_and_write_their_report(tmp_path, cases):
+    _quick_suite(tmp_path, cases)
+
+
+@pytest.mark.slow
+def test_the_whole_quick_suite_passes_and_writes_its_report(tmp_path):
+    _quick_suite(tmp_path, tuple(CASES))
 
 
 def test_every_case_names_its_reference_and_source():
