@@ -45,14 +45,15 @@ run 100
 """
 
 
-def motes_loop(threads: int) -> tuple[float, float, int]:
-    """(start-up seconds, loop seconds, neighbour-list builds) for one lj-melt run."""
+def motes_loop(threads: int, overrides: tuple[str, ...] = ()) -> tuple[float, float, int]:
+    """(start-up seconds, loop seconds, neighbour-list builds) for one lj-melt run with
+    ``--set`` style ``overrides``."""
     from motes.scene import load_scene
     from motes.scene.build import build_scene
 
     numba.set_num_threads(threads)
     start = time.perf_counter()
-    built = build_scene(load_scene("lj-melt").scene)
+    built = build_scene(load_scene("lj-melt", overrides).scene)
     system = built.world.primary.system
     system.potential_energy()  # first force evaluation: lists built, kernels loaded
     startup = time.perf_counter() - start

@@ -7,9 +7,14 @@ in.lj`` (bench/in.lj unmodified: 32,000 atoms, 100 steps, ``neigh_modify every 2
 no``) in each 2-core configuration — 1 rank, the OPENMP package on 2 threads (``-sf omp
 -pk omp 2``), 2 MPI ranks, and 2 ranks × 1 OpenMP thread — so the anchor is its fastest
 one here. ``--steps 1`` times start-up alone (``thermo_every=1`` for motes, ``run 1`` for
-LAMMPS). Configurations alternate within each repeat; medians. Usage::
+LAMMPS). Configurations alternate within each repeat; medians.
 
-    python benchmarks/bench_lj_process.py [--repeats 3] [--steps 100]
+``--policy`` picks the neighbour-list rebuild policy of both sides: ``in.lj`` (the
+benchmark's own ``every 20 check no``; motes ``neighbor_every = 20``, ``neighbor_check =
+false``) or ``safe`` (a rebuild whenever an atom has moved half the skin: LAMMPS
+``neigh_modify every 1 check yes``, motes' default). Usage::
+
+    python benchmarks/bench_lj_process.py [--repeats 3] [--steps 100] [--policy in.lj|safe]
 """
 
 from __future__ import annotations
@@ -51,6 +56,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--steps", type=int, default=100)
+    parser.add_argument("--policy", choices=["in.lj", "safe"], default="in.lj")
     args = parser.parse_args()
     lmp = shutil.which("lmp")
     assert lmp, "pip install lammps"
@@ -59,10 +65,15 @@ def main() -> None:
     loops: dict[str, list[float]] = {}
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
-        (folder / "in.lj").write_text(IN_LJ.replace("run 100", f"run {args.steps}"))
+        script = IN_LJ.replace("run 100", f"run {args.steps}")
+        policy = ["--set", "neighbor_every=20", "--set", "neighbor_check=false"]
+        if args.policy == "safe":
+            script = script.replace("every 20 check no", "every 1 check yes")
+            policy = []
+        (folder / "in.lj").write_text(script)
         motes = ["motes", "run", "lj-melt", "--render", "none", "--quiet", "--force",
                  "--threads", "2", "--output", str(folder / "out"),
-                 "--set", f"steps={args.steps}"]
+                 "--set", f"steps={args.steps}", *policy]
         if args.steps < 50:
             motes += ["--set", f"thermo_every={args.steps}"]
         timed(motes, folder, env)  # warm Numba's cache and the page cache
@@ -75,7 +86,7 @@ def main() -> None:
             wall, _ = timed(motes, folder, env)
             walls.setdefault("motes, 2 threads", []).append(wall)
     fastest = min((statistics.median(v), k) for k, v in walls.items() if k.startswith("LAMMPS"))
-    print(f"{args.steps} steps, medians of {args.repeats}; LAMMPS {lmp}")
+    print(f"{args.steps} steps, policy {args.policy}, medians of {args.repeats}; LAMMPS {lmp}")
     print("| run | whole process s | LAMMPS loop s | × the fastest LAMMPS (whole) |")
     print("|---|---:|---:|---:|")
     for name, values in walls.items():

@@ -62,6 +62,14 @@ def test_resume_with_emitters_is_bit_for_bit(resumes_bit_for_bit):
     resumes_bit_for_bit("fountain", ("emitters[0].rate=3000",), split=4, total=8)
 
 
+def test_lists_kept_between_rebuild_decisions_resume_bit_for_bit(resumes_bit_for_bit):
+    """``neighbor_every``: the steps since the last build are checkpointed, so a resumed run
+    rebuilds at the step the straight one does (the split falls between two decisions)."""
+    resumes_bit_for_bit("lj-melt", ("lattice.cells=6", "steps=40", "thermo_every=5",
+                                    "neighbor_every=7", "neighbor_check=false"), split=3,
+                        total=8)
+
+
 def test_ids_appear_in_one_contiguous_run_of_frames(tmp_path):
     loaded = load_scene("fountain", ("simulation.frames=40", "emitters[0].rate=2000",
                                      "emitters[0].lifetime=0.4",

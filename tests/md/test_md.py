@@ -53,7 +53,8 @@ def test_lj_melt_thermo_rows_and_columns(tmp_path):
                                     "potential.shift=true"))
     run_scene(loaded, tmp_path)
     rows = _rows(tmp_path)
-    assert list(rows[0]) == ["step", "time", "temp", "pe", "ke", "etotal", "press"]
+    assert list(rows[0]) == ["step", "time", "temp", "pe", "ke", "etotal", "press", "builds",
+                             "dangerous"]
     assert [int(r["step"]) for r in rows] == [0, 10, 20]
     assert float(rows[0]["temp"]) == pytest.approx(1.44, rel=1e-12)
     ke = [float(r["ke"]) for r in rows]

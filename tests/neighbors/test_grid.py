@@ -63,6 +63,37 @@ def test_verlet_skin_reuses_lists_until_particles_move_half_the_skin():
     assert search.builds == 2
 
 
+@pytest.mark.parametrize("check", [True, False])
+def test_every_keeps_the_lists_between_decisions_and_counts_the_dangerous_steps(check):
+    """LAMMPS' ``neigh_modify every 3 check yes|no``: no rebuild before the third step,
+    however far the particles move (those steps are counted as dangerous, once a step);
+    at the third, a rebuild if they moved past half the skin, or regardless with check no."""
+    rng = np.random.default_rng(1)
+    domain = Domain(lower=(0, 0, 0), upper=(5, 5, 5), periodic=(True, True, True))
+    search = NeighborSearch(domain=domain, skin=0.4, every=3, check=check)
+    position = rng.uniform(0, 5, (400, 3))
+    first = search.query(position, 1.0)  # in the first step
+    far = position + 0.3 / np.sqrt(3)  # past skin/2
+    assert search.query(far, 1.0) is first
+    search.step()
+    assert search.query(far, 1.0) is first and search.query(far, 1.0) is first
+    assert search.dangerous == 2 and search.builds == 1
+    search.step()
+    near = position + 0.1 / np.sqrt(3)  # within skin/2
+    assert (search.query(near, 1.0) is first) == check
+    search.step()
+    # Check yes: the far positions are past half the skin at the fourth step, a rebuild.
+    # Check no: rebuilt at the third, and the fourth is not a decision.
+    assert search.query(far, 1.0) is not first
+    assert search.builds == 2
+    assert NeighborSearch(skin=0.4, every=3).get_state()["steps"] == 0
+
+
+def test_every_must_be_at_least_one():
+    with pytest.raises(ValueError, match="every must be ≥ 1, got 0"):
+        NeighborSearch(every=0)
+
+
 def test_periodic_box_must_hold_twice_the_radius():
     domain = Domain(lower=(0, 0), upper=(1, 1), periodic=(True, True))
     with pytest.raises(ValueError, match="twice the search radius"):

@@ -133,13 +133,35 @@ class NeighborSearch:
         Fixed extent of the cell grid along open axes (points outside fall into the edge
         cells, still correctly searched). A fixed grid keeps its stencil table from build
         to build; by default the grid spans the points' bounding box.
+    every : int
+        Consider a rebuild only from the ``every``-th step after the last build on (steps
+        are counted by :meth:`step`; LAMMPS' ``neigh_modify every``); 1 considers one at
+        every query.
+    check : bool
+        At a step where a rebuild is considered, rebuild only if some particle has moved
+        more than half the skin since the last build (the default, and safe); False
+        rebuilds then regardless (LAMMPS' ``check no``, as in its ``bench/in.lj``).
+
+    Attributes
+    ----------
+    builds : int
+        Lists built so far.
+    dangerous : int
+        Steps whose lists were kept although some particle had moved more than half the
+        skin since they were built: pairs may have been missed. Always 0 with ``every = 1``
+        and ``check``; with ``every > 1`` it counts what LAMMPS calls dangerous builds.
     """
 
     domain: Domain | None = None
     skin: float = 0.0
     cell_reach: int | None = None
     grid_bounds: tuple[Any, Any] | None = None
+    every: int = 1
+    check: bool = True
     builds: int = 0
+    dangerous: int = 0
+    _steps: int = field(default=0, repr=False)
+    _counted: bool = field(default=False, repr=False)
     _lists: NeighborList | None = field(default=None, repr=False)
     _reference: NDArray[np.float64] | None = field(default=None, repr=False)
     _capacity: int = field(default=0, repr=False)
@@ -150,6 +172,8 @@ class NeighborSearch:
     def __post_init__(self) -> None:
         if self.skin < 0:
             raise ValueError(f"skin must be ≥ 0, got {self.skin}")
+        if self.every < 1:
+            raise ValueError(f"every must be ≥ 1, got {self.every}")
 
     def _arrays(self, dim: int) -> tuple[NDArray[np.bool_], NDArray[np.float64]]:
         if self.domain is None:
@@ -169,9 +193,11 @@ class NeighborSearch:
         differ in the last bits. The lists are rebuilt from these positions on restore
         (cheaper to store than the lists themselves).
         """
+        counts = {"builds": self.builds, "dangerous": self.dangerous, "steps": self._steps,
+                  "counted": self._counted}
         if self._lists is None or self._reference is None:
-            return {"built": False, "builds": self.builds}
-        return {"built": True, "builds": self.builds, "reference": self._reference.copy(),
+            return {"built": False, **counts}
+        return {"built": True, **counts, "reference": self._reference.copy(),
                 "radius": self._lists.radius, "capacity": self._built_with}
 
     def set_state(self, state: dict[str, Any]) -> None:
@@ -183,6 +209,15 @@ class NeighborSearch:
             self._lists = self.build(reference, float(state["radius"]))
             self._reference = reference
         self.builds = int(state.get("builds", self.builds))
+        self.dangerous = int(state.get("dangerous", 0))
+        self._steps = int(state.get("steps", 0))
+        self._counted = bool(state.get("counted", False))
+
+    def step(self) -> None:
+        """A step has been taken (the system calls this after each): the clock of
+        ``every``."""
+        self._steps += 1
+        self._counted = False
 
     def query(self, position: NDArray[np.float64], radius: float) -> NeighborList:
         """Neighbour lists complete for ``radius`` at ``position`` (n, d)."""
@@ -193,10 +228,16 @@ class NeighborSearch:
         if (lists is not None and reference is not None and lists.radius >= radius
                 and reference.shape == position.shape and self.skin > 0):
             moved = _kernels.max_displacement_sq(position, reference, periodic, box)
-            if np.sqrt(moved) <= 0.5 * (lists.radius - radius):
+            safe = np.sqrt(moved) <= 0.5 * (lists.radius - radius)
+            considered = self._steps + 1 >= self.every  # this query's step is the every-th
+            if not considered or (self.check and safe):
+                if not safe and not self._counted:  # once a step, however many queries
+                    self.dangerous += 1
+                    self._counted = True
                 return lists
         self._lists = self.build(position, radius + self.skin)
         self._reference = position.copy()
+        self._steps = 0
         return self._lists
 
     def _grid(self, position: NDArray[np.float64], radius: float,

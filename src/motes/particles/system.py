@@ -181,8 +181,10 @@ class ParticleSystem:
         Returns True if any operator changed the state (wrapping changes no physics, so it
         does not invalidate a stepper's cached derivative).
         """
-        if self.neighbors is not None and self.neighbors.domain is not None:
-            self.neighbors.domain.wrap(self.particles.position)
+        if self.neighbors is not None:
+            self.neighbors.step()
+            if self.neighbors.domain is not None:
+                self.neighbors.domain.wrap(self.particles.position)
         uniform = sum(f.uniform_acceleration() for f in self.forces
                       if isinstance(f, UniformAcceleration))
         step = StepContext(t=t, dt=dt, search=self.neighbors, resting_speed=uniform * dt)

@@ -36,15 +36,19 @@ def build_md_scene(scene: MDScene) -> BuiltScene:
         particles=particles,
         forces=[LennardJones(epsilon=potential.epsilon, sigma=potential.sigma,
                              cutoff=potential.cutoff, shift=potential.shift)],
-        neighbors=NeighborSearch(domain=domain, skin=scene.skin),
+        neighbors=NeighborSearch(domain=domain, skin=scene.skin, every=scene.neighbor_every,
+                                 check=scene.neighbor_check),
     )
     simulation = Simulation(system=system, method=scene.method, dt=scene.dt,
                             fps=1.0 / (scene.thermo_every * scene.dt))
 
     def observables(world: World) -> dict[str, float | int]:
         line = thermo(system, world.t)
+        search = system.neighbors
+        assert search is not None
         return {"step": world.steps, "time": world.t, "temp": line.temp, "pe": line.pe,
-                "ke": line.ke, "etotal": line.etotal, "press": line.press}
+                "ke": line.ke, "etotal": line.etotal, "press": line.press,
+                "builds": search.builds, "dangerous": search.dangerous}
 
     bounds = np.zeros((2, 3))
     bounds[1, :dim] = upper

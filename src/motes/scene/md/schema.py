@@ -55,6 +55,13 @@ class MDScene(SceneBase):
     """The pair potential."""
     skin: NonNegative = 0.3
     """Verlet skin of the neighbour lists."""
+    neighbor_every: Annotated[int, Field(ge=1, le=1_000_000)] = 1
+    """Consider rebuilding the neighbour lists only every this many steps (LAMMPS'
+    ``neigh_modify every``)."""
+    neighbor_check: bool = True
+    """Where a rebuild is considered, rebuild only if an atom has moved more than half the
+    skin (safe); false rebuilds regardless (LAMMPS' ``check no``). The diagnostics'
+    ``dangerous`` column counts the steps whose kept lists had an atom past half the skin."""
     dt: Positive = 0.005
     """Time step τ."""
     steps: Annotated[int, Field(ge=1, le=100_000_000)] = 100
