@@ -2,8 +2,8 @@
 
 Unary forces (gravity, drag, wind, vortices, noise fields) never look at other
 particles, so a whole explicit Runge–Kutta step can run particle by particle with every
-stage held in cache (:mod:`motes.particles._kernels`). A pointwise force opts in by giving, next
-to its ``accumulate`` method:
+stage held in cache (:mod:`motes.particles._fused_kernel`). A pointwise force opts in by
+giving, next to its ``accumulate`` method:
 
 * ``pointwise_kernel``: a Numba function, compiled with ``inline="always"``, with the
   signature ``kernel(t, x, v, m, base, d, params, acc)`` that **adds** the acceleration
@@ -12,20 +12,21 @@ to its ``accumulate`` method:
 * ``pointwise_parameters()``: the float64 array ``params`` the kernel reads.
 
 ``accumulate`` must stay consistent with the kernel (tests compare the two); it is what
-every non-fused evaluation uses.
+every non-fused evaluation uses. A kernel defined at the top level of an importable module
+is compiled into its fused step once and then loaded from Numba's cache
+(:mod:`motes.particles.fused_modules`); one defined elsewhere (``__main__``, inside a
+function) is compiled again in every process.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
-from functools import lru_cache
+from collections.abc import Sequence
 from typing import Any, Protocol, runtime_checkable
 
-import numba as nb
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["PointwiseForce", "chain_kernels", "pack_parameters"]
+__all__ = ["PointwiseForce", "pack_parameters"]
 
 
 @runtime_checkable
@@ -36,33 +37,6 @@ class PointwiseForce(Protocol):
 
     def pointwise_parameters(self) -> NDArray[np.float64]:
         """Parameters passed to ``pointwise_kernel``."""
-
-
-@nb.njit(inline="always")
-def _no_force(t, x, v, m, base, d, params, offsets, acc):
-    return None
-
-
-def _bind(kernel: Callable[..., None], index: int, rest: Callable[..., None]) -> Any:
-    @nb.njit(inline="always")
-    def bound(t, x, v, m, base, d, params, offsets, acc):
-        kernel(t, x, v, m, base, d, params[offsets[index] : offsets[index + 1]], acc)
-        rest(t, x, v, m, base, d, params, offsets, acc)
-
-    return bound
-
-
-@lru_cache(maxsize=64)
-def chain_kernels(kernels: tuple[Callable[..., None], ...]) -> Any:
-    """One inline Numba function applying every kernel in turn.
-
-    The result has the signature ``(t, x, v, m, base, d, params, offsets, acc)``; kernel ``j``
-    reads ``params[offsets[j]:offsets[j+1]]`` (see :func:`pack_parameters`).
-    """
-    chained: Any = _no_force
-    for index in range(len(kernels) - 1, -1, -1):
-        chained = _bind(kernels[index], index, chained)
-    return chained
 
 
 def pack_parameters(

@@ -1,8 +1,8 @@
 """Fused explicit Runge–Kutta steps for particle systems whose forces are all pointwise.
 
 Every stage of every particle runs in one compiled loop while the particle is in cache
-(:func:`motes.particles._kernels.fused_rk_kernel`); the result equals the stage-by-stage
-step to round-off.
+(:mod:`motes.particles._fused_kernel`, built by :func:`motes.particles.fused_modules.fused_kernel`);
+the result equals the stage-by-stage step to round-off.
 """
 
 from __future__ import annotations
@@ -14,9 +14,9 @@ import numpy as np
 from numpy.typing import NDArray
 
 from motes.forces.base import Force
-from motes.forces.pointwise import PointwiseForce, chain_kernels, pack_parameters
+from motes.forces.pointwise import PointwiseForce, pack_parameters
 from motes.ode.tableau import ButcherTableau
-from motes.particles._kernels import fused_rk_kernel
+from motes.particles.fused_modules import fused_kernel
 
 if TYPE_CHECKING:
     from motes.particles.system import ParticleSystem
@@ -60,7 +60,7 @@ def explicit_rk_step(
     if system.fused_plan is None or system.pinned is not None or system.constraints is not None:
         return None
     kernels, params, offsets = system.fused_plan
-    kernel = fused_rk_kernel(chain_kernels(kernels), system.particles.dim)
+    kernel = fused_kernel(kernels, system.particles.dim)
     target = y if system.particles.holds_state(y) else out
     kernel(y, system.particles.n, t, dt, tableau.a, tableau.b, tableau.c,
            system.particles.mass, params, offsets, target)
