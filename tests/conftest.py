@@ -2,6 +2,16 @@
 
 from __future__ import annotations
 
+import os
+
+# Two test workers share two cores, each running Numba's OpenMP threads. OpenMP threads
+# spin after each parallel loop while waiting for the next, taking the core from the other
+# worker's threads. Then every small parallel loop there waits a scheduler slice, and a
+# test of many tiny steps (2,500 RK4 steps of a small cloth) took 160 s instead of 1.
+# Passive threads sleep at once. Set before the first parallel loop loads libgomp; test
+# subprocesses inherit it.
+os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
+
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
