@@ -5,7 +5,8 @@ SPlisHSPlasH's own ``DamBreakModel.json`` (Akinci boundaries, no export, headles
 gives the same count; both DFSPH, 2 threads, ``--duration`` simulated seconds. Each run is a
 fresh process; the table gives its whole wall time (launch to exit: import, set-up,
 boundary sampling, stepping) and its stepping loop beside it, medians of ``--repeats``,
-the two codes alternating. Usage::
+the two codes alternating. motes' loop includes loading its kernels from Numba's cache in
+the first steps (``bench_sph`` warms them up first; a user does not). Usage::
 
     python benchmarks/bench_sph_scale.py [--repeats 3] [--duration 0.4] [--sizes 59k 200k]
 """
@@ -48,10 +49,16 @@ def splishsplash(radius: float, duration: float, folder: Path) -> tuple[float, f
     return whole, loop, count
 
 
+MOTES_SCALE_RUN = MOTES_RUN[:MOTES_RUN.index("# Load every kernel")] + MOTES_RUN[
+    MOTES_RUN.index("built = build_scene"):]
+"""``bench_sph``'s motes run without its 2-D warm-up runs: the whole process is what a user
+of the Python API waits for (the first steps load the kernels from Numba's cache)."""
+
+
 def motes(spacing: float, duration: float) -> tuple[float, float, int]:
     env = {**os.environ, "NUMBA_NUM_THREADS": "2"}
     start = time.perf_counter()
-    out = subprocess.run([sys.executable, "-c", MOTES_RUN, "dam-break-3d", str(duration),
+    out = subprocess.run([sys.executable, "-c", MOTES_SCALE_RUN, "dam-break-3d", str(duration),
                           f"fluid.spacing={spacing}"], capture_output=True, text=True,
                          env=env, check=True).stdout
     whole = time.perf_counter() - start
