@@ -9,6 +9,7 @@ from motes.app.runner import run_scene
 from motes.md import lattice, radial_distribution, temperature, thermal_velocities
 from motes.neighbors import Domain
 from motes.scene import load_scene
+from motes.scene.build import build_scene
 
 
 @pytest.mark.parametrize(("kind", "atoms"), [("fcc", 4), ("bcc", 2), ("sc", 1), ("hex", 2),
@@ -93,3 +94,9 @@ def test_steps_must_be_a_multiple_of_thermo_every():
 
     with pytest.raises(SceneError, match="multiple of thermo_every"):
         load_scene("lj-melt", ("steps=105",))
+
+
+def test_one_pass_energy_and_virial_equal_the_separate_sums_bit_for_bit():
+    built = build_scene(load_scene("lj-melt", ("lattice.cells=4",)).scene)
+    system = built.world.primary.system
+    assert system.energy_and_virial() == (system.potential_energy(), system.virial())

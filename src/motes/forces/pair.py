@@ -87,6 +87,10 @@ class RadialPairForce:
         """``W = Σ_pairs r_ij·f_ij``, J (pressure ``P = (N_f k T + W)/(d V)``)."""
         return self._evaluate(ctx, np.zeros((ctx.n, ctx.dim)))[1]
 
+    def energy_and_virial(self, ctx: ForceContext) -> tuple[float, float]:
+        """:meth:`energy` and :meth:`virial` from one pass over the pairs."""
+        return self._evaluate(ctx, np.zeros((ctx.n, ctx.dim)))
+
 
 @dataclass(frozen=True, kw_only=True)
 class LennardJones(RadialPairForce):

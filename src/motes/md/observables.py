@@ -36,9 +36,9 @@ def thermo(system: ParticleSystem, t: float = 0.0) -> Thermo:
     if system.neighbors is None or system.neighbors.domain is None:
         raise ValueError("thermo needs a system with a periodic domain (for the volume)")
     temp = temperature(particles.velocity, particles.mass)
-    pe = system.potential_energy(t) / n
+    energy, virial = system.energy_and_virial(t)
+    pe = energy / n
     ke = system.kinetic_energy() / n
-    virial = system.virial(t)
     volume = system.neighbors.domain.volume
     press = (degrees_of_freedom(n, dim) * temp + virial) / (dim * volume)
     return Thermo(temp=temp, pe=pe, ke=ke, etotal=pe + ke, press=press)

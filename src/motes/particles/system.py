@@ -227,6 +227,24 @@ class ParticleSystem:
         ctx = self.context(t, self.state())
         return float(sum(f.virial(ctx) for f in self.forces if hasattr(f, "virial")))
 
+    def energy_and_virial(self, t: float = 0.0) -> tuple[float, float]:
+        """:meth:`potential_energy` and :meth:`virial` (the same sums, in the same order),
+        each pair force evaluated once for both."""
+        ctx = self.context(t, self.state())
+        energy: float = 0
+        virial: float = 0
+        for force in self.forces:
+            if hasattr(force, "energy_and_virial"):
+                e, w = force.energy_and_virial(ctx)
+            else:
+                e = force.energy(ctx) if isinstance(force, ConservativeForce) else 0.0
+                w = force.virial(ctx) if hasattr(force, "virial") else 0.0
+            if isinstance(force, ConservativeForce):
+                energy += e
+            if hasattr(force, "virial"):
+                virial += w
+        return float(energy), float(virial)
+
     def momentum(self) -> NDArray[np.float64]:
         """Total linear momentum, shape (d,), kg·m/s."""
         return np.asarray(self.particles.mass @ self.particles.velocity)
