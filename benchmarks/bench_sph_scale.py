@@ -1,14 +1,18 @@
-"""DFSPH dam breaks at scale against SPlisHSPlasH: 59,319 and ~200,000 particles, 2 cores.
+"""SPH dam breaks at scale against SPlisHSPlasH: 59,319 and ~200,000 particles, 2 cores.
 
 SPlisHSPlasH's own ``DamBreakModel.json`` (Akinci boundaries, no export, headless) with its
 ``particleRadius`` set for the count, against motes' ``dam-break-3d`` at the spacing that
-gives the same count; both DFSPH, 2 threads, ``--duration`` simulated seconds. Each run is a
-fresh process; the table gives its whole wall time (launch to exit: import, set-up,
-boundary sampling, stepping) and its stepping loop beside it, medians of ``--repeats``,
-the two codes alternating. motes' loop includes loading its kernels from Numba's cache in
-the first steps (``bench_sph`` warms them up first; a user does not). Usage::
+gives the same count; both DFSPH unless ``--solver``, 2 threads, ``--duration`` simulated
+seconds. Each run is a fresh process; the table gives its whole wall time (launch to
+exit: import, set-up, boundary sampling, stepping) and its stepping loop beside it,
+medians of ``--repeats``, the two codes alternating. motes' loop includes loading its
+kernels from Numba's cache in the first steps (``bench_sph`` warms them up first; a user
+does not). Usage::
 
     python benchmarks/bench_sph_scale.py [--repeats 3] [--duration 0.4] [--sizes 59k 200k]
+        [--solver dfsph|wcsph]
+
+``--solver wcsph`` runs both with bench_sph's WCSPH settings (B = 50 kPa, γ = 7, Δt ≤ 1 ms).
 """
 
 from __future__ import annotations
@@ -24,19 +28,29 @@ import tempfile
 import time
 from pathlib import Path
 
-from bench_sph import GL_DISPATCH, MOTES_RUN, SPLISHSPLASH_RUN  # type: ignore[import-not-found]
+from bench_sph import (  # type: ignore[import-not-found]
+    GL_DISPATCH,
+    MOTES_RUN,
+    MOTES_WCSPH_3D,
+    SPLISHSPLASH_RUN,
+)
 
 SIZES = {"59k": (0.0125, 0.0245), "200k": (0.00833, 0.0164)}
 """SPlisHSPlasH particle radius and motes spacing (m) giving the same count."""
 
 
-def splishsplash(radius: float, duration: float, folder: Path) -> tuple[float, float, int]:
+def splishsplash(radius: float, duration: float, folder: Path, solver: str
+                 ) -> tuple[float, float, int]:
     data = Path(sys.prefix) / "bin" / "data"
     scene = json.loads((data / "Scenes" / "DamBreakModel.json").read_text())
     scene["RigidBodies"][0]["geometryFile"] = str(data / "models" / "UnitBox.obj")
     scene["Configuration"].update(boundaryHandlingMethod=0, stopAt=duration,
                                   enablePartioExport=False, enableVTKExport=False,
                                   particleRadius=radius)
+    if solver == "wcsph":  # as bench_sph: B = 50 kPa, γ = 7, Δt ≤ 1 ms
+        scene["Configuration"].update(simulationMethod=0, cflMaxTimeStepSize=0.001,
+                                      timeStepSize=0.001,
+                                      WCSPH={"stiffness": 50000.0, "exponent": 7.0})
     path = folder / "DamBreakModel.json"
     path.write_text(json.dumps(scene))
     env = {**os.environ, "OMP_NUM_THREADS": "2", "LD_PRELOAD": GL_DISPATCH}
@@ -55,12 +69,13 @@ MOTES_SCALE_RUN = MOTES_RUN[:MOTES_RUN.index("# Load every kernel")] + MOTES_RUN
 of the Python API waits for (the first steps load the kernels from Numba's cache)."""
 
 
-def motes(spacing: float, duration: float) -> tuple[float, float, int]:
+def motes(spacing: float, duration: float, solver: str) -> tuple[float, float, int]:
     env = {**os.environ, "NUMBA_NUM_THREADS": "2"}
+    overrides = [f"fluid.spacing={spacing}", *(MOTES_WCSPH_3D if solver == "wcsph" else [])]
     start = time.perf_counter()
     out = subprocess.run([sys.executable, "-c", MOTES_SCALE_RUN, "dam-break-3d", str(duration),
-                          f"fluid.spacing={spacing}"], capture_output=True, text=True,
-                         env=env, check=True).stdout
+                          *overrides], capture_output=True, text=True, env=env,
+                         check=True).stdout
     whole = time.perf_counter() - start
     match = re.search(r"WALL (\S+) STEPS (\d+) N (\d+)", out)
     assert match is not None, out
@@ -72,6 +87,7 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--duration", type=float, default=0.4)
     parser.add_argument("--sizes", nargs="+", default=list(SIZES))
+    parser.add_argument("--solver", choices=["dfsph", "wcsph"], default="dfsph")
     args = parser.parse_args()
     print("| particles (SPlisHSPlasH / motes) | SPlisHSPlasH whole s | loop s | motes whole s | "
           "loop s | motes / SPlisHSPlasH whole | loop |")
@@ -81,8 +97,8 @@ def main() -> None:
         anchor, ours = [], []
         with tempfile.TemporaryDirectory() as tmp:
             for _ in range(args.repeats):
-                anchor.append(splishsplash(radius, args.duration, Path(tmp)))
-                ours.append(motes(spacing, args.duration))
+                anchor.append(splishsplash(radius, args.duration, Path(tmp), args.solver))
+                ours.append(motes(spacing, args.duration, args.solver))
         a_whole, a_loop = (statistics.median(r[i] for r in anchor) for i in (0, 1))
         m_whole, m_loop = (statistics.median(r[i] for r in ours) for i in (0, 1))
         print(f"| {anchor[0][2]:,} / {ours[0][2]:,} | {a_whole:.1f} "
