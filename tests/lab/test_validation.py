@@ -60,8 +60,7 @@ def _quick_suite(tmp_path, cases):
     for case in data["cases"]:
         assert f"| {case['name']} |" in page
     figures = sorted(p.stem for p in (out / "validation").glob("*.png"))
-    # Every case but the two LJ step-0 lines and the mesh inertia has a plot.
-    assert set(figures) <= set(cases) and len(figures) >= len(cases) - 3
+    assert figures == sorted(cases)  # one plot a case
     assert all(f"validation/{name}.png" in page for name in figures)
 
 

@@ -89,7 +89,11 @@ class _StepZero(ValidationCase):
             tolerance="columns equal to every printed digit (Temp, E_pair, TotEng, Press)",
             passed=same == len(theirs), summary=f"{self.atoms} atoms: {' '.join(ours)}",
             rows=[(column, f"motes {a}, LAMMPS {b}")
-                  for column, a, b in zip(COLUMNS, ours, theirs, strict=True)])
+                  for column, a, b in zip(COLUMNS, ours, theirs, strict=True)],
+            figure=Figure("column: 1 Temp, 2 E_pair, 3 TotEng, 4 Press", "value at step 0", [
+                Series.of("motes", range(1, 5), [float(v) for v in ours], "points"),
+                Series.of("LAMMPS (published)", range(1, 5), [float(v) for v in theirs],
+                          "dashed")]))
 
 
 class StepZero32000(_StepZero):

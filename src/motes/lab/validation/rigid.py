@@ -157,4 +157,7 @@ class MeshInertia(ValidationCase):
         return Outcome(
             measured=error, expected=0.0, tolerance=f"≤ {self.band:.0e} relative",
             passed=error <= self.band, summary="0.3 × 0.2 × 0.1 m box, turned 0.4 rad, "
-                                               "off the origin")
+                                               "off the origin",
+            figure=Figure("inertia tensor entry (row-major)", "kg m²", [
+                Series.of("mesh integrals", range(1, 10), meshed.inertia, "points"),
+                Series.of("closed form", range(1, 10), exact, "dashed")]))
