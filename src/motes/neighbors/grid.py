@@ -148,8 +148,10 @@ class NeighborSearch:
         Lists built so far.
     dangerous : int
         Steps whose lists were kept although some particle had moved more than half the
-        skin since they were built: pairs may have been missed. Always 0 with ``every = 1``
-        and ``check``; with ``every > 1`` it counts what LAMMPS calls dangerous builds.
+        skin since they were built: pairs may have been missed (an upper bound on the steps
+        that missed one). Always 0 with ``every = 1`` and ``check``. LAMMPS' "dangerous
+        builds" count something related but different: rebuilds at the first step
+        allowed.
     """
 
     domain: Domain | None = None

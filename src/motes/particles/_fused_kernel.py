@@ -5,9 +5,9 @@ particle, so the step runs over chunks of particles with every stage in cache: t
 is read once and written once, instead of once per stage and force.
 
 The kernel inlines its forces and has the dimension compiled in, so there is one per
-chain of force kernels and dimension. :mod:`motes.particles.fused` makes each one as a
-module: this file from :data:`TEXT_STARTS` down, under a header that imports the forces'
-kernels, chains them into ``accelerate`` and sets ``D`` and ``CACHE``. Written to a file,
+chain of force kernels and dimension. :mod:`motes.particles.fused_modules` makes each
+one as a module: this file from :data:`TEXT_STARTS` down, under a header that imports the
+forces' kernels, chains them into ``accelerate`` and sets ``D`` and ``CACHE``. Written to a file,
 the module is compiled once and then loaded from Numba's cache by every later process; a
 closure over the forces (what this was before) cannot be cached, and every run compiled
 its kernel again, 2–9 s. ``accelerate`` and ``D`` below stand in for the header's, so that
@@ -38,8 +38,8 @@ def kernel(y, n, t, dt, a, b, c, mass, params, offsets, out):
     """Write ``y + dt Σ b_i k_i`` into ``out`` for the state ``y = [x, v]`` of ``n``
     particles in ``D`` dimensions, where the tableau is ``(a, b, c)``."""
     # D is a compile-time constant: the forces' per-component loops unroll and the
-    # per-particle offsets become shifts (a 10⁶-particle RK4 step 52 → 25 ms against
-    # passing the dimension as an argument).
+    # per-particle offsets become shifts (benchmarks/bench_particles.py: a 10⁶-particle
+    # RK4 step ~30 → ~27 ms against passing the dimension as an argument).
     d = D
     size = n * d
     stages = b.shape[0]
