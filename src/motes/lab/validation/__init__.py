@@ -7,16 +7,11 @@ to add one). :data:`CASES` is the registry, in the order the report lists them;
 :mod:`motes.lab.validation.report` writes the report.
 """
 
-from motes.lab.validation.buoyancy import HeavySlabRests, NeutralBuoyancy
+from motes.lab.validation.buoyancy import ArchimedesSlab, HeavySlabRests, NeutralBuoyancy
 from motes.lab.validation.case import Figure, Outcome, Series, UnavailableError, ValidationCase
 from motes.lab.validation.chains import HangingChain
 from motes.lab.validation.flocks import VicsekTransition
-from motes.lab.validation.fluids import (
-    ArchimedesSlab,
-    DamBreakMartinMoyce,
-    DamBreakMPS,
-    Hydrostatic,
-)
+from motes.lab.validation.fluids import DamBreakMartinMoyce, DamBreakMPS, Hydrostatic
 from motes.lab.validation.integrators import (
     EulerOrder,
     EulerStability,

@@ -1,5 +1,7 @@
-"""Bodies in water that neither float nor stay up: Archimedes' limits of ``float-2d``.
+"""Archimedes in ``float-2d``: a slab that floats, one that hovers, one that sinks.
 
+* A 2:1 slab of density ratio s floats at draft s·H (Archimedes; REFERENCES §7.3: the 2:1
+  slab is upright-stable where a cube at s = 0.5 is not), at H = 5, 10 and 20 spacings.
 * A body of the water's own density, let go under water, stays where it is: its weight
   and its buoyancy cancel (Archimedes). The check is its drift from where it was let go
   (the issue's), with the ring of water round it beside it: the pool is at rest since
@@ -12,15 +14,135 @@
 
 from __future__ import annotations
 
-from typing import ClassVar
+from typing import TYPE_CHECKING, ClassVar
 
 import numpy as np
 
 from motes.lab.validation.case import Figure, Outcome, Series, ValidationCase
 
-__all__ = ["HeavySlabRests", "NeutralBuoyancy"]
+if TYPE_CHECKING:
+    from numpy.typing import NDArray
 
-SLAB_HEIGHT, SLAB_WIDTH = 0.1, 0.2
+__all__ = ["ArchimedesSlab", "HeavySlabRests", "NeutralBuoyancy", "slab_drafts"]
+
+SLAB_HEIGHT, SLAB_WIDTH, TANK_WIDTH = 0.1, 0.2, 1.0
+
+
+def slab_drafts(ratio: float, *, spacing: float = 0.01, depth: float = 0.5,
+                frames: int = 120) -> tuple[NDArray[np.float64], ...]:
+    """``float-2d``'s slab of density ratio ``ratio`` let go at rest at its draft.
+
+    It is let go with its bottom ``ratio · H`` under the still water: where it then settles
+    is its own equilibrium (a wrong buoyancy moves it there within a heave period, ~0.4 s),
+    and it bobs by ±1–5 % about it, where dropped onto the water from above it bobs by
+    ±25 % for seconds (ν = 10⁻⁶ m²/s), which left a few seconds' mean ±5 % to chance.
+
+    The draft d is the slab's submerged area over its width w, and the water level comes
+    from mass conservation, not from the free surface (whose top row sits a third of a
+    spacing below where the lattice put it): the fluid's area A = M/ρ0 (its mass over its
+    rest density; DFSPH keeps ρ0 to 1e-4, and a particle's area is the fluid's
+    ``lattice_volume``, 0.086 % under spacing² in 2-D, so A is not N·spacing²) and the
+    submerged area fill the tank's width W to a level h. A rectangle of height H tilted by
+    θ with its centre at y_c has its bottom's mid-point at ``y_b = y_c − H cos θ / 2`` and
+    under the level h the area ``w d`` with ``d = (h − y_b)/cos θ``; with ``A + w d = W h``,
+    ``d = (A − W y_b)/(W cos θ − w)``.
+
+    Parameters
+    ----------
+    ratio : float
+        The slab's density over the water's.
+    spacing : float
+        The particle spacing, m (the slab is 0.1 m tall: H = 0.1/spacing spacings).
+    depth : float
+        The pool's depth, m (``float-2d``'s is 0.5).
+    frames : int
+        Frames of 1/30 s to run.
+
+    Returns
+    -------
+    times, drafts, tilts : ndarray, shape (frames,)
+        Each frame's time (s), draft (m) and tilt θ (rad).
+    """
+    from motes.scene.build import build_scene
+    from motes.scene.load import load_scene
+
+    centre = depth - ratio * SLAB_HEIGHT + SLAB_HEIGHT / 2
+    built = build_scene(load_scene("float-2d", (
+        f"bodies[0].density={1000 * ratio}", f"bodies[0].position=[0.5,{centre}]",
+        f"fluid.spacing={spacing}", f"blocks[0].upper=[{TANK_WIDTH},{depth}]")).scene)
+    world, slab = built.world, built.world.models["bodies"]
+    fluid = world.primary
+    water = fluid.particles  # type: ignore[attr-defined]
+    area = float(water.mass[:water.n].sum()) / fluid.fluid.rest_density  # type: ignore[attr-defined]
+    times, drafts, tilts = np.empty(frames), np.empty(frames), np.empty(frames)
+    for frame in range(frames):
+        world.advance_frame()
+        tilts[frame] = float(slab.orientation[0])  # type: ignore[attr-defined]
+        cos = float(np.cos(tilts[frame]))
+        bottom = float(slab.position[0, 1]) - SLAB_HEIGHT * cos / 2  # type: ignore[attr-defined]
+        times[frame] = world.t
+        drafts[frame] = (area - TANK_WIDTH * bottom) / (TANK_WIDTH * cos - SLAB_WIDTH)
+    return times, drafts, tilts
+
+
+class ArchimedesSlab(ValidationCase):
+    """``float-2d``'s 0.2 × 0.1 m slab let go at rest at its draft (:func:`slab_drafts`);
+    the draft's mean over the second half of 4 s. The full run takes every ratio in the
+    scene's 0.5 m pool at H = 10 spacings, and in a 0.25 m pool at H = 5, 10 and 20: at
+    5 mm spacing the 100 rows of the deep pool are beyond DFSPH's start-up (docs/rigid.md),
+    the 50 of the shallow one are not."""
+
+    name = "archimedes-slab"
+    title = "A floating 2:1 slab settles at the Archimedes draft s·H"
+    reference = "draft = density ratio × height"
+    source = "Archimedes (On Floating Bodies, I.5); REFERENCES §7.3 (2:1 slab upright-stable)"
+    band: ClassVar[float] = 0.05
+    """Relative band on the mean draft of every ratio and pool at H = 10 and 20 spacings
+    (the issue's 5 % at 10); H = 5 is shown, not judged."""
+    ratios: ClassVar[tuple[float, ...]] = (0.25, 0.5, 0.75)
+    runs: ClassVar[tuple[tuple[float, float], ...]] = (
+        (0.5, 0.01), (0.25, 0.02), (0.25, 0.01), (0.25, 0.005))
+    """(pool depth, spacing) of the full run, m."""
+
+    def run(self, quick: bool) -> Outcome:
+        ratios, runs, frames = ((0.5,), ((0.5, 0.01),), 90) if quick else (
+            self.ratios, self.runs, 120)
+        errors: dict[tuple[float, float, float], float] = {}
+        series = []
+        for depth, spacing in runs:
+            for ratio in ratios:
+                times, drafts, _ = slab_drafts(ratio, spacing=spacing, depth=depth,
+                                               frames=frames)
+                errors[depth, spacing, ratio] = float(
+                    drafts[frames // 2:].mean() / (ratio * SLAB_HEIGHT) - 1.0)
+                if quick:
+                    series.append(Series.of(f"motes, s = {ratio}", times,
+                                            drafts / SLAB_HEIGHT))
+                    series.append(Series.of(f"s = {ratio}", [0, times[-1]], [ratio, ratio],
+                                            "dashed"))
+        judged = {key: e for key, e in errors.items() if SLAB_HEIGHT / key[1] > 7.5}
+        worst = max(abs(e) for e in judged.values())
+        rows = [(f"s = {r}, pool {d} m, H = {round(SLAB_HEIGHT / s)} spacings", f"{e:+.1%}")
+                for (d, s, r), e in errors.items()]
+        if not quick:
+            shallow = [s for d, s in runs if d == 0.25]
+            heights = [SLAB_HEIGHT / s for s in shallow]
+            series = [
+                *(Series.of(f"s = {r}, 0.25 m pool", heights,
+                            [100 * errors[0.25, s, r] for s in shallow]) for r in ratios),
+                Series.of("0.5 m pool (float-2d)", [10.0] * len(ratios),
+                          [100 * errors[0.5, 0.01, r] for r in ratios], "points"),
+                *(Series.of(label, [heights[0], heights[-1]], [v, v], "dashed")
+                  for label, v in (("band +5 %", 5.0), ("band −5 %", -5.0)))]
+        return Outcome(
+            measured=worst, expected=0.0,
+            tolerance=f"|d/(sH) − 1| ≤ {self.band:.0%} at H = 10 and 20",
+            passed=worst <= self.band,
+            summary=", ".join(f"s = {r} (pool {d} m, H {round(SLAB_HEIGHT / s)}): {e:+.1%}"
+                              for (d, s, r), e in judged.items() if d == 0.5 or quick),
+            figure=Figure("t (s)", "draft / H", series) if quick else Figure(
+                "H (spacings)", "mean draft / (s H) − 1 (%)", series, log_x=True),
+            rows=rows)
 
 
 class NeutralBuoyancy(ValidationCase):

@@ -6,8 +6,8 @@
   column (±5 %), and against Martin & Moyce's (1952) experiment, which every particle and
   grid method leads (its gate took time to open): that lead is a documented offset,
   checked to stay within −5 % … +20 % (docs/sph.md has the refinement table).
-* A 2:1 slab of density ratio s floats at draft s·H (Archimedes; REFERENCES §7.3: the 2:1
-  slab is upright-stable where a cube at s = 0.5 is not).
+
+Archimedes' floating slab is in :mod:`motes.lab.validation.buoyancy`.
 """
 
 from __future__ import annotations
@@ -22,7 +22,7 @@ from motes.lab.validation.case import Figure, Outcome, Series, ValidationCase
 if TYPE_CHECKING:
     from motes.lab.dam_break import FrontCurve
 
-__all__ = ["ArchimedesSlab", "DamBreakMPS", "DamBreakMartinMoyce", "Hydrostatic"]
+__all__ = ["DamBreakMPS", "DamBreakMartinMoyce", "Hydrostatic"]
 
 
 class Hydrostatic(ValidationCase):
@@ -152,53 +152,3 @@ class DamBreakMartinMoyce(ValidationCase):
                   for label, (T, Z) in MARTIN_MOYCE.items()),
                 *(Series.of(f"motes {c.solver} a/{round(0.146 / c.spacing)}", c.T, c.Z)
                   for c in curves)]))
-
-
-class ArchimedesSlab(ValidationCase):
-    """``float-2d``: a 0.2 × 0.1 m slab (10 spacings tall) let go at rest in a 0.5 m pool
-    with its bottom s·H under the still water: it settles at its own equilibrium within a
-    heave period (~0.4 s) and bobs by ±1 % about it; dropped onto the water from above it
-    bobs by ±25 %, which leaves a few seconds' mean ±5 % to chance."""
-
-    name = "archimedes-slab"
-    title = "A floating 2:1 slab settles at the Archimedes draft s·H"
-    reference = "draft = density ratio × height"
-    source = "Archimedes; REFERENCES §7.3 (2:1 slab upright-stable)"
-    band: ClassVar[float] = 0.05
-    """Relative band on the draft averaged over the bobbing (the issue's 5 % at H = 10
-    spacings)."""
-
-    def run(self, quick: bool) -> Outcome:
-        from motes.scene.build import build_scene
-        from motes.scene.load import load_scene
-
-        s, tank, width, height = 0.01, 1.0, 0.2, 0.1
-        ratios = (0.5,) if quick else (0.25, 0.5, 0.75)
-        frames = 90 if quick else 120
-        results, series = [], []
-        for ratio in ratios:
-            centre = 0.5 - ratio * height + height / 2
-            built = build_scene(load_scene("float-2d", (
-                f"bodies[0].density={1000 * ratio}", f"bodies[0].position=[0.5,{centre}]"))
-                .scene)
-            world, slab = built.world, built.world.models["bodies"]
-            area = world.primary.particles.n * s**2  # type: ignore[attr-defined]
-            drafts, times = [], []
-            for _ in range(frames):
-                world.advance_frame()
-                angle = float(slab.orientation[0])  # type: ignore[attr-defined]
-                bottom = (slab.position[0, 1] - height / 2 * abs(np.cos(angle))  # type: ignore[attr-defined]
-                          - width / 2 * abs(np.sin(angle)))
-                # The water level from mass conservation (DFSPH keeps ρ0 to 1e-4), not
-                # from the rough free surface: d = (N s² − W y_b) / (W − w).
-                drafts.append((area - tank * bottom) / (tank - width))
-                times.append(world.t)
-            mean = float(np.mean(drafts[frames // 2:]))
-            results.append((ratio, mean / (ratio * height) - 1.0))
-            series.append(Series.of(f"motes, s = {ratio}", times, np.array(drafts) / height))
-            series.append(Series.of(f"s = {ratio}", [0, times[-1]], [ratio, ratio], "dashed"))
-        worst = max(abs(e) for _, e in results)
-        return Outcome(
-            measured=worst, expected=0.0, tolerance=f"|d/(sH) − 1| ≤ {self.band:.0%}",
-            passed=worst <= self.band, summary=", ".join(f"s = {r}: {e:+.1%}" for r, e in results),
-            figure=Figure("t (s)", "draft / H", series))
