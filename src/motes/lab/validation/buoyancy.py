@@ -39,13 +39,18 @@ def slab_drafts(ratio: float, *, spacing: float = 0.01, depth: float = 0.5,
 
     The draft d is the slab's submerged area over its width w, and the water level comes
     from mass conservation, not from the free surface (whose top row sits a third of a
-    spacing below where the lattice put it): the fluid's area A = M/ρ0 (its mass over its
-    rest density; DFSPH keeps ρ0 to 1e-4, and a particle's area is the fluid's
-    ``lattice_volume``, 0.086 % under spacing² in 2-D, so A is not N·spacing²) and the
-    submerged area fill the tank's width W to a level h. A rectangle of height H tilted by
-    θ with its centre at y_c has its bottom's mid-point at ``y_b = y_c − H cos θ / 2`` and
-    under the level h the area ``w d`` with ``d = (h − y_b)/cos θ``; with ``A + w d = W h``,
-    ``d = (A − W y_b)/(W cos θ − w)``.
+    spacing below where the lattice put it): the fluid's area A = N·spacing² (DFSPH keeps
+    the kernel's density at ρ0 to 1e-4, and a lattice reads ρ0 at its own spacing; the
+    particles' SPH volumes m/ρ0 add up to 0.086 % less, which is the kernel's error, not
+    room the water takes) and the submerged area fill the tank's width W to a level h. A
+    rectangle of height H tilted by θ with its centre at y_c has its bottom's mid-point at
+    ``y_b = y_c − H cos θ / 2`` and under the level h the area ``w d`` with
+    ``d = (h − y_b)/cos θ``; with ``A + w d = W h``, ``d = (A − W y_b)/(W cos θ − w)``.
+    The walls let the water's outer columns sit 0.13 spacing nearer to them than half a
+    spacing, and its bottom row 0.05 spacing nearer (measured in the resting pool): taken
+    half a spacing beyond those particles, the water is wider and its level lower than
+    this one, by 1.7 mm in the 0.5 m pool and 1.1 mm in a 0.25 m one at 1 cm spacing — up
+    to 8 % of the s = 0.25 slab's draft at H = 10 (docs/rigid.md).
 
     Parameters
     ----------
@@ -71,9 +76,7 @@ def slab_drafts(ratio: float, *, spacing: float = 0.01, depth: float = 0.5,
         f"bodies[0].density={1000 * ratio}", f"bodies[0].position=[0.5,{centre}]",
         f"fluid.spacing={spacing}", f"blocks[0].upper=[{TANK_WIDTH},{depth}]")).scene)
     world, slab = built.world, built.world.models["bodies"]
-    fluid = world.primary
-    water = fluid.particles  # type: ignore[attr-defined]
-    area = float(water.mass[:water.n].sum()) / fluid.fluid.rest_density  # type: ignore[attr-defined]
+    area = world.primary.particles.n * spacing**2  # type: ignore[attr-defined]
     times, drafts, tilts = np.empty(frames), np.empty(frames), np.empty(frames)
     for frame in range(frames):
         world.advance_frame()
