@@ -22,10 +22,10 @@ runner = CliRunner()
 LONGEST = ("archimedes-slab", "neutral-buoyancy", "heavy-slab-rests", "soak-in-green-ampt",
            "ponded-darcy", "pond-through-slab", "hanging-chain", "capillary-rise",
            "rigid-tumbling", "rigid-incline", "terminal-velocity")
-"""The quick suite's longest cases (35, 10, 8, 6, 5, 4, 4 and 4 s of its ~85 in one warm
-process, more with their compiles in CI, before the two buoyancy cases were added): CI runs
-the other 17; the whole quick suite is a slow test, and the full suite makes
-docs/validation.md."""
+"""The quick suite's longest cases (archimedes-slab 43 s, neutral-buoyancy 28 s and
+terminal-velocity 21 s of the whole suite's 143 s on 2026-12-21, in one process with its
+compiles): CI runs the other 17; the whole quick suite is a slow test, and the full suite
+makes docs/validation.md."""
 
 CI_GROUPS = {
     "md-and-orders": ("euler-order", "midpoint-order", "rk4-order", "euler-stability",
