@@ -1,10 +1,9 @@
-"""Archimedes for a floating 2-D slab (REFERENCES §7.3: a 2:1 slab is upright-stable): the
-``float-2d`` scene — a box body 0.2 m wide and 0.1 m tall (10 spacings), density ratio s,
-in a pool 0.5 m deep in a 1 m tank — settles with draft s·H, within 5 % (the issue's
-bound), averaged from 2 s to 4 s, in a tank 2 m wide. It is let go at rest at its draft;
-the draft comes from mass conservation (``motes.lab.validation.buoyancy.slab_drafts`` says
-how). A slab twice
-as dense as water sinks and rests on the floor.
+"""Archimedes for a floating 2-D slab (REFERENCES §7.3: a 2:1 slab is upright-stable):
+``float-2d``'s box body, 0.2 m wide and 0.1 m tall (10 spacings), of density ratio s, in
+its 0.5 m pool but in a tank 2 m wide (the scene's is 1 m), settles with draft s·H within
+5 % (the issue's bound), averaged from 2 s to 4 s. It is let go at rest at its draft; the
+draft comes from mass conservation (``motes.lab.validation.buoyancy.slab_drafts`` says how,
+and why the wider tank). A slab twice as dense as water sinks and rests on the floor.
 """
 
 from __future__ import annotations

@@ -1,7 +1,8 @@
 """Archimedes in ``float-2d``: a slab that floats, one that hovers, one that sinks.
 
 * A 2:1 slab of density ratio s floats at draft s·H (Archimedes; REFERENCES §7.3: the 2:1
-  slab is upright-stable where a cube at s = 0.5 is not), at H = 5, 10 and 20 spacings.
+  slab is upright-stable where a cube at s = 0.5 is not): judged in a 2 m tank at H = 10
+  spacings, shown in 1 and 4 m tanks and at H = 5 and 20.
 * A body of the water's own density, let go under water, stays where it is: its weight
   and its buoyancy cancel (Archimedes). The check is its drift from where it was let go
   (the issue's), with the ring of water round it beside it: the pool is at rest since
