@@ -7,7 +7,10 @@ Runs, in one process on the same cores:
 * scipy's ``solve_ivp`` (RK45 with ``max_step = dt``, restarted every step so the plane can
   act between steps, as motes does).
 
-Reports particle-steps per second (median of repeats) and ratios. Usage::
+Reports particle-steps per second (median of repeats) and ratios, and, to say how near the
+machine's limit motes runs, a STREAM-like copy and triad (McCalpin's kernels, Numba, all
+threads, arrays the size of the state) beside the bandwidth of motes' step counted as the
+least any in-place step moves: the state read and written once. Usage::
 
     python benchmarks/bench_particles.py [--particles 1000000] [--steps 10] [--repeats 3]
 """
@@ -104,6 +107,35 @@ def run_scipy(n: int, steps: int) -> float:
     return time.perf_counter() - start
 
 
+def stream_bandwidth(size: int, repeats: int = 10) -> dict[str, float]:
+    """Median GB/s of STREAM's copy (``c = a``: 16 bytes an entry) and triad (``a = b + s c``:
+    24 bytes an entry) over float64 arrays of ``size`` entries."""
+    import numba as nb
+
+    @nb.njit(parallel=True)
+    def copy(a, c):
+        for i in nb.prange(a.shape[0]):
+            c[i] = a[i]
+
+    @nb.njit(parallel=True)
+    def triad(a, b, c, scalar):
+        for i in nb.prange(a.shape[0]):
+            a[i] = b[i] + scalar * c[i]
+
+    a, b, c = np.ones(size), np.full(size, 2.0), np.zeros(size)
+    runs = {"copy": (lambda: copy(a, c), 16), "triad": (lambda: triad(a, b, c, 3.0), 24)}
+    result = {}
+    for name, (kernel, entry_bytes) in runs.items():
+        kernel()  # compile
+        times = []
+        for _ in range(repeats):
+            start = time.perf_counter()
+            kernel()
+            times.append(time.perf_counter() - start)
+        result[name] = entry_bytes * size / statistics.median(times) / 1e9
+    return result
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--particles", type=int, default=1_000_000)
@@ -120,12 +152,16 @@ def main() -> None:
         for name, runner in runners.items():  # interleaved, so noise hits all alike
             times[name].append(runner(n, steps))
     rate = {name: n * steps / statistics.median(values) for name, values in times.items()}
+    stream = stream_bandwidth(6 * n)
+    # The least an in-place step can move: the state (6n float64) read once and written once.
+    motes_bandwidth = 2 * 8 * 6 * n * steps / statistics.median(times["motes rk4"]) / 1e9
     report = {
         "machine": f"{platform.processor() or platform.machine()}, {os.cpu_count()} cores",
         "numba_threads": os.environ.get("NUMBA_NUM_THREADS", str(os.cpu_count())),
         "particles": n, "steps": steps, "repeats": args.repeats,
         "median_seconds": {name: statistics.median(v) for name, v in times.items()},
         "particle_steps_per_second": rate,
+        "stream_gb_per_s": stream, "motes_state_gb_per_s": motes_bandwidth,
         "motes_over": {
             name: rate["motes rk4"] / r for name, r in rate.items() if name != "motes rk4"
         },
@@ -138,6 +174,9 @@ def main() -> None:
     for name in runners:
         ratio = rate["motes rk4"] / rate[name]
         print(f"{name:<18}{statistics.median(times[name]):>10.3f}{rate[name]:>20.3e}{ratio:>10.2f}")
+    print(f"STREAM-like copy {stream['copy']:.1f} GB/s, triad {stream['triad']:.1f} GB/s; "
+          f"motes' step moves its state at {motes_bandwidth:.1f} GB/s "
+          f"({motes_bandwidth / stream['copy']:.0%} of copy)")
 
 
 if __name__ == "__main__":

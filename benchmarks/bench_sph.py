@@ -40,9 +40,11 @@ import json, sys, time
 import pysplishsplash as sph
 base = sph.Exec.SimulatorBase()
 base.init(useGui=False, outputDir=sys.argv[2], sceneFile=sys.argv[1])
+steps = [0]
+base.setTimeStepCB(lambda: steps.__setitem__(0, steps[0] + 1))  # called once a step
 start = time.perf_counter()
 base.run()
-print("WALL", time.perf_counter() - start, flush=True)
+print("WALL", time.perf_counter() - start, "STEPS", steps[0], flush=True)
 import os
 os._exit(0)  # the module crashes in its own teardown
 """
@@ -94,11 +96,10 @@ def splishsplash(method: str, threads: int, duration: float, folder: Path
     env = {**os.environ, "OMP_NUM_THREADS": str(threads), "LD_PRELOAD": GL_DISPATCH}
     out = subprocess.run([sys.executable, "-c", SPLISHSPLASH_RUN, str(scene), str(folder)],
                          capture_output=True, text=True, env=env, check=True).stdout
-    wall = float(re.search(r"WALL (\S+)", out).group(1))  # type: ignore[union-attr]
-    total = float(re.search(r"Time sum: SimStep: (\S+) ms", out).group(1))  # type: ignore[union-attr]
-    mean = float(re.search(r"Average time: SimStep: (\S+) ms", out).group(1))  # type: ignore[union-attr]
+    match = re.search(r"WALL (\S+) STEPS (\d+)", out)
+    assert match is not None, out
     particles = int(re.search(r"Number of fluid particles: (\d+)", out).group(1))  # type: ignore[union-attr]
-    return wall, round(total / mean), particles
+    return float(match.group(1)), int(match.group(2)), particles
 
 
 def motes(scene: str, overrides: list[str], threads: int, duration: float

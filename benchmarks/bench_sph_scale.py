@@ -40,7 +40,8 @@ SIZES = {"59k": (0.0125, 0.0245), "200k": (0.00833, 0.0164)}
 
 
 def splishsplash(radius: float, duration: float, folder: Path, solver: str
-                 ) -> tuple[float, float, int]:
+                 ) -> tuple[float, float, int, int]:
+    """(whole s, loop s, particles, steps) of one SPlisHSPlasH run."""
     data = Path(sys.prefix) / "bin" / "data"
     scene = json.loads((data / "Scenes" / "DamBreakModel.json").read_text())
     scene["RigidBodies"][0]["geometryFile"] = str(data / "models" / "UnitBox.obj")
@@ -58,9 +59,10 @@ def splishsplash(radius: float, duration: float, folder: Path, solver: str
     out = subprocess.run([sys.executable, "-c", SPLISHSPLASH_RUN, str(path), str(folder)],
                          capture_output=True, text=True, env=env, check=True).stdout
     whole = time.perf_counter() - start
-    loop = float(re.search(r"WALL (\S+)", out).group(1))  # type: ignore[union-attr]
+    match = re.search(r"WALL (\S+) STEPS (\d+)", out)
+    assert match is not None, out
     count = int(re.search(r"Number of fluid particles: (\d+)", out).group(1))  # type: ignore[union-attr]
-    return whole, loop, count
+    return whole, float(match.group(1)), count, int(match.group(2))
 
 
 MOTES_SCALE_RUN = MOTES_RUN[:MOTES_RUN.index("# Load every kernel")] + MOTES_RUN[
@@ -69,7 +71,8 @@ MOTES_SCALE_RUN = MOTES_RUN[:MOTES_RUN.index("# Load every kernel")] + MOTES_RUN
 of the Python API waits for (the first steps load the kernels from Numba's cache)."""
 
 
-def motes(spacing: float, duration: float, solver: str) -> tuple[float, float, int]:
+def motes(spacing: float, duration: float, solver: str) -> tuple[float, float, int, int]:
+    """(whole s, loop s, particles, steps) of one motes run."""
     env = {**os.environ, "NUMBA_NUM_THREADS": "2"}
     overrides = [f"fluid.spacing={spacing}", *(MOTES_WCSPH_3D if solver == "wcsph" else [])]
     start = time.perf_counter()
@@ -79,7 +82,7 @@ def motes(spacing: float, duration: float, solver: str) -> tuple[float, float, i
     whole = time.perf_counter() - start
     match = re.search(r"WALL (\S+) STEPS (\d+) N (\d+)", out)
     assert match is not None, out
-    return whole, float(match.group(1)), int(match.group(3))
+    return whole, float(match.group(1)), int(match.group(3)), int(match.group(2))
 
 
 def main() -> None:
@@ -89,9 +92,9 @@ def main() -> None:
     parser.add_argument("--sizes", nargs="+", default=list(SIZES))
     parser.add_argument("--solver", choices=["dfsph", "wcsph"], default="dfsph")
     args = parser.parse_args()
-    print("| particles (SPlisHSPlasH / motes) | SPlisHSPlasH whole s | loop s | motes whole s | "
-          "loop s | motes / SPlisHSPlasH whole | loop |")
-    print("|---|---:|---:|---:|---:|---:|---:|")
+    print("| particles (SPlisHSPlasH / motes) | steps | SPlisHSPlasH whole s | loop s | "
+          "motes whole s | loop s | motes / SPlisHSPlasH whole | loop | per step |")
+    print("|---|---:|---:|---:|---:|---:|---:|---:|---:|")
     for size in args.sizes:
         radius, spacing = SIZES[size]
         anchor, ours = [], []
@@ -101,10 +104,12 @@ def main() -> None:
                 ours.append(motes(spacing, args.duration, args.solver))
         a_whole, a_loop = (statistics.median(r[i] for r in anchor) for i in (0, 1))
         m_whole, m_loop = (statistics.median(r[i] for r in ours) for i in (0, 1))
-        print(f"| {anchor[0][2]:,} / {ours[0][2]:,} | {a_whole:.1f} "
+        a_steps, m_steps = anchor[0][3], ours[0][3]
+        per_step = (m_loop / m_steps) / (a_loop / a_steps)
+        print(f"| {anchor[0][2]:,} / {ours[0][2]:,} | {a_steps} / {m_steps} | {a_whole:.1f} "
               f"({', '.join(f'{r[0]:.1f}' for r in anchor)}) | {a_loop:.1f} | {m_whole:.1f} "
               f"({', '.join(f'{r[0]:.1f}' for r in ours)}) | {m_loop:.1f} | "
-              f"{m_whole / a_whole:.2f} | {m_loop / a_loop:.2f} |", flush=True)
+              f"{m_whole / a_whole:.2f} | {m_loop / a_loop:.2f} | {per_step:.2f} |", flush=True)
 
 
 if __name__ == "__main__":

@@ -19,27 +19,34 @@ CHAIN = (force_kernels.uniform_acceleration_pointwise, force_kernels.linear_drag
 PARAMS, OFFSETS = np.array([0.0, 0.0, -9.81, 0.05]), np.array([0, 3, 4])
 
 
+RK4 = RungeKutta4().tableau
+
+
+def _fresh(*args):
+    """``fused_kernel(*args)`` made anew, not taken from this process's cache."""
+    fused_modules._fused_kernel.cache_clear()
+    return fused_modules.fused_kernel(*args)
+
+
 def _step(kernel, n=3000, d=3):
     rng = np.random.default_rng(4)
     y = np.concatenate([rng.uniform(0, 1, n * d), rng.normal(0, 1, n * d)])
-    tableau = RungeKutta4().tableau
     out = np.empty_like(y)
-    kernel(y, n, 0.0, 1e-3, tableau.a, tableau.b, tableau.c, np.full(n, 0.1), PARAMS, OFFSETS,
-           out)
+    kernel(y, n, 0.0, 1e-3, np.full(n, 0.1), PARAMS, OFFSETS, out)
     return out
 
 
 def test_a_chain_is_written_once_and_equals_its_text_compiled_in_memory(tmp_path, monkeypatch):
     monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path))
-    cached = fused_modules.fused_kernel.__wrapped__(CHAIN, 3)
+    cached = _fresh(RK4, CHAIN, 3)
     written = sorted((tmp_path / "motes-fused").glob("motes_fused_*.py"))
     assert len(written) == 1
     assert "from motes.forces._kernels import linear_drag_pointwise as _force_1" in (
         written[0].read_text())
-    fused_modules.fused_kernel.__wrapped__(CHAIN, 3)  # the same chain again: the same file
+    _fresh(RK4, CHAIN, 3)  # the same chain again: the same file
     assert sorted((tmp_path / "motes-fused").glob("motes_fused_*.py")) == written
     monkeypatch.setattr(fused_modules, "cache_folder", lambda: None)
-    in_memory = fused_modules.fused_kernel.__wrapped__(CHAIN, 3)
+    in_memory = _fresh(RK4, CHAIN, 3)
     assert np.array_equal(_step(cached), _step(in_memory))
 
 
@@ -51,13 +58,11 @@ def test_a_kernel_not_importable_by_name_is_compiled_in_memory(tmp_path, monkeyp
         for k in range(d):
             acc[base + k] -= params[0] * x[base + k]
 
-    kernel = fused_modules.fused_kernel.__wrapped__((pull,), 2)
+    kernel = _fresh(RK4, (pull,), 2)
     assert not list((tmp_path / "motes-fused").glob("*.py"))
     y = np.array([1.0, 2.0, 0.0, 0.0])  # one particle: x = (1, 2), v = 0
     out = np.empty(4)
-    tableau = RungeKutta4().tableau
-    kernel(y, 1, 0.0, 0.1, tableau.a, tableau.b, tableau.c, np.ones(1), np.array([1.0]),
-           np.array([0, 1]), out)
+    kernel(y, 1, 0.0, 0.1, np.ones(1), np.array([1.0]), np.array([0, 1]), out)
     # x'' = −x from rest: x(h) = x₀ cos h, to RK4's O(h⁵).
     assert np.allclose(out[:2], y[:2] * np.cos(0.1), rtol=1e-6, atol=0)
 
@@ -71,11 +76,12 @@ class Listener(event.Listener):
     def on_end(self, ev): compiled.append(ev.data["dispatcher"].py_func.__name__)
 event.register("numba:compile", Listener())
 from motes.forces import _kernels as k
+from motes.ode.tableau import EULER
 from motes.particles.fused_modules import fused_kernel
-kernel = fused_kernel((k.uniform_acceleration_pointwise, k.linear_drag_pointwise), 2)
+kernel = fused_kernel(EULER, (k.uniform_acceleration_pointwise, k.linear_drag_pointwise), 2)
 import numpy as np
-kernel(np.zeros(4), 1, 0.0, 0.1, np.zeros((1, 1)), np.ones(1), np.zeros(1), np.ones(1),
-       np.array([0.0, -9.81, 0.05]), np.array([0, 2, 3]), np.empty(4))
+kernel(np.zeros(4), 1, 0.0, 0.1, np.ones(1), np.array([0.0, -9.81, 0.05]), np.array([0, 2, 3]),
+       np.empty(4))
 print(json.dumps(compiled))
 """
 

@@ -2,7 +2,7 @@
 
 Unary forces (gravity, drag, wind, vortices, noise fields) never look at other
 particles, so a whole explicit Runge–Kutta step can run particle by particle with every
-stage held in cache (:mod:`motes.particles._fused_kernel`). A pointwise force opts in by
+stage held in cache (:mod:`motes.particles.fused_source`). A pointwise force opts in by
 giving, next to its ``accumulate`` method:
 
 * ``pointwise_kernel``: a Numba function, compiled with ``inline="always"``, with the

@@ -1,5 +1,5 @@
 """Compiled helpers of the particle operators (the fused step kernel is
-:mod:`motes.particles._fused_kernel`)."""
+:mod:`motes.particles.fused_source`)."""
 
 from __future__ import annotations
 

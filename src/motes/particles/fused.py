@@ -1,7 +1,7 @@
 """Fused explicit Runge–Kutta steps for particle systems whose forces are all pointwise.
 
 Every stage of every particle runs in one compiled loop while the particle is in cache
-(:mod:`motes.particles._fused_kernel`, built by :func:`motes.particles.fused_modules.fused_kernel`);
+(:mod:`motes.particles.fused_source`, built by :func:`motes.particles.fused_modules.fused_kernel`);
 the result equals the stage-by-stage step to round-off.
 """
 
@@ -60,8 +60,7 @@ def explicit_rk_step(
     if system.fused_plan is None or system.pinned is not None or system.constraints is not None:
         return None
     kernels, params, offsets = system.fused_plan
-    kernel = fused_kernel(kernels, system.particles.dim)
+    kernel = fused_kernel(tableau, kernels, system.particles.dim)
     target = y if system.particles.holds_state(y) else out
-    kernel(y, system.particles.n, t, dt, tableau.a, tableau.b, tableau.c,
-           system.particles.mass, params, offsets, target)
+    kernel(y, system.particles.n, t, dt, system.particles.mass, params, offsets, target)
     return target

@@ -1,12 +1,12 @@
-"""The fused step kernel of one chain of pointwise forces, as a generated module that
-Numba caches on disk.
+"""The fused step kernel of one tableau and chain of pointwise forces, as a generated
+module that Numba caches on disk.
 
-The kernel (:mod:`motes.particles._fused_kernel`) inlines its forces and has the
-dimension compiled in. Built as a closure it was compiled again by every process (2–9 s
-a run: Numba keys a closure's cache entries by objects of the process that made them).
-So each chain gets a module of its own, written once into the cache folder: a header that
-imports the forces' kernels by name and chains them, then the template's text. Numba
-then caches that module's kernel like any other, and later runs load it in milliseconds.
+The kernel (:mod:`motes.particles.fused_source`) inlines its forces and has the tableau
+and the dimension compiled in. Built as a closure it was compiled again by every process
+(2–9 s a run: Numba keys a closure's cache entries by objects of the process that made
+them). So each tableau, chain and dimension gets a module of its own, written once into
+the cache folder; it imports the forces' kernels by name. Numba then caches that module's
+kernel like any other, and later runs load it in milliseconds.
 
 The file's name is a digest of its text, Numba's version and the source files of the
 forces it inlines (with the modules of their package they take helpers from), so changing
@@ -31,13 +31,10 @@ from typing import Any
 
 import numba as nb
 
-from motes.particles import _fused_kernel
+from motes.ode.tableau import ButcherTableau
+from motes.particles.fused_source import kernel_text
 
 __all__ = ["cache_folder", "fused_kernel"]
-
-_TEMPLATE = Path(_fused_kernel.__file__).read_text(encoding="utf-8")
-_BODY = _TEMPLATE[_TEMPLATE.index("\n" + _fused_kernel.TEXT_STARTS + "\n") + 1:]
-
 
 def cache_folder() -> Path | None:
     """Where generated kernel modules are written, created if need be; None if it cannot
@@ -55,18 +52,26 @@ def cache_folder() -> Path | None:
     return folder if os.access(folder, os.W_OK) else None
 
 
-@lru_cache(maxsize=64)
-def fused_kernel(kernels: tuple[Any, ...], dim: int) -> Any:
-    """The step kernel ``(y, n, t, dt, a, b, c, mass, params, offsets, out)`` for the
+def fused_kernel(tableau: ButcherTableau, kernels: tuple[Any, ...], dim: int) -> Any:
+    """The step kernel ``(y, n, t, dt, mass, params, offsets, out)`` of ``tableau`` for the
     pointwise force kernels ``kernels`` (applied in order) in ``dim`` dimensions."""
+    return _fused_kernel(tuple(map(tuple, tableau.a.tolist())), tuple(tableau.b.tolist()),
+                         tuple(tableau.c.tolist()), kernels, dim)
+
+
+@lru_cache(maxsize=64)
+def _fused_kernel(a: tuple[tuple[float, ...], ...], b: tuple[float, ...], c: tuple[float, ...],
+                  kernels: tuple[Any, ...], dim: int) -> Any:
+    """:func:`fused_kernel`, keyed by the tableau's coefficients."""
     imports = [_import_line(kernel, j) for j, kernel in enumerate(kernels)]
     folder = cache_folder()
     if folder is None or None in imports:
-        text = _module_text(len(kernels), dim, cache=False, imports=[])
+        text = kernel_text(a, b, c, dim=dim, forces=len(kernels), cache=False, imports=[])
         namespace: dict[str, Any] = {f"_force_{j}": k for j, k in enumerate(kernels)}
         exec(compile(text, "<motes fused kernel>", "exec"), namespace)
         return namespace["kernel"]
-    text = _module_text(len(kernels), dim, cache=True, imports=[str(i) for i in imports])
+    text = kernel_text(a, b, c, dim=dim, forces=len(kernels), cache=True,
+                       imports=[str(i) for i in imports])
     digest = hashlib.sha256(text.encode())
     digest.update(nb.__version__.encode())
     for path in sorted({p for k in kernels for p in _sources(k.py_func.__module__)}):
@@ -97,17 +102,6 @@ def _import_line(kernel: Any, index: int) -> str | None:
             or getattr(module, name, None) is not kernel):
         return None
     return f"from {module.__name__} import {name} as _force_{index}"
-
-
-def _module_text(forces: int, dim: int, *, cache: bool, imports: list[str]) -> str:
-    """The header (imports, constants, the chain of forces) and the template's body."""
-    calls = [f"    _force_{j}(t, x, v, m, base, d, params[offsets[{j}]:offsets[{j + 1}]], acc)"
-             for j in range(forces)] or ["    return None"]
-    header = ["import numba as nb", "import numpy as np", *imports, "",
-              f"CHUNK = {_fused_kernel.CHUNK}", f"CACHE = {cache}", f"D = {int(dim)}", "", "",
-              '@nb.njit(inline="always")',
-              "def accelerate(t, x, v, m, base, d, params, offsets, acc):", *calls, "", ""]
-    return "\n".join(header) + "\n" + _BODY
 
 
 def _load(folder: Path, name: str, text: str) -> Any:
