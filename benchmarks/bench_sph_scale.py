@@ -13,6 +13,9 @@ does not). Usage::
         [--solver dfsph|wcsph]
 
 ``--solver wcsph`` runs both with bench_sph's WCSPH settings (B = 50 kPa, γ = 7, Δt ≤ 1 ms).
+SPlisHSPlasH's WCSPH step follows the flow speed alone; motes' also keeps Δt ≤ λ_a ·
+spacing / c_s, and ``--acoustic-courant 0.4 0.75`` runs motes once for each λ_a (one row
+each, against the same SPlisHSPlasH runs; 1 ms is λ_a = 0.76 at 59,319 particles).
 """
 
 from __future__ import annotations
@@ -71,10 +74,13 @@ MOTES_SCALE_RUN = MOTES_RUN[:MOTES_RUN.index("# Load every kernel")] + MOTES_RUN
 of the Python API waits for (the first steps load the kernels from Numba's cache)."""
 
 
-def motes(spacing: float, duration: float, solver: str) -> tuple[float, float, int, int]:
+def motes(spacing: float, duration: float, solver: str, acoustic_courant: float | None = None
+          ) -> tuple[float, float, int, int]:
     """(whole s, loop s, particles, steps) of one motes run."""
     env = {**os.environ, "NUMBA_NUM_THREADS": "2"}
     overrides = [f"fluid.spacing={spacing}", *(MOTES_WCSPH_3D if solver == "wcsph" else [])]
+    if acoustic_courant is not None:
+        overrides.append(f"fluid.acoustic_courant={acoustic_courant}")
     start = time.perf_counter()
     out = subprocess.run([sys.executable, "-c", MOTES_SCALE_RUN, "dam-break-3d", str(duration),
                           *overrides], capture_output=True, text=True, env=env,
@@ -91,26 +97,32 @@ def main() -> None:
     parser.add_argument("--duration", type=float, default=0.4)
     parser.add_argument("--sizes", nargs="+", default=list(SIZES))
     parser.add_argument("--solver", choices=["dfsph", "wcsph"], default="dfsph")
+    parser.add_argument("--acoustic-courant", type=float, nargs="+", default=[None])
     args = parser.parse_args()
     print("| particles (SPlisHSPlasH / motes) | steps | SPlisHSPlasH whole s | loop s | "
           "motes whole s | loop s | motes / SPlisHSPlasH whole | loop | per step |")
     print("|---|---:|---:|---:|---:|---:|---:|---:|---:|")
     for size in args.sizes:
         radius, spacing = SIZES[size]
-        anchor, ours = [], []
+        anchor: list[tuple[float, float, int, int]] = []
+        ours: dict[float | None, list[tuple[float, float, int, int]]] = {
+            lam: [] for lam in args.acoustic_courant}
         with tempfile.TemporaryDirectory() as tmp:
             for _ in range(args.repeats):
                 anchor.append(splishsplash(radius, args.duration, Path(tmp), args.solver))
-                ours.append(motes(spacing, args.duration, args.solver))
+                for lam, runs in ours.items():
+                    runs.append(motes(spacing, args.duration, args.solver, lam))
         a_whole, a_loop = (statistics.median(r[i] for r in anchor) for i in (0, 1))
-        m_whole, m_loop = (statistics.median(r[i] for r in ours) for i in (0, 1))
-        a_steps, m_steps = anchor[0][3], ours[0][3]
-        per_step = (m_loop / m_steps) / (a_loop / a_steps)
-        print(f"| {anchor[0][2]:,} / {ours[0][2]:,} | {a_steps} / {m_steps} | {a_whole:.1f} "
-              f"({', '.join(f'{r[0]:.1f}' for r in anchor)}) | {a_loop:.1f} | {m_whole:.1f} "
-              f"({', '.join(f'{r[0]:.1f}' for r in ours)}) | {m_loop:.1f} | "
-              f"{m_whole / a_whole:.2f} | {m_loop / a_loop:.2f} | {per_step:.2f} |", flush=True)
-
+        for lam, runs in ours.items():
+            m_whole, m_loop = (statistics.median(r[i] for r in runs) for i in (0, 1))
+            a_steps, m_steps = anchor[0][3], runs[0][3]
+            per_step = (m_loop / m_steps) / (a_loop / a_steps)
+            label = "" if lam is None else f" (λ_a = {lam})"
+            print(f"| {anchor[0][2]:,} / {runs[0][2]:,}{label} | {a_steps} / {m_steps} | "
+                  f"{a_whole:.1f} ({', '.join(f'{r[0]:.1f}' for r in anchor)}) | {a_loop:.1f} | "
+                  f"{m_whole:.1f} ({', '.join(f'{r[0]:.1f}' for r in runs)}) | {m_loop:.1f} | "
+                  f"{m_whole / a_whole:.2f} | {m_loop / a_loop:.2f} | {per_step:.2f} |",
+                  flush=True)
 
 if __name__ == "__main__":
     main()

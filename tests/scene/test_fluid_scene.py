@@ -58,3 +58,28 @@ def test_cross_field_errors_name_their_key_and_line(change, key):
     loc = tuple(int(p) if p.isdigit() else p for p in
                 path.replace("[", ".").replace("]", "").split("."))
     assert message.startswith(f"db.toml:{locate(text, loc)}: {key}"), message
+
+
+def test_wcsph_acoustic_step_limit_is_a_key_that_moves_the_front_by_less_than_a_spacing():
+    from motes.scene.build import build_scene
+
+    def run(courant):
+        world = build_scene(load_scene("dam-break-2d", (
+            SMALL[0], "simulation.frames=12", "fluid.solver=wcsph",
+            f"fluid.acoustic_courant={courant}")).scene).world
+        pressure = world.primary.stepper.pressure
+        assert pressure.max_step(0.0146) == pytest.approx(courant * 0.0146
+                                                          / pressure.sound_speed)
+        for _ in range(12):
+            world.advance_frame()
+        # The front of the surge's body: the fifth particle from the tip (the lone tip
+        # particles run ahead of it by up to a spacing, step rule or not).
+        return world.steps, np.sort(world.primary.particles.position[:, 0])[-5]
+
+    (safe_steps, safe_front), (long_steps, long_front) = run(0.4), run(0.75)
+    assert long_steps < 0.7 * safe_steps  # the acoustic limit was the one that bound
+    # SPlisHSPlasH's WCSPH has no acoustic limit; 0.75 is its 1 ms step at 59,319 particles
+    # (docs/benchmarks.md). A spacing is the resolution of the front.
+    assert abs(long_front - safe_front) < 0.0146
+    with pytest.raises(ValueError, match="acoustic_courant"):
+        load_scene("dam-break-2d", ("fluid.acoustic_courant=1.5",))

@@ -82,7 +82,7 @@ def _solver(scene: FluidScene, gravity: NDArray[np.float64],
                       for spec, block in zip(scene.blocks, blocks, strict=True)], default=0.0)
         fall = math.sqrt(2.0 * max(float(np.linalg.norm(gravity)), 1e-9) * height)
         sound_speed = 10.0 * max([fall, *(inflow.speed for inflow in scene.inflows)])
-    return WCSPH(sound_speed=sound_speed)
+    return WCSPH(sound_speed=sound_speed, courant=settings.acoustic_courant)
 
 
 @dataclass(frozen=True)

@@ -49,6 +49,8 @@ class FluidSettings(Strict):
     """Akinci et al. 2013's surface tension coefficient γ (cohesion + curvature; 0: none)."""
     sound_speed: Positive | None = None
     """WCSPH's c_s, m/s; default 10 √(2 g H) for the tallest fluid block."""
+    acoustic_courant: Annotated[float, Field(gt=0.0, le=1.0)] = 0.4
+    """WCSPH: λ of the acoustic step limit Δt ≤ λ · spacing / c_s (SPlisHSPlasH has none)."""
     density_tolerance: Positive = 1e-4
     """DFSPH: mean density error ending the constant-density solve."""
     divergence_tolerance: Positive = 1e-3
