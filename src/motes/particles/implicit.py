@@ -41,6 +41,36 @@ def _inertia(particles: Any) -> sp.csr_matrix:
     return (matrix + extra).tocsr()
 
 
+def _plus(total: sp.csr_matrix | None, term: sp.csr_matrix) -> sp.csr_matrix:
+    """``total + term``, keeping the other's pattern where one has no entries (gravity's
+    Jacobians are zero: adding them would give the springs' a pattern of its own)."""
+    if total is None or total.nnz == 0:
+        return term
+    return total if term.nnz == 0 else total + term
+
+
+def _system_matrix(inertia: sp.csr_matrix, damping: sp.csr_matrix | None,
+                   stiffness: sp.csr_matrix | None, h: float) -> sp.csr_matrix:
+    """``A = M − h D − h² K`` as CSR. Where D and K share their pattern (a force's
+    Jacobians on one :class:`~motes.forces.jacobians.BlockPattern`) their entries are
+    combined directly: SciPy's sparse sums merge the patterns entry by entry, ~4 ms each
+    for a 100 × 100 cloth."""
+    import scipy.sparse as sp
+    if (damping is not None and stiffness is not None and damping.has_sorted_indices
+            and stiffness.has_sorted_indices and np.array_equal(damping.indptr, stiffness.indptr)
+            and np.array_equal(damping.indices, stiffness.indices)):
+        data = -h * damping.data - (h * h) * stiffness.data
+        forces = sp.csr_matrix((data, stiffness.indices, stiffness.indptr),
+                               shape=stiffness.shape)
+        return (inertia + forces).tocsr()
+    matrix = inertia
+    if damping is not None:
+        matrix = matrix - h * damping
+    if stiffness is not None:
+        matrix = matrix - (h * h) * stiffness
+    return matrix.tocsr()
+
+
 def implicit_euler_step(system: ParticleSystem, t: float, y: NDArray[np.float64], dt: float,
                         out: NDArray[np.float64], tolerance: float,
                         guess: NDArray[np.float64] | None = None,
@@ -79,8 +109,7 @@ def implicit_euler_step(system: ParticleSystem, t: float, y: NDArray[np.float64]
         largest = max(largest, float(np.linalg.norm(single)))
         if isinstance(force, DifferentiableForce):
             k, c = force.jacobians(ctx, definite=True)
-            stiffness = k if stiffness is None else stiffness + k
-            damping = c if damping is None else damping + c
+            stiffness, damping = _plus(stiffness, k), _plus(damping, c)
         else:
             others.append(force)
             base += single
@@ -128,12 +157,7 @@ def implicit_euler_step(system: ParticleSystem, t: float, y: NDArray[np.float64]
     preconditioner = None
     if not others:
         # Every force has a Jacobian: assemble A once and let the compiled CG run.
-        matrix = inertia
-        if damping is not None:
-            matrix = matrix - dt * damping
-        if stiffness is not None:
-            matrix = matrix - (dt * dt) * stiffness
-        operator = matrix.tocsr()
+        operator = _system_matrix(inertia, damping, stiffness, dt)
         if factor is not None:
             preconditioner = factor.preconditioner(operator, free)
     solve = filtered_cg(operator, rhs, free=free, diagonal=diagonal, tolerance=tolerance,
