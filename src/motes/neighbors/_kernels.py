@@ -199,8 +199,9 @@ def neighbour_cells(cells, periodic, reach, box):
 
 
 @nb.njit(parallel=True, fastmath=True, cache=True)
-def build_rows_by_cell(sorted_position, offsets, order, table, shifts, radius, capacity):
-    """One pass over home cells into fixed rows; returns (counts (n+1,), rows (n·capacity,)).
+def build_rows_by_cell(sorted_position, offsets, order, table, shifts, radius, capacity, rows):
+    """One pass over home cells into fixed rows ``rows`` (≥ n·capacity, its first n·capacity
+    entries overwritten where lists reach); returns (counts (n+1,), rows).
 
     Each home cell copies its candidates — the atoms of its stencil cells, shifted to
     their periodic images — into one contiguous buffer; each of its atoms then marks the
@@ -213,7 +214,6 @@ def build_rows_by_cell(sorted_position, offsets, order, table, shifts, radius, c
     dim = sorted_position.shape[1]
     radius_sq = radius * radius
     counts = np.zeros(n + 1, dtype=np.int64)
-    rows = np.empty(n * capacity, dtype=np.int64)
     cells = offsets.shape[0] - 1
     fullest = 0
     for cell in range(cells):

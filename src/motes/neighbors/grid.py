@@ -170,6 +170,8 @@ class NeighborSearch:
     _built_with: int = field(default=0, repr=False)
     _tables: tuple[Any, Any] = field(default=(None, None), repr=False)
     _geometry: tuple[Any, Any] = field(default=(None, None), repr=False)
+    _rows: NDArray[np.int64] = field(default_factory=lambda: np.empty(0, dtype=np.int64),
+                                     repr=False)
 
     def __post_init__(self) -> None:
         if self.skin < 0:
@@ -308,9 +310,14 @@ class NeighborSearch:
                 and not np.any(periodic & (cells < width)))
         lists, longest = None, -1
         if fast:
-            # Positions in cell order, so every candidate cell is a contiguous block.
+            # Positions in cell order, so every candidate cell is a contiguous block. The
+            # rows are kept from build to build: a fresh 72 MB for 195,112 SPH particles
+            # was first touched by both threads at once, 50 of a build's 120 ms.
+            if self._rows.shape[0] < n * self._capacity:
+                self._rows = np.empty(n * self._capacity, dtype=np.int64)
             counts, rows = _kernels.build_rows_by_cell(position[order], offsets, order, table,
-                                                       shifts, radius, self._capacity)
+                                                       shifts, radius, self._capacity,
+                                                       self._rows)
             longest = int(counts.max())
             if longest <= self._capacity:
                 lists = _kernels.compact_rows(counts, rows, self._capacity)

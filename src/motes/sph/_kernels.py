@@ -322,10 +322,15 @@ def _scan_static(i, position, n_fluid, samples, order, offsets, lower, cell, dim
 
 @nb.njit(parallel=True, fastmath=True, cache=True)
 def merge_static_neighbours(position, n_fluid, fluid_starts, fluid_indices, samples, order,
-                            offsets, lower, cell, dims, radius):
+                            offsets, lower, cell, dims, radius, storage):
     """CSR lists of each fluid particle: its fluid neighbours, then the static samples
     within ``radius`` (numbered ``n_fluid + sample``). Cells of the static grid are at least
-    ``radius`` wide, so the 3^d block around a particle's cell holds every candidate."""
+    ``radius`` wide, so the 3^d block around a particle's cell holds every candidate.
+
+    Returns ``(starts, indices, storage)``: ``indices`` is the head of ``storage``, which is
+    the one given where it is long enough and else a new one with 10 % to spare (kept by
+    the caller for the next step: a fresh array each step is first touched by every
+    thread at once)."""
     radius_sq = radius * radius
     counts = np.zeros(n_fluid + 1, dtype=np.int64)
     none = np.empty(0, dtype=np.int64)
@@ -334,7 +339,10 @@ def merge_static_neighbours(position, n_fluid, fluid_starts, fluid_indices, samp
             i, position, n_fluid, samples, order, offsets, lower, cell, dims, radius_sq,
             none, 0, False)
     starts = np.cumsum(counts)
-    indices = np.empty(starts[-1], dtype=np.int64)
+    total = starts[-1]
+    if storage.shape[0] < total:
+        storage = np.empty(total + total // 10, dtype=np.int64)
+    indices = storage[:total]
     for i in nb.prange(n_fluid):
         slot = starts[i]
         for q in range(fluid_starts[i], fluid_starts[i + 1]):
@@ -342,7 +350,7 @@ def merge_static_neighbours(position, n_fluid, fluid_starts, fluid_indices, samp
             slot += 1
         _scan_static(i, position, n_fluid, samples, order, offsets, lower, cell, dims,
                      radius_sq, indices, slot, True)
-    return starts, indices
+    return starts, indices, storage
 
 
 @nb.njit(fastmath=True, cache=True)

@@ -112,6 +112,10 @@ class SPHFluid:
     every step), handed to the pressure solver with the neighbourhood."""
     _volume: NDArray[np.float64] = field(init=False, repr=False)
     _gradients: NDArray[np.float64] | None = field(init=False, repr=False, default=None)
+    _gradient_buffer: NDArray[np.float64] = field(init=False, repr=False,
+                                                  default_factory=lambda: np.zeros((0, 3)))
+    _index_buffer: NDArray[np.int64] = field(
+        init=False, repr=False, default_factory=lambda: np.zeros(0, dtype=np.int64))
     _grid_lower: NDArray[np.float64] = field(init=False, repr=False)
     _grid_dims: NDArray[np.int64] = field(init=False, repr=False)
     _grid_order: NDArray[np.int64] = field(init=False, repr=False)
@@ -265,12 +269,19 @@ class SPHFluid:
         self.mass = mass
         self._gradients = None
         fluid = self._search.build(np.ascontiguousarray(position), self.support)
-        starts, indices = _kernels.merge_static_neighbours(
+        starts, indices, self._index_buffer = _kernels.merge_static_neighbours(
             self.position, n, fluid.starts, fluid.indices, self._boundary, self._grid_order,
-            self._grid_offsets, self._grid_lower, self.support, self._grid_dims, self.support)
+            self._grid_offsets, self._grid_lower, self.support, self._grid_dims, self.support,
+            self._index_buffer)
         self.lists = NeighborList(starts=starts, indices=indices, radius=self.support)
         self.density = np.empty(n)
-        self._gradients = np.empty((indices.shape[0], 3))
+        # The pairs' gradients (and, above, their indices) in buffers kept from step to
+        # step and grown as needed: 160 MB for 195,112 particles, fresh each step, was first
+        # touched by both threads at once (a third of the step). The last step's
+        # neighbourhood is not read once this one exists.
+        if self._gradient_buffer.shape[0] < indices.shape[0]:
+            self._gradient_buffer = np.empty((int(1.1 * indices.shape[0]), 3))
+        self._gradients = self._gradient_buffer[: indices.shape[0]]
         _kernels.densities_and_gradients(self.position, mass, self._volume, n, starts, indices,
                                          self.support, self.sigma, self.rest_density,
                                          self.density, self._gradients)
