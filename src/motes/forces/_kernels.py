@@ -8,6 +8,7 @@ import numba as nb
 import numpy as np
 from numpy.typing import NDArray
 
+from motes.forces._cosine import cosine
 from motes.neighbors.images import image_lengths, nearest
 
 
@@ -112,7 +113,7 @@ def _flow(t, x0, x1, x2, dim, params):
         base = 2 + 8 * m
         phase = (params[base] * x0 + params[base + 1] * x1 + params[base + 2] * x2
                  + params[base + 6] + params[base + 7] * t)
-        c = np.cos(phase)
+        c = cosine(phase)
         u0 += c * params[base + 3]
         u1 += c * params[base + 4]
         u2 += c * params[base + 5]
@@ -132,16 +133,61 @@ def curl_noise_pointwise(t, x, v, m, base, d, params, acc):
 
 
 @nb.njit(parallel=True, cache=True)
+def add_buoyancy(age, lifetime, mass, lift, cooling, out):
+    """``out += m (clip(1 − age/lifetime, 0, 1))^cooling · lift`` row by row (N): the
+    arithmetic of ``Buoyancy``'s NumPy form, in one pass."""
+    for i in nb.prange(out.shape[0]):
+        heat = min(max(1.0 - age[i] / lifetime[i], 0.0), 1.0)
+        weight = mass[i] * heat**cooling
+        for k in range(out.shape[1]):
+            out[i, k] += weight * lift[k]
+
+
+_FLOW_CHUNK = 1024
+"""Particles per task of :func:`add_curl_noise`: its flow sums stay in L1."""
+
+
+@nb.njit(parallel=True, cache=True)
 def add_curl_noise(t, position, velocity, mass, params, out):
-    """Array form of :func:`curl_noise_pointwise`, forces (N) into ``out``."""
+    """Array form of :func:`curl_noise_pointwise`, forces (N) into ``out``.
+
+    The modes are the outer loop and a chunk's particles the inner one, so the inner loop
+    (a phase, :func:`~motes.forces._cosine.cosine`, three sums) vectorises; each
+    particle's sums take the modes in :func:`_flow`'s order, with the same bits.
+    """
     n, d = position.shape
-    for i in nb.prange(n):
-        x2 = position[i, 2] if d == 3 else 0.0
-        u0, u1, u2 = _flow(t, position[i, 0], position[i, 1], x2, d, params)
-        out[i, 0] += params[0] * (u0 - velocity[i, 0])
-        out[i, 1] += params[0] * (u1 - velocity[i, 1])
-        if d == 3:
-            out[i, 2] += params[0] * (u2 - velocity[i, 2])
+    modes = int(params[1])
+    for chunk in nb.prange((n + _FLOW_CHUNK - 1) // _FLOW_CHUNK):
+        first = chunk * _FLOW_CHUNK
+        count = min(n, first + _FLOW_CHUNK) - first
+        u0 = np.zeros(count)
+        u1 = np.zeros(count)
+        u2 = np.zeros(count)
+        # The chunk's coordinates as contiguous columns (z = 0 in 2-D): unit-stride loads.
+        x0 = np.empty(count)
+        x1 = np.empty(count)
+        x2 = np.zeros(count)
+        for q in range(count):
+            x0[q] = position[first + q, 0]
+            x1[q] = position[first + q, 1]
+            if d == 3:
+                x2[q] = position[first + q, 2]
+        for m in range(modes):
+            base = 2 + 8 * m
+            k0, k1, k2 = params[base], params[base + 1], params[base + 2]
+            a0, a1, a2 = params[base + 3], params[base + 4], params[base + 5]
+            phi, omega = params[base + 6], params[base + 7]
+            for q in range(count):
+                c = cosine(k0 * x0[q] + k1 * x1[q] + k2 * x2[q] + phi + omega * t)
+                u0[q] += c * a0
+                u1[q] += c * a1
+                u2[q] += c * a2
+        for q in range(count):
+            i = first + q
+            out[i, 0] += params[0] * (u0[q] - velocity[i, 0])
+            out[i, 1] += params[0] * (u1[q] - velocity[i, 1])
+            if d == 3:
+                out[i, 2] += params[0] * (u2[q] - velocity[i, 2])
 
 
 @nb.njit(cache=True, inline="always")
