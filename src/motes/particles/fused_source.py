@@ -50,7 +50,7 @@ def kernel_text(a: Sequence[Sequence[float]], b: Sequence[float], c: Sequence[fl
              for j in range(forces)] or ["    return None"]
     stages = len(b)
     lines = ["import numba as nb", "import numpy as np", *imports, "",
-             f"CHUNK = {CHUNK}", f"D = {int(dim)}", "", "",
+             f"CHUNK = {CHUNK}", f"D = {int(dim)}", f"STAGES = {len(b)}", "", "",
              '@nb.njit(inline="always")',
              "def accelerate(t, x, v, m, base, d, params, offsets, acc):", *calls, "", "",
              f'@nb.njit(parallel=True, fastmath=True, error_model="numpy", cache={cache})',
@@ -62,21 +62,26 @@ def kernel_text(a: Sequence[Sequence[float]], b: Sequence[float], c: Sequence[fl
              "        count = min(n, first + CHUNK) - first",
              "        # A chunk's positions and velocities are contiguous runs of y.",
              "        offset, length = first * D, count * D",
-             "        xs = np.empty(length)  # the stage position"]
-    lines += [f"        kx{i} = np.empty(length)\n        kv{i} = np.empty(length)"
-              for i in range(stages)]
+             "        xs = np.empty(length)  # the stage position",
+             "        kx = np.empty((STAGES, length))  # the stage velocities",
+             "        kv = np.empty((STAGES, length))  # the stage accelerations",
+             "        for s in range(STAGES):",
+             "            vs, acc = kx[s], kv[s]",
+             "            time = t"]
     for i in range(stages):
-        x_sum = _weighted(a[i][:i], "kx")
-        v_sum = _weighted(a[i][:i], "kv")
-        lines += ["        for q in range(length):",
-                  f"            xs[q] = y[offset + q]{x_sum}",
-                  f"            kx{i}[q] = y[size + offset + q]{v_sum}",
-                  f"            kv{i}[q] = 0.0",
-                  f"        time = t + {float(c[i])!r} * dt",
-                  "        for p in range(count):",
-                  f"            accelerate(time, xs, kx{i}, mass[first + p], p * D, D, params, "
-                  f"offsets, kv{i})"]
-    lines += ["        for q in range(length):",
+        # Each stage's state from the earlier stages, its weights as literals; the forces
+        # below are inlined once, for every stage (written out per stage, a chain of
+        # twelve curl-noise modes took 18 s longer to compile).
+        lines += [f"            {'if' if i == 0 else 'elif'} s == {i}:",
+                  f"                time = t + {float(c[i])!r} * dt",
+                  "                for q in range(length):",
+                  f"                    xs[q] = y[offset + q]{_weighted(a[i][:i], 'kx')}",
+                  f"                    vs[q] = y[size + offset + q]{_weighted(a[i][:i], 'kv')}",
+                  "                    acc[q] = 0.0"]
+    lines += ["            for p in range(count):",
+              "                accelerate(time, xs, vs, mass[first + p], p * D, D, params, "
+              "offsets, acc)",
+              "        for q in range(length):",
               f"            out[offset + q] = y[offset + q]{_weighted(b, 'kx')}",
               f"            out[size + offset + q] = y[size + offset + q]{_weighted(b, 'kv')}",
               ""]
@@ -84,6 +89,6 @@ def kernel_text(a: Sequence[Sequence[float]], b: Sequence[float], c: Sequence[fl
 
 
 def _weighted(weights: Sequence[float], name: str) -> str:
-    """`` + dt * (w_0 * name0[q] + …)`` over the weights that are not zero, or ``""``."""
-    terms = [f"{float(w)!r} * {name}{j}[q]" for j, w in enumerate(weights) if w != 0.0]
+    """`` + dt * (w_0 * name[0, q] + …)`` over the weights that are not zero, or ``""``."""
+    terms = [f"{float(w)!r} * {name}[{j}, q]" for j, w in enumerate(weights) if w != 0.0]
     return f" + dt * ({' + '.join(terms)})" if terms else ""

@@ -1,10 +1,9 @@
 """Numba kernels of the SPH fluid: gathers per fluid particle over fluid and boundary neighbours.
 
-Arrays are (n, 3) (z = 0 in 2-D). Neighbour lists come from one search over the fluid
-particles followed by the boundary samples: indices ``≥ n_fluid`` are boundary samples, at
-rest. The cubic spline kernel (support h) is inlined: ``W = σ/h^d f(q)``, see
-motes.sph.kernels. Volumes: ``V_j = m_j/ρ0`` for fluid, ``V_b`` (Akinci et al. 2012) for
-boundary samples.
+Arrays are (n, 3) (z = 0 in 2-D). Neighbour lists run over the fluid particles, then the
+boundary samples: indices ``≥ n_fluid`` are samples. The cubic spline kernel (support h) is
+inlined: ``W = σ/h^d f(q)``, see motes.sph.kernels. Volumes: ``V_j = m_j/ρ0`` for fluid,
+``V_b`` (Akinci et al. 2012) for boundary samples.
 """
 
 from __future__ import annotations
@@ -323,14 +322,10 @@ def _scan_static(i, position, n_fluid, samples, order, offsets, lower, cell, dim
 @nb.njit(parallel=True, fastmath=True, cache=True)
 def merge_static_neighbours(position, n_fluid, fluid_starts, fluid_indices, samples, order,
                             offsets, lower, cell, dims, radius, storage):
-    """CSR lists of each fluid particle: its fluid neighbours, then the static samples
-    within ``radius`` (numbered ``n_fluid + sample``). Cells of the static grid are at least
-    ``radius`` wide, so the 3^d block around a particle's cell holds every candidate.
-
-    Returns ``(starts, indices, storage)``: ``indices`` is the head of ``storage``, which is
-    the one given where it is long enough and else a new one with 10 % to spare (kept by
-    the caller for the next step: a fresh array each step is first touched by every
-    thread at once)."""
+    """CSR ``(starts, indices)`` of each fluid particle — its fluid neighbours, then the
+    static samples within ``radius`` (as ``n_fluid + sample``; static cells are ≥ radius
+    wide) — and ``storage``, which ``indices`` heads: the one given if long enough, else
+    a new one with 10 % to spare, for the caller to pass next step."""
     radius_sq = radius * radius
     counts = np.zeros(n_fluid + 1, dtype=np.int64)
     none = np.empty(0, dtype=np.int64)
@@ -339,10 +334,9 @@ def merge_static_neighbours(position, n_fluid, fluid_starts, fluid_indices, samp
             i, position, n_fluid, samples, order, offsets, lower, cell, dims, radius_sq,
             none, 0, False)
     starts = np.cumsum(counts)
-    total = starts[-1]
-    if storage.shape[0] < total:
-        storage = np.empty(total + total // 10, dtype=np.int64)
-    indices = storage[:total]
+    if storage.shape[0] < starts[-1]:
+        storage = np.empty(starts[-1] + starts[-1] // 10, dtype=np.int64)
+    indices = storage[: starts[-1]]
     for i in nb.prange(n_fluid):
         slot = starts[i]
         for q in range(fluid_starts[i], fluid_starts[i + 1]):
