@@ -13,8 +13,8 @@ for 10⁶ particles against ~16 ms (``benchmarks/bench_particles.py``).
 :mod:`motes.particles.fused_modules` writes the text to a file that Numba caches.
 
 Symbols (Hairer, Nørsett & Wanner, *Solving ODEs I*, §II.1): the state ``y = [x, v]`` of
-``n`` particles, ``k_i = [ẋ_i, v̇_i]`` the stage derivatives — ``kx{i}`` the stage
-velocity, ``kv{i}`` the acceleration — and ``h`` the step, ``dt`` in the code.
+``n`` particles, ``k_i = [ẋ_i, v̇_i]`` the stage derivatives — ``kx[i]`` the stage
+velocity, ``kv[i]`` the acceleration — and ``h`` the step, ``dt`` in the code.
 """
 
 from __future__ import annotations
