@@ -1,8 +1,9 @@
-"""Numba kernel of :mod:`motes.state`: removing particles in place."""
+"""Numba kernels of :mod:`motes.state`: removing particles in place."""
 
 from __future__ import annotations
 
 import numba as nb
+import numpy as np
 
 
 @nb.njit(cache=True)
@@ -21,3 +22,13 @@ def compact_rows(source, alive, target):
                 target[kept, k] = source[i, k]
             kept += 1
     return kept
+
+
+@nb.njit(parallel=True, cache=True)
+def compact_each_in_place(arrays, alive):
+    """:func:`compact_rows` of every array of ``arrays`` (a typed list of (n, w) float64
+    arrays) into itself, the arrays shared among the threads: each is one serial pass,
+    and the passes are independent."""
+    for j in nb.prange(len(arrays)):
+        array = arrays[np.int64(j)]  # prange counts in uint64; a typed list wants int64
+        compact_rows(array, alive, array)
