@@ -138,7 +138,8 @@ def add_buoyancy(age, lifetime, mass, lift, cooling, out):
     arithmetic of ``Buoyancy``'s NumPy form, in one pass."""
     for i in nb.prange(out.shape[0]):
         heat = min(max(1.0 - age[i] / lifetime[i], 0.0), 1.0)
-        weight = mass[i] * heat**cooling
+        # pow(h, 1) is h exactly (C99 F.9.4.4), and pow costs most of the pass.
+        weight = mass[i] * (heat if cooling == 1.0 else heat**cooling)
         for k in range(out.shape[1]):
             out[i, k] += weight * lift[k]
 

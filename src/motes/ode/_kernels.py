@@ -74,12 +74,24 @@ def _all_finite(values: NDArray[np.float64]) -> bool:
 
 
 
+def _symplectic_euler(y: NDArray[np.float64], derivative: NDArray[np.float64], half: int,
+                      dt: float, out: NDArray[np.float64]) -> None:
+    # v₁ = v₀ + Δt a, then x₁ = x₀ + Δt v₁, per entry: NumPy's four passes' arithmetic.
+    for i in nb.prange(half):
+        velocity = y[half + i] + derivative[half + i] * dt
+        out[half + i] = velocity
+        out[i] = y[i] + velocity * dt
+
+
 lincomb_serial = nb.njit(cache=True, error_model="numpy")(_lincomb)
 lincomb_parallel = nb.njit(parallel=True, cache=True, error_model="numpy")(_lincomb)
 error_norm_serial = nb.njit(cache=True, error_model="numpy")(_error_norm)
 error_norm_parallel = nb.njit(parallel=True, cache=True, error_model="numpy")(_error_norm)
 all_finite_serial = nb.njit(cache=True, error_model="numpy")(_all_finite)
 all_finite_parallel = nb.njit(parallel=True, cache=True, error_model="numpy")(_all_finite)
+symplectic_euler_serial = nb.njit(cache=True, error_model="numpy")(_symplectic_euler)
+symplectic_euler_parallel = nb.njit(parallel=True, cache=True,
+                                    error_model="numpy")(_symplectic_euler)
 
 
 def lincomb(
@@ -113,3 +125,13 @@ def all_finite(values: NDArray[np.float64]) -> bool:
     """Whether every entry of the 1-D array is finite."""
     kernel = all_finite_parallel if values.shape[0] >= PARALLEL_THRESHOLD else all_finite_serial
     return bool(kernel(values))
+
+
+def symplectic_euler(y: NDArray[np.float64], derivative: NDArray[np.float64], dt: float,
+                     out: NDArray[np.float64]) -> None:
+    """``out = [x + Δt v₁, v₁]`` with ``v₁ = v + Δt a`` for ``y = [x, v]`` and ``derivative
+    = [·, a]``, 1-D arrays of even length, in one pass."""
+    half = y.shape[0] // 2
+    kernel = (symplectic_euler_parallel if y.shape[0] >= PARALLEL_THRESHOLD
+              else symplectic_euler_serial)
+    kernel(y, derivative, half, dt, out)

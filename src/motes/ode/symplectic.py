@@ -12,6 +12,7 @@ from typing import Any, ClassVar
 import numpy as np
 from numpy.typing import NDArray
 
+from motes.ode import _kernels
 from motes.ode.base import OdeSystem, StepInfo, Stepper
 
 __all__ = ["SymplecticEuler", "VelocityVerlet"]
@@ -45,17 +46,13 @@ class SymplecticEuler(Stepper):
     def step(
         self, system: OdeSystem, t: float, y: NDArray[np.float64], dt: float
     ) -> tuple[NDArray[np.float64], StepInfo]:
-        half = _halves(y, self.name)
+        _halves(y, self.name)  # an even length, or a clear error
         if self._out.shape != y.shape:
             self._derivative = np.empty_like(y)
             self._out = np.empty_like(y)
         system.derivative(t, y, self._derivative)
-        out = self._out
-        np.multiply(self._derivative[half:], dt, out=out[half:])
-        out[half:] += y[half:]
-        np.multiply(out[half:], dt, out=out[:half])
-        out[:half] += y[:half]
-        return out, StepInfo(accepted=True, nfev=1)
+        _kernels.symplectic_euler(y, self._derivative, dt, self._out)
+        return self._out, StepInfo(accepted=True, nfev=1)
 
 
 class VelocityVerlet(Stepper):
