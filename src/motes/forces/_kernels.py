@@ -103,6 +103,14 @@ def linear_drag_pointwise(t, x, v, m, base, d, params, acc):
 
 
 @nb.njit(cache=True, inline="always")
+def _mode_cosine(params, base, x0, x1, x2, t):
+    """``cos(k·x + φ + ω t)`` of the flow's mode whose parameters start at ``base``:
+    ``k`` (3), ``k × a`` (3), ``φ``, ``ω``."""
+    return cosine(params[base] * x0 + params[base + 1] * x1 + params[base + 2] * x2
+                  + params[base + 6] + params[base + 7] * t)
+
+
+@nb.njit(cache=True, inline="always")
 def _flow(t, x0, x1, x2, dim, params):
     """Velocity of the divergence-free random flow (see ``CurlNoise``) at one point."""
     modes = int(params[1])
@@ -111,9 +119,7 @@ def _flow(t, x0, x1, x2, dim, params):
     u2 = 0.0
     for m in range(modes):
         base = 2 + 8 * m
-        phase = (params[base] * x0 + params[base + 1] * x1 + params[base + 2] * x2
-                 + params[base + 6] + params[base + 7] * t)
-        c = cosine(phase)
+        c = _mode_cosine(params, base, x0, x1, x2, t)
         u0 += c * params[base + 3]
         u1 += c * params[base + 4]
         u2 += c * params[base + 5]
@@ -175,11 +181,9 @@ def add_curl_noise(t, position, velocity, mass, params, out):
                 x2[q] = position[first + q, 2]
         for m in range(modes):
             base = 2 + 8 * m
-            k0, k1, k2 = params[base], params[base + 1], params[base + 2]
             a0, a1, a2 = params[base + 3], params[base + 4], params[base + 5]
-            phi, omega = params[base + 6], params[base + 7]
             for q in range(count):
-                c = cosine(k0 * x0[q] + k1 * x1[q] + k2 * x2[q] + phi + omega * t)
+                c = _mode_cosine(params, base, x0[q], x1[q], x2[q], t)
                 u0[q] += c * a0
                 u1[q] += c * a1
                 u2[q] += c * a2
@@ -394,7 +398,7 @@ def gather_blocks(blocks, starts, sources, base, stride, out):
                 out[row + j] = 0.0
         # Each source's role and pair once, then its whole block: the same additions in
         # the same order as summing entry by entry (bit for bit), without a division per
-        # entry (8 → ~2 ms for a 100 × 100 cloth's 1.2 × 10⁶ entries).
+        # entry (8.0 → 4.7 ms for a 100 × 100 cloth's 1.15 × 10⁶ entries).
         for k in range(starts[u], starts[u + 1]):
             e = sources[k]
             role = e // m

@@ -73,7 +73,6 @@ def _all_finite(values: NDArray[np.float64]) -> bool:
     return bad == 0
 
 
-
 def _symplectic_euler(y: NDArray[np.float64], derivative: NDArray[np.float64], half: int,
                       dt: float, out: NDArray[np.float64]) -> None:
     # v₁ = v₀ + Δt a, then x₁ = x₀ + Δt v₁, per entry: NumPy's four passes' arithmetic.

@@ -265,15 +265,15 @@ class Particles:
         compact_rows(self._block[size : 2 * size].reshape(n, dim), alive,
                      self._block[kept : 2 * kept].reshape(n - removed, dim))
         # The other arrays are independent: the float64 ones are shared among the threads
-        # (10⁶ fire particles: 11 serial passes, 33 ms, in about half that).
+        # (10⁶ fire particles: 38 → ~20 ms a step), the rest compacted one by one.
         rows = [values[:n].reshape(n, -1) for values in (self._mass, self._id,
                                                          *self._fields.values())]
-        floats = [r for r in rows if r.dtype == np.float64 and r.flags.c_contiguous]
+        floats = [r for r in rows if r.dtype == np.float64]
         if floats:
             from numba.typed import List
             compact_each_in_place(List(floats), alive)
         for r in rows:
-            if not (r.dtype == np.float64 and r.flags.c_contiguous):
+            if r.dtype != np.float64:
                 compact_rows(r, alive, r)
         self.n -= removed
         self._refresh_views()
