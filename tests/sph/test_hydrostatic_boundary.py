@@ -8,7 +8,10 @@
   within 3 cm of the side walls). Hydrostatic equilibrium is a steady state (the truth),
   so after the start-up the water beside the walls must stay where it is: band set
   before measuring at a tenth of a spacing in a second. Measured, DFSPH: +0.5 mm; with
-  the mirrored pressure alone −21 mm.
+  the mirrored pressure alone −21 mm. WCSPH: −0.5 mm; −19 mm with the mirrored pressure
+  alone, and +3.9 mm while the samples read ρ0 beside water compressed by its depth (their
+  density now follows their pressure, Adami et al. 2012 eq. 28; with c_s doubled instead,
+  +0.3 mm: the turnover was the compression's).
 """
 
 from __future__ import annotations
@@ -75,10 +78,7 @@ def test_no_gravity_no_hydrostatic_part():
 
 
 @pytest.mark.parametrize("solver", [
-    "dfsph", pytest.param("wcsph", marks=[pytest.mark.slow, pytest.mark.xfail(
-        strict=True, reason="WCSPH: the water beside the walls rises 3.9 mm in the second "
-        "(−19 mm without the hydrostatic part; DFSPH +0.5 mm, −21 mm without); cause not "
-        "found")])])
+    "dfsph", pytest.param("wcsph", marks=pytest.mark.slow)])
 def test_a_resting_pool_stays_at_rest_beside_its_walls(solver, tmp_path):
     assert solver in PRESSURE_SOLVERS
     path = tmp_path / "pool.toml"

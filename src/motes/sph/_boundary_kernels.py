@@ -1,8 +1,12 @@
-"""Numba kernels of the boundary samples: the pressure's hydrostatic part (see
-motes.sph.solver), and pair forces summed onto their samples."""
+"""Numba kernels of the boundary samples: the pressure's hydrostatic part and the
+density it implies (see motes.sph.solver), and pair forces summed onto their samples."""
+
+import math
 
 import numba as nb
 import numpy as np
+
+from motes.sph._kernels import _cubic
 
 
 @nb.njit(parallel=True, cache=True)
@@ -49,6 +53,41 @@ def hydrostatic_boundary_accelerations(position, mass, boundary_volume, hydrosta
         out[i, 0] += a0
         out[i, 1] += a1
         out[i, 2] += a2
+
+
+@nb.njit(parallel=True, fastmath=True, cache=True)
+def hydrostatic_sample_densities(position, boundary_volume, hydrostatic, n_fluid, starts,
+                                 indices, h, sigma, rest_density, gravity, pressure,
+                                 stiffness, exponent, min_neighbours, density):
+    """Add ``Σ_b ρ0 V_b ((1 + p_b/B)^(1/γ) − 1) W_ib`` over the samples b with
+    ``hydrostatic[b]`` to ``density`` (n,), kg/m³, for particles with ``min_neighbours`` or
+    more listed.
+
+    A sample's density follows its pressure through the fluid's state equation (Adami, Hu
+    & Adams 2012, eq. 28), with ``p_b = max(p_i + ρ0 g·(x_b − x_i), 0)`` as in
+    :func:`hydrostatic_boundary_accelerations`; ``pressure`` (n,) is each particle's
+    ``p_i``, Pa, ``stiffness`` Tait's B, Pa. Without it a sample reads ρ0 beside water
+    compressed by its depth, so the water beside a wall reads too little density and
+    pressure, and a resting pool turns over.
+    """
+    g0, g1, g2 = gravity[0], gravity[1], gravity[2]
+    inverse = 1.0 / exponent
+    for i in nb.prange(n_fluid):
+        if starts[i + 1] - starts[i] < min_neighbours:
+            continue
+        extra = 0.0
+        for q in range(starts[i], starts[i + 1]):
+            j = indices[q]
+            if j < n_fluid or not hydrostatic[j - n_fluid]:
+                continue
+            d0 = position[j, 0] - position[i, 0]
+            d1 = position[j, 1] - position[i, 1]
+            d2 = position[j, 2] - position[i, 2]
+            w, _ = _cubic(math.sqrt(d0 * d0 + d1 * d1 + d2 * d2), h, sigma)
+            sample = max(pressure[i] + rest_density * (g0 * d0 + g1 * d1 + g2 * d2), 0.0)
+            extra += boundary_volume[j - n_fluid] * ((1.0 + sample / stiffness) ** inverse
+                                                     - 1.0) * w
+        density[i] += rest_density * extra
 
 
 @nb.njit(cache=True)

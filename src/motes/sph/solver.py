@@ -30,7 +30,8 @@ from motes.sph import _boundary_kernels, _kernels
 if TYPE_CHECKING:
     from motes.sph.neighbourhood import Neighbourhood
 
-__all__ = ["FULL_NEIGHBOURHOOD", "PressureSolver", "hydrostatic_boundary", "sample_forces"]
+__all__ = ["FULL_NEIGHBOURHOOD", "PressureSolver", "hydrostatic_boundary", "hydrostatic_density",
+           "sample_forces"]
 
 FULL_NEIGHBOURHOOD: dict[int, int] = {2: 7, 3: 20}
 """Fewest neighbours (fluid and samples) of a particle inside the fluid, by dimension (a
@@ -116,3 +117,30 @@ def hydrostatic_boundary(hood: Neighbourhood, floor: NDArray[np.float64]
         hood.indices, hood.gradients, hood.gravity, np.ascontiguousarray(floor),
         FULL_NEIGHBOURHOOD[hood.dim], out, pairs, with_reactions)
     return out, (hood.onto_samples(pairs) if with_reactions else None)
+
+
+def hydrostatic_density(hood: Neighbourhood, pressure: NDArray[np.float64], stiffness: float,
+                        exponent: float) -> NDArray[np.float64]:
+    """The particles' densities (n,), kg/m³, with each sample's density following its
+    hydrostatic pressure through Tait's equation (Adami, Hu & Adams 2012, eq. 28), for a
+    weakly compressible solver whose samples take the hydrostatic part; ``hood.density``
+    itself when they do not.
+
+    The samples are frozen fluid at ρ0, but water at depth d is compressed by about
+    ``g d / c_s²`` (0.5 % at the bottom of a pool with Becker & Teschner's c_s); beside a
+    wall the samples dilute that, the water there reads less pressure than at the same
+    depth inside, and a resting pool turns over (up beside the walls). ``pressure`` (n,),
+    Pa, is the state equation's from ``hood.density``: one explicit pass, so no state
+    carries over between steps.
+    """
+    if hood.gravity is None:
+        return hood.density
+    hydrostatic = hood.hydrostatic
+    if hydrostatic is None:
+        hydrostatic = np.ones(len(hood.boundary_volume), dtype=np.bool_)
+    density = hood.density.copy()
+    _boundary_kernels.hydrostatic_sample_densities(
+        hood.position, hood.boundary_volume, hydrostatic, hood.n, hood.starts, hood.indices,
+        hood.support, hood.sigma, hood.rest_density, hood.gravity, pressure, stiffness,
+        exponent, FULL_NEIGHBOURHOOD[hood.dim], density)
+    return density

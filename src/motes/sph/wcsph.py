@@ -9,7 +9,12 @@ import numpy as np
 from numpy.typing import NDArray
 
 from motes.sph import _kernels
-from motes.sph.solver import PressureSolver, hydrostatic_boundary, sample_forces
+from motes.sph.solver import (
+    PressureSolver,
+    hydrostatic_boundary,
+    hydrostatic_density,
+    sample_forces,
+)
 
 if TYPE_CHECKING:
     from motes.sph.neighbourhood import Neighbourhood
@@ -24,7 +29,10 @@ class WCSPH(PressureSolver):
     ``p = B ((ρ/ρ0)^γ − 1)``, ``B = ρ0 c_s² / γ``, γ = 7, with densities clamped at ρ0
     (no tension at the free surface, as SPlisHSPlasH); the symmetric pressure
     acceleration with mirrored boundary pressure (Akinci et al. 2012) is added as
-    ``v += Δt a_p`` — with the stepper's ``x += Δt v`` after it, symplectic Euler.
+    ``v += Δt a_p`` — with the stepper's ``x += Δt v`` after it, symplectic Euler. Samples
+    that take the hydrostatic part also take the density it implies
+    (:func:`~motes.sph.solver.hydrostatic_density`), so that water compressed by its depth
+    reads its density beside a wall too.
 
     Parameters
     ----------
@@ -45,6 +53,8 @@ class WCSPH(PressureSolver):
                                           default_factory=lambda: np.zeros(0))
     _hydrostatic_forces: NDArray[np.float64] | None = field(init=False, repr=False,
                                                             default=None)
+    _density: NDArray[np.float64] = field(init=False, repr=False,
+                                          default_factory=lambda: np.zeros(0))
 
     def __post_init__(self) -> None:
         if not (self.sound_speed > 0 and self.exponent > 0 and self.courant > 0):
@@ -58,10 +68,15 @@ class WCSPH(PressureSolver):
                       dt: float) -> None:
         if self.pressure.shape != hood.density.shape:
             self.pressure = np.empty_like(hood.density)
-        _kernels.tait_pressure(hood.density, hood.rest_density,
-                               self.stiffness(hood.rest_density), self.exponent, self.pressure)
+        stiffness = self.stiffness(hood.rest_density)
+        _kernels.tait_pressure(hood.density, hood.rest_density, stiffness, self.exponent,
+                               self.pressure)
+        self._density = hydrostatic_density(hood, self.pressure, stiffness, self.exponent)
+        if self._density is not hood.density:
+            _kernels.tait_pressure(self._density, hood.rest_density, stiffness, self.exponent,
+                                   self.pressure)
         acceleration = np.empty((hood.n, 3))
-        _kernels.pressure_accelerations(hood.mass, hood.density, self.pressure,
+        _kernels.pressure_accelerations(hood.mass, self._density, self.pressure,
                                         hood.boundary_volume, hood.n, hood.starts,
                                         hood.indices, hood.gradients, hood.rest_density,
                                         acceleration)
@@ -78,7 +93,7 @@ class WCSPH(PressureSolver):
     def boundary_forces(self, hood: Neighbourhood) -> NDArray[np.float64]:
         # a_i from sample b is −ρ0 V_b (p_i/ρ_i² + p_i/ρ0²) ∇W_ib (mirrored pressure).
         rest = hood.rest_density
-        coefficient = rest * (self.pressure / hood.density**2 + self.pressure / rest**2)
+        coefficient = rest * (self.pressure / self._density**2 + self.pressure / rest**2)
         forces = sample_forces(hood, coefficient)
         if self._hydrostatic_forces is not None:
             forces += self._hydrostatic_forces

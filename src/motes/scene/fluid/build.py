@@ -279,7 +279,7 @@ def build_fluid_scene(scene: FluidScene) -> BuiltScene:
         velocity = None if spec.velocity is None else np.tile(spec.velocity, (len(block), 1))
         particles.add(block, velocity, fluid.particle_mass, color=np.array(scene.color))
     colliders = []
-    if scene.container is not None:
+    if scene.container is not None and scene.container.safety_net:
         # A safety net behind the boundary samples: a lone fast particle has too few
         # neighbours for pressure (WCSPH clamps its density to ρ0) and could otherwise
         # cross a wall; this stops its centre at the tank's inner face.

@@ -101,6 +101,10 @@ class ContainerSpec(Strict):
     """Inner upper corner, m (the top along the last axis)."""
     open_top: bool = False
     """Leave the top open (particles may then leave the tank)."""
+    safety_net: bool = True
+    """Also stop particle centres at the inner faces (a restitution-0 box behind the
+    boundary samples), for a lone particle too fast for the pressure; the samples alone
+    hold the water (docs/sph.md), so turn it off to see them do it."""
 
 
 class SphereBoundarySpec(Strict):
