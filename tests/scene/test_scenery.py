@@ -164,7 +164,7 @@ def test_a_moving_sphere_is_a_mesh_that_goes_where_its_samples_go(tmp_path):
     mesh = UsdGeom.Mesh(stage.GetPrimAtPath("/motes/surfaces/sphere_0"))
     assert mesh
     drawn = [np.array(mesh.GetPointsAttr().Get(i), dtype=float).mean(axis=0) for i in range(4)]
-    simulated = [read_frame(out, i).models["obstacles"]["position"].mean(axis=0)
+    simulated = [read_frame(out, i).models["sphere_0"]["position"].mean(axis=0)
                  for i in range(4)]
     np.testing.assert_allclose(np.subtract(drawn, drawn[0]),
                                np.subtract(simulated, simulated[0]), atol=1e-6)

@@ -6,8 +6,8 @@ import re
 import numpy as np
 import pytest
 
-from motes.coupling import Soaking, Squeezing, WetCloth, Wetting
-from motes.rigid import KinematicObstacles
+from motes.coupling import Soaking, SolidBoundary, Squeezing, WetCloth, Wetting
+from motes.rigid import RigidBodies
 from motes.scene import builtin_scenes, load_scene, parse_scene
 from motes.scene.build import build_scene
 from motes.scene.load import SceneError
@@ -76,19 +76,22 @@ def test_every_builtin_runs_three_frames_and_stays_physical(name):
         assert particles.n > 0
         assert np.all(particles.field("age") <= particles.field("lifetime"))
     elif ENERGY[name] == "driven":
-        # A kinematic body does work on the fluid (energy may grow): it is where its keys
+        # A keyframed body does work on the fluid (energy may grow): it is where its keys
         # put it, and a porous one's water books hold.
-        # The fluid's samples where the keys put the obstacles (the fluid's own record,
-        # not the obstacle model's).
-        movers = [m for m in built.world.models.values() if isinstance(m, KinematicObstacles)]
+        # The fluid's samples where the keys put the keyframed bodies (the fluid's own
+        # record, not the bodies' model's).
         fluid = built.world.primary.fluid
-        for mover in movers:
-            starts = built.world.couplings[0].solids[0][1]
-            for body, start in enumerate(starts):
-                rest = mover.rest[body]
-                samples = fluid.boundary_samples[start:start + len(rest)]
-                keyed = rest + mover.paths[body].at(built.world.t)
-                np.testing.assert_allclose(samples, keyed, atol=1e-12)
+        movers = [(model, k) for model in built.world.models.values()
+                  if isinstance(model, RigidBodies)
+                  for k, body in enumerate(model.bodies) if body.path is not None]
+        boundary = next(c for c in built.world.couplings if isinstance(c, SolidBoundary))
+        for model, k in movers:
+            start = next(starts[k] for provider, starts in boundary.solids
+                         if getattr(provider, "__self__", None) is model)
+            rest = model.samples[k]
+            samples = fluid.boundary_samples[start:start + len(rest)]
+            keyed = rest + model.placed[k] + model.bodies[k].path.at(built.world.t)
+            np.testing.assert_allclose(samples, keyed, atol=1e-12)
         if wetting:
             total = wetting[0].water()["total_water"]
             assert water is not None and abs(total - water) <= 1e-12 * water

@@ -1,7 +1,7 @@
-"""Kinematic obstacles (``motion`` on ``[[spheres]]``/``[[meshes]]``): a sunk cylinder
-displaces its area of water (Archimedes, with a known bias that refinement removes), and
-the towed one of ``tow`` moves on its keyframes, keeps the water out, gives it at least
-the potential flow's energy and no more than its own work, and resumes bit for bit."""
+"""Keyframed obstacles (``motion`` on ``[[spheres]]``/``[[meshes]]``: rigid bodies that are
+not dynamic): a sunk cylinder displaces its area of water (Archimedes), and the towed one
+of ``tow`` moves on its keyframes, keeps the water out, gives it at least the potential
+flow's energy and no more than its own work, and resumes bit for bit."""
 
 from __future__ import annotations
 
@@ -20,41 +20,41 @@ from motes.world.coupling import Coupling
 COARSE = ("fluid.spacing=0.01", "simulation.checkpoint_every=1000")
 
 
-def _sunk_cylinder_rise(out, spacing: float, radius: float) -> float:
-    """The pool's rise far from a cylinder lowered into it (``tow``, a 0.5 m tank, a 14 cm
-    pool, the centre stopping 7 cm up), averaged over 1 s from 0.7 s after it stopped."""
+def _kept_out(out, spacing: float, radius: float) -> float:
+    """The area of water a cylinder lowered into a pool keeps out (``tow``, a 0.5 m tank, a
+    14 cm pool, the centre stopping 7 cm up), m²: a disc of radius r + 2s about its centre
+    less the water in it, N s² (water at rest fills its lattice cells, DFSPH holding ρ0),
+    averaged over 1 s from 0.7 s after it stopped."""
     run_scene(load_scene("tow", (f"fluid.spacing={spacing}", "simulation.checkpoint_every=1000",
                                  "container.upper=[0.5, 0.3]", "blocks.0.upper=[0.5, 0.14]",
                                  f"spheres.0.radius={radius}", "spheres.0.center=[0.25, 0.23]",
                                  "spheres.0.motion=[[0.1, [0.0, 0.0]], [0.8, [0.0, -0.16]]]",
                                  "simulation.frames=75")), out)
-    far_width = 0.2  # the columns x < 0.1 and x > 0.4
-    levels = []
+    reach = radius + 2 * spacing
+    areas = []
     for index in range(45, 76):
         position = read_frame(out, index).arrays["position"]
-        far = (position[:, 0] < 0.1) | (position[:, 0] > 0.4)
-        levels.append(np.count_nonzero(far) * spacing**2 / far_width)
-    return float(np.mean(levels) - 0.14)
+        inside = np.linalg.norm(position - [0.25, 0.07], axis=1) < reach
+        areas.append(np.pi * reach**2 - np.count_nonzero(inside) * spacing**2)
+    return float(np.mean(areas))
 
 
 @pytest.mark.slow
-def test_a_sunk_cylinder_raises_the_pool_by_its_area_over_the_width_under_refinement(
-        tmp_path):
-    """Archimedes: a cylinder of radius r sunk in a tank of width W raises the water by
-    π r² / W. Known error: the fluid keeps half a spacing s off the samples on the
-    cylinder's surface (as it does off the tank's walls, whose samples sit on the wall), so
-    the cylinder displaces about π (r + s/2)²: a bias of (1 + s/2r)² − 1, 10.25 % at
-    s = r/10, that vanishes under refinement. Checked: at s = r/10 the rise is within that
-    bias above π r²/W (and not below it by more than the 1 s average's slosh, 2 %), and
-    halving s from r/5 at least halves the error (first-order convergence to Archimedes)."""
-    radius, width = 0.05, 0.5
-    truth = np.pi * radius**2 / width
-    errors = {}
-    for spacing in (0.01, 0.005):
-        errors[spacing] = _sunk_cylinder_rise(tmp_path / str(spacing), spacing, radius) / truth - 1
-    bias = (1 + 0.005 / (2 * radius)) ** 2 - 1
-    assert -0.02 <= errors[0.005] <= bias, errors
-    assert abs(errors[0.005]) <= 0.5 * abs(errors[0.01]), errors
+def test_a_sunk_cylinder_keeps_out_its_area_of_water(tmp_path):
+    """Archimedes: a cylinder of radius r under water displaces π r² of it. The cylinder is
+    a body that is not dynamic, so the fluid sees it as frozen fluid: the lattice cells
+    inside it (π r² + 1.9 % at s = r/5, + 0.6 % at r/10). Checked at both within 2 %.
+
+    Measured: +1.0 % at r/5, −0.1 % at r/10. Until 2026-12-22 the cylinder was one surface
+    layer of samples with Akinci volumes, which kept the fluid half a spacing off its
+    surface: it displaced π (r + s/2)² (+29 % at r/5, +8 % at r/10). That was measured by
+    the pool's rise far from it, a 1 s mean of a level that sloshes by ±5 mm about its
+    15.7 mm rise with a period of ~0.85 s, so that mean is uncertain by several per cent;
+    counting the water round the cylinder does not slosh."""
+    radius = 0.05
+    errors = {spacing: _kept_out(tmp_path / str(spacing), spacing, radius)
+              / (np.pi * radius**2) - 1 for spacing in (0.01, 0.005)}
+    assert all(abs(error) <= 0.02 for error in errors.values()), errors
 
 
 def test_the_towed_cylinder_follows_its_keys_and_keeps_the_water_out(tmp_path):
@@ -63,7 +63,7 @@ def test_the_towed_cylinder_follows_its_keys_and_keeps_the_water_out(tmp_path):
         frames = file["frames"]
         for name in sorted(frames):
             frame = frames[name]
-            samples = frame["models/obstacles/position"][()]
+            samples = frame["models/sphere_0/position"][()]
             time = frame.attrs["time"]
             expected_x = 0.1 + 0.3 * min(max(time - 0.3, 0.0), 2.0)  # 0.3 m/s from 0.3 s
             np.testing.assert_allclose(samples.mean(axis=0), [expected_x, 0.1], atol=1e-9)
@@ -77,7 +77,7 @@ def test_a_resumed_tow_continues_bit_for_bit(resumes_bit_for_bit):
 
 
 class _Work(Coupling):
-    """The work a kinematic obstacle's samples do on the water, step by step: minus the
+    """The work a keyframed obstacle's samples do on the water, step by step: minus the
     force the water puts on each sample (pressure and wall friction, as the rigid bodies
     are handed it) dotted with the sample's velocity."""
 
@@ -117,9 +117,10 @@ def test_towing_gives_the_water_at_least_kelvins_energy_and_no_more_than_its_wor
     viscous: the drag is ~18 N/m)."""
     built = build_scene(load_scene("tow", (*COARSE, "simulation.frames=75")).scene)
     world = built.world
-    water, obstacles = world.primary, world.models["obstacles"]
+    water, obstacles = world.primary, world.models["bodies"]
     boundary = next(c for c in world.couplings if isinstance(c, SolidBoundary))
-    probe = _Work(water, obstacles, boundary.solids[0][1][0])
+    probe = _Work(water, obstacles, next(starts[0] for provider, starts in boundary.solids
+                                         if provider.__self__ is obstacles))
     world.couplings.append(probe)
     a, U, rho = 0.03, 0.3, 1000.0
     bound = 0.5 * towed_cylinder_added_mass(a, 0.1, 0.05 - 1.5 * U**2 / 9.81) * rho * np.pi * (

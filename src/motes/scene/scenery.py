@@ -223,6 +223,7 @@ def _fluid_parts(scene: Any, out: Path
                  ) -> tuple[tuple[Sheet, ...], tuple[Solid, ...], frozenset[str]]:
     """A fluid scene's sheets, solids, and the models they replace as spheres."""
     from motes.scene.fluid.bodies import body_shape
+    from motes.scene.fluid.schema import obstacle_name
 
     sheets: list[Sheet] = []
     first = 0
@@ -268,8 +269,11 @@ def _fluid_parts(scene: Any, out: Path
         solid.painted for solid in solids if solid.painted}
     if any(spec.mesh is None for spec in scene.porous):
         hidden.discard("porous")  # a porous box has no mesh: its samples stay spheres
-    if any(spec.motion is not None for spec in (*scene.spheres, *scene.meshes)):
-        hidden.add("obstacles")  # every moving sphere and mesh is drawn as its mesh
+    # Spheres and moving meshes are bodies: a fixed sphere is drawn with the tank's props,
+    # a moving one and a moving mesh as its mesh, none of them as its samples.
+    hidden |= {obstacle_name("sphere", k) for k in range(len(scene.spheres))}
+    hidden |= {obstacle_name("mesh", k) for k, spec in enumerate(scene.meshes)
+               if spec.motion is not None}
     return tuple(sheets), tuple(solids), frozenset(hidden)
 
 

@@ -16,9 +16,9 @@ from motes.porous import PorousBody
 from motes.rigid import Ball, Body, Box, Cylinder, MeshShape, RigidBodies, Shape, Wall
 from motes.rigid.rotation import euler_quaternion
 from motes.scene.fluid.body_spec import BodySpec
-from motes.scene.fluid.schema import FluidScene
+from motes.scene.fluid.schema import FluidScene, obstacle_name
 
-__all__ = ["SceneBodies", "body_shape", "scene_bodies"]
+__all__ = ["OBSTACLE_COLOR", "SceneBodies", "body_shape", "scene_bodies"]
 
 
 def body_shape(spec: BodySpec, dim: int) -> Shape:
@@ -115,32 +115,66 @@ def _carried(scene: FluidScene, porous: list[PorousBody]
     return found
 
 
+OBSTACLE_COLOR = (0.62, 0.64, 0.68)
+"""The grey of obstacles' samples where they are drawn."""
+
+
+def _obstacles(scene: FluidScene) -> list[tuple[Body, list[float]]]:
+    """Every ``[[spheres]]`` entry and every ``[[meshes]]`` entry that moves, as a body that is
+    not dynamic (fixed, or carried along its ``motion``), and where its centre starts.
+
+    Nothing pushes such a body, so its mass is never used; it is given the water's density.
+    A moving mesh must be closed (its samples are the lattice cells inside it)."""
+    found = []
+    density = scene.fluid.rest_density
+    for k, sphere in enumerate(scene.spheres):
+        path = Keyframes(sphere.motion) if sphere.motion is not None else None
+        found.append((Body.of(Ball(sphere.radius, dim=scene.dim), density=density,
+                              name=obstacle_name("sphere", k), dynamic=False, path=path,
+                              color=OBSTACLE_COLOR), list(sphere.center)))
+    for k, spec in enumerate(scene.meshes):
+        if spec.motion is None:
+            continue  # a static mesh is a surface of boundary samples (it may be open)
+        shape = MeshShape(load_mesh(spec.path).placed(spec.scale, spec.offset))
+        found.append((Body.of(shape, density=density, name=obstacle_name("mesh", k),
+                              dynamic=False, path=Keyframes(spec.motion),
+                              color=OBSTACLE_COLOR), [float(v) for v in shape.offset]))
+    return found
+
+
 def scene_bodies(scene: FluidScene, gravity: NDArray[np.float64],
                  porous: list[PorousBody] | None = None) -> SceneBodies | None:
-    """The ``[[bodies]]`` of a scene and its dynamic porous bodies as one
-    :class:`RigidBodies` (None when it has neither)."""
+    """The ``[[bodies]]`` of a scene, its obstacles (bodies that are not dynamic) and its
+    dynamic porous bodies as one :class:`RigidBodies` (None when it has none of them)."""
     carried = _carried(scene, porous or [])
-    if not scene.bodies and not carried:
+    obstacles = _obstacles(scene)
+    if not scene.bodies and not obstacles and not carried:
         return None
     dim, spacing = scene.dim, scene.fluid.spacing
     bodies, samples, volumes = [], [], []
     for spec in scene.bodies:
-        shape = body_shape(spec, dim)
-        bodies.append(Body.of(shape, density=spec.density, mass=spec.mass, name=spec.name,
-                              restitution=spec.restitution, friction=spec.friction,
-                              dynamic=spec.dynamic, release=spec.release,
+        bodies.append(Body.of(body_shape(spec, dim), density=spec.density, mass=spec.mass,
+                              name=spec.name, restitution=spec.restitution,
+                              friction=spec.friction, dynamic=spec.dynamic,
+                              release=spec.release,
                               path=Keyframes(spec.motion) if spec.motion is not None else None,
                               color=tuple(spec.color)))
-        rest, volume = shape.samples(spacing)
+    bodies += [body for body, _ in obstacles]
+    for solid in bodies:
+        assert solid.shape is not None
+        rest, volume = solid.shape.samples(spacing)
         samples.append(rest)
         volumes.append(np.full(len(rest), volume))
+    still = np.zeros(1 if dim == 2 else 3)
     spin = [np.atleast_1d(np.asarray(s.angular_velocity or 0.0, dtype=np.float64))
-            for s in scene.bodies]
-    positions = [list(s.position) for s in scene.bodies]
-    orientations = [_orientation(s, dim) for s in scene.bodies]
-    velocities = [s.velocity or [0.0] * dim for s in scene.bodies]
-    for j, _, body, rigid in carried:
-        rest = body.rest_position
+            for s in scene.bodies] + [still] * len(obstacles)
+    positions = [list(s.position) for s in scene.bodies] + [at for _, at in obstacles]
+    upright = np.zeros(1) if dim == 2 else np.array([1.0, 0.0, 0.0, 0.0])
+    orientations = [_orientation(s, dim) for s in scene.bodies] + [upright] * len(obstacles)
+    velocities = ([s.velocity or [0.0] * dim for s in scene.bodies]
+                  + [[0.0] * dim] * len(obstacles))
+    for j, _, sponge, rigid in carried:
+        rest = sponge.rest_position
         bodies.append(rigid)
         positions.append(list(0.5 * (rest.min(axis=0) + rest.max(axis=0))))
         orientations.append(np.zeros(1) if dim == 2 else np.array([1.0, 0.0, 0.0, 0.0]))
@@ -153,6 +187,6 @@ def scene_bodies(scene: FluidScene, gravity: NDArray[np.float64],
         angular_velocity=np.array([np.resize(w, 3 if dim == 3 else 1) for w in spin]),
         gravity=gravity, max_step=scene.simulation.max_step, samples=samples,
         sample_volume=volumes, sample_spacing=spacing, walls=tank_walls(scene), name="bodies")
-    first = len(scene.bodies)
+    first = len(scene.bodies) + len(obstacles)
     return SceneBodies(model=model, samples=samples, volumes=volumes,
                        carried=[(j, first + i) for i, (j, *_) in enumerate(carried)])

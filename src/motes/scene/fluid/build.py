@@ -1,12 +1,12 @@
 """Build ``model = "fluid"`` scenes: a world of an SPH fluid in a tank, and the solids it
-meets — static obstacles (boundary samples), moving obstacles and porous bodies (models of
-their own, joined to the fluid by couplings)."""
+meets — static meshes (boundary samples), rigid bodies (spheres and moving meshes among
+them, as bodies that are not dynamic), porous bodies and cloth (models of their own,
+joined to the fluid by couplings)."""
 
 from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
@@ -24,13 +24,11 @@ from motes.coupling import (
     Wetting,
 )
 from motes.forces import Gravity
-from motes.geometry.keyframes import Keyframes
 from motes.geometry.mesh import lattice_inside, load_mesh
-from motes.geometry.surface import mesh_samples, sphere_samples
+from motes.geometry.surface import mesh_samples
 from motes.particles.system import ParticleSystem
 from motes.porous import PorousBody
 from motes.porous.model import PorousModel
-from motes.rigid import KinematicObstacles
 from motes.scene.built import BuiltScene, box_edges
 from motes.scene.fluid.bodies import SceneBodies, scene_bodies
 from motes.scene.fluid.cloth import SceneCloth, cloth_columns, cloth_volumes, scene_cloth
@@ -85,26 +83,13 @@ def _solver(scene: FluidScene, gravity: NDArray[np.float64],
     return WCSPH(sound_speed=sound_speed, courant=settings.acoustic_courant)
 
 
-@dataclass(frozen=True)
-class _Mover:
-    """A kinematic obstacle: its run of boundary samples, their volumes and their
-    keyframed offset."""
-
-    start: int
-    rest: NDArray[np.float64]
-    volume: NDArray[np.float64]
-    keys: Keyframes
-
-
 def _boundary(scene: FluidScene, lattice_volume: float, bodies: list[PorousBody],
               rigid: SceneBodies | None, cloth: SceneCloth | None
-              ) -> tuple[NDArray[np.float64], NDArray[np.float64], list[_Mover],
-                         NDArray[np.bool_]]:
-    """Samples and volumes: the tank's lattice walls and porous bodies are frozen fluid
-    (of their own lattice), obstacles, rigid bodies and cloth Akinci's (rigid bodies',
-    then the cloth's, last); the obstacles that move; and which samples take the
-    hydrostatic pressure (the tank's, the obstacles' and the rigid bodies'; not the
-    porous bodies' or the cloth's)."""
+              ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.bool_]]:
+    """Samples and volumes: the tank's lattice walls, porous bodies and rigid bodies are
+    frozen fluid (of their own lattice), static meshes and cloth Akinci's (rigid bodies',
+    then the cloth's, last); and which samples take the hydrostatic pressure (the tank's,
+    the static meshes' and the rigid bodies'; not the porous bodies' or the cloth's)."""
     spacing, dim = scene.fluid.spacing, scene.dim
     samples, volumes = [np.zeros((0, dim))], [np.zeros(0)]
     if scene.container is not None:
@@ -112,19 +97,12 @@ def _boundary(scene: FluidScene, lattice_volume: float, bodies: list[PorousBody]
                                   open_top=scene.container.open_top)
         samples.append(walls)
         volumes.append(np.full(len(walls), lattice_volume))
-    surfaces = [(sphere_samples(s.center, s.radius, spacing, dim), s.motion)
-                for s in scene.spheres]
     for spec in scene.meshes:
-        surfaces.append((mesh_samples(load_mesh(spec.path).placed(spec.scale, spec.offset),
-                                      spacing), spec.motion))
-    movers = []
-    for surface, motion in surfaces:
-        volume = boundary_volumes(surface, 2.0 * spacing, dim)
-        if motion is not None:
-            movers.append(_Mover(start=sum(len(part) for part in samples), rest=surface,
-                                 volume=volume, keys=Keyframes(motion)))
-        samples.append(surface)
-        volumes.append(volume)
+        if spec.motion is None:  # a moving mesh is a body
+            surface = mesh_samples(load_mesh(spec.path).placed(spec.scale, spec.offset),
+                                   spacing)
+            samples.append(surface)
+            volumes.append(boundary_volumes(surface, 2.0 * spacing, dim))
     fixed = sum(len(part) for part in samples)
     for body in bodies:
         samples.append(body.position)
@@ -139,7 +117,7 @@ def _boundary(scene: FluidScene, lattice_volume: float, bodies: list[PorousBody]
         volumes += cloth_volumes(cloth, 2.0 * spacing)
     index = np.arange(sum(len(part) for part in samples))
     hydrostatic = (index < fixed) | ((index >= porous) & (index < solid))
-    return np.concatenate(samples), np.concatenate(volumes), movers, hydrostatic
+    return np.concatenate(samples), np.concatenate(volumes), hydrostatic
 
 
 def _block_lattice(scene: FluidScene, spec: FluidBlockSpec) -> NDArray[np.float64]:
@@ -220,21 +198,15 @@ def _cloth_couplings(water: FluidModel, cloth: SceneCloth, first: int,
 def _outside(points: NDArray[np.float64], bodies: list[PorousBody], scene: FluidScene,
              rigid: SceneBodies | None) -> NDArray[np.float64]:
     """The fluid particles of a block farther than one sample spacing from every porous
-    body and from a solid sphere's surface samples (where it starts), as the tank's walls
-    are, and half a spacing outside every rigid body (whose samples lie half a spacing
-    inside it): fluid overlapping a solid would blow up at the first step (at half a
-    spacing off the samples it starts 46 % compressed)."""
+    body, as the tank's walls are, and half a spacing outside every rigid body, obstacles
+    among them (whose samples lie half a spacing inside it): fluid overlapping a solid would
+    blow up at the first step (at half a spacing off the samples it starts 46 %
+    compressed)."""
     keep = np.ones(len(points), dtype=bool) if rigid is None else rigid.keep(
         points, scene.fluid.spacing)
     for body in bodies:
         distance, _ = cKDTree(body.position).query(points, distance_upper_bound=body.spacing)
         keep &= ~np.isfinite(distance)
-    for sphere in scene.spheres:
-        center = np.asarray(sphere.center, dtype=np.float64)
-        if sphere.motion is not None:
-            center = center + Keyframes(sphere.motion).at(0.0)
-        reach = sphere.radius + scene.fluid.spacing
-        keep &= np.linalg.norm(points - center, axis=1) > reach
     return np.asarray(points[keep])
 
 
@@ -260,7 +232,7 @@ def build_fluid_scene(scene: FluidScene) -> BuiltScene:
     rigid = scene_bodies(scene, gravity, bodies)
     cloth = scene_cloth(scene, gravity)
     lattices = [_block_lattice(scene, spec) for spec in scene.blocks]
-    samples, volumes, movers, hydrostatic = _boundary(scene, lattice, bodies, rigid, cloth)
+    samples, volumes, hydrostatic = _boundary(scene, lattice, bodies, rigid, cloth)
     pressure = _solver(scene, gravity, lattices)
     fluid = SPHFluid(spacing=settings.spacing, dim=dim, rest_density=settings.rest_density,
                      viscosity=settings.viscosity,
@@ -308,11 +280,6 @@ def build_fluid_scene(scene: FluidScene) -> BuiltScene:
     models: list[Model] = [water]
     couplings: list[Coupling] = []
     solids = []
-    if movers:
-        obstacles = KinematicObstacles([m.rest for m in movers], [m.volume for m in movers],
-                                       [m.keys for m in movers], spacing=settings.spacing)
-        models.append(obstacles)
-        solids.append((obstacles.boundary_samples, [m.start for m in movers]))
     porous = PorousModel(bodies) if bodies else None
     cloth_samples = 0 if cloth is None else sum(len(c) for c in cloth.samples)
     first_cloth = len(samples) - cloth_samples

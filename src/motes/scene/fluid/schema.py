@@ -116,14 +116,22 @@ class SphereBoundarySpec(Strict):
     radius: Positive
     """Radius, m."""
     motion: list[tuple[float, list[float]]] | None = None
-    """A kinematic obstacle: keyframes ``[t, [dx, dy(, dz)]]`` (s, m) of its translation
-    from where it is placed, linear between keys, held outside them (static when
-    omitted). It pushes and drags the fluid, and is drawn and exported per frame as the
-    ``obstacles`` model."""
+    """Keyframes ``[t, [dx, dy(, dz)]]`` (s, m) of its translation from where it is
+    placed, linear between keys, held outside them (fixed when omitted). A sphere is a
+    rigid body that is not dynamic, named ``sphere_<k>`` in ``run.h5`` (its ``pose``,
+    ``velocity`` and samples) and ``diagnostics.csv``: it pushes and drags the fluid, and
+    the bodies collide with it."""
+
+
+def obstacle_name(kind: str, index: int) -> str:
+    """The body name of ``[[spheres]]`` entry ``index`` (kind ``sphere``) or of a moving
+    ``[[meshes]]`` entry (kind ``mesh``): ``sphere_0``, ``mesh_1``."""
+    return f"{kind}_{index}"
 
 
 class MeshBoundarySpec(Strict):
-    """``[[meshes]]``: a triangle mesh (OBJ or PLY, 3-D) sampled as a boundary surface."""
+    """``[[meshes]]``: a triangle mesh (OBJ or PLY, 3-D) sampled as a boundary surface, or,
+    with ``motion``, a closed one carried as a rigid body that is not dynamic."""
 
     vector_fields: ClassVar[tuple[str, ...]] = ("offset",)
     path: str
@@ -133,10 +141,10 @@ class MeshBoundarySpec(Strict):
     offset: Vector = Field(default_factory=lambda: [0.0, 0.0, 0.0])
     """Added after scaling, m."""
     motion: list[tuple[float, list[float]]] | None = None
-    """A kinematic obstacle: keyframes ``[t, [dx, dy(, dz)]]`` (s, m) of its translation
-    from where it is placed, linear between keys, held outside them (static when
-    omitted). It pushes and drags the fluid, and is drawn and exported per frame as the
-    ``obstacles`` model."""
+    """Keyframes ``[t, [dx, dy(, dz)]]`` (s, m) of its translation from where it is
+    placed, linear between keys, held outside them (a static surface when omitted). A
+    moving mesh must be closed: it is a rigid body that is not dynamic, sampled as the
+    lattice cells inside it and named ``mesh_<k>`` in ``run.h5`` and ``diagnostics.csv``."""
 
 
 class InflowSpec(Strict):
@@ -287,7 +295,7 @@ class FluidScene(SceneBase):
                 raise ValueError(f"{where}: {error}") from None
             if names.index(body.name) != k:
                 raise ValueError(f"{where}: another body is named {body.name!r}")
-            if body.name in ("porous", "obstacles", "bodies"):
+            if body.name in ("porous", "bodies"):
                 raise ValueError(f"{where}: the name {body.name!r} is taken by a model")
         spacing = self.fluid.spacing
         boxes: list[tuple[str, list[float], list[float]]] = []
@@ -305,11 +313,15 @@ class FluidScene(SceneBase):
                 boxes.append((where, item.lower, item.upper))
         check_porous(self.porous, self.bodies, self.dim)
         taken = [*names, *(porous_name(spec, k) for k, spec in enumerate(self.porous)
-                           if spec.dynamic or spec.soft is not None)]
+                           if spec.dynamic or spec.soft is not None),
+                 *(obstacle_name("sphere", k) for k in range(len(self.spheres))),
+                 *(obstacle_name("mesh", k) for k, spec in enumerate(self.meshes)
+                   if spec.motion is not None)]
         for name in taken:
             if taken.count(name) > 1:
-                raise ValueError(f"two bodies are named {name!r}")
-            if name in ("porous", "obstacles", "bodies"):
+                raise ValueError(f"two bodies are named {name!r} (spheres and moving meshes "
+                                 "are bodies named sphere_<k>, mesh_<k>)")
+            if name in ("porous", "bodies"):
                 raise ValueError(f"the name {name!r} is taken by a model")
         moving: list[tuple[str, list[tuple[float, list[float]]] | None]] = [
             *((f"porous[{k}]", b.motion) for k, b in enumerate(self.porous)),
