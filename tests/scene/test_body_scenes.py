@@ -1,5 +1,6 @@
 """``[[bodies]]`` in fluid scenes: what a run writes per body, resuming, fluid cut away
-from bodies at the start, every shape builds, and bad bodies are refused with their key."""
+from bodies at the start, every shape builds, bad bodies are refused with their key, and a
+body lands on a sphere obstacle."""
 
 from __future__ import annotations
 
@@ -135,3 +136,22 @@ def test_every_shape_builds_in_3d_and_steps(tmp_path):
 def test_bad_bodies_say_what_is_wrong(override, message):
     with pytest.raises(ValueError, match=message):
         load_scene("float-2d", (override,))
+
+
+def test_a_body_lands_on_a_sphere_obstacle_and_stays_on_it():
+    """A ``[[spheres]]`` obstacle is a fixed body, so a dynamic disc dropped on it lands on
+    it, not through it: let go 0.12 m above its top, the disc's centre goes no lower than
+    the sum of the radii (1e-4 m allowed; measured exactly there, the speculative contact
+    closing the gap) and is at rest after 2 s (the pool is far below)."""
+    built = build_scene(load_scene("float-2d", (
+        "spheres=[{center = [0.5, 0.65], radius = 0.05}]",
+        "bodies=[{name = 'disc', shape = 'sphere', radius = 0.03, density = 500, "
+        "position = [0.5, 0.85]}]")).scene)
+    bodies = next(m for m in built.world.models.values() if isinstance(m, RigidBodies))
+    disc = bodies.names.index("disc")
+    lowest = np.inf
+    for _ in range(60):  # 2 s at float-2d's 30 frames a second
+        built.world.advance_frame()
+        lowest = min(lowest, float(bodies.position[disc, 1]))
+    assert lowest >= 0.65 + 0.05 + 0.03 - 1e-4, lowest
+    assert abs(bodies.velocity[disc, 1]) < 0.01
