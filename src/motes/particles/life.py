@@ -9,11 +9,16 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from motes.particles._kernels import piecewise_linear
+from motes.particles._kernels import age_and_ramp, piecewise_linear
 from motes.particles.operators import Operator, StepContext
 from motes.state import Particles
 
 __all__ = ["Burst", "Curve", "Life"]
+
+_NO_TOUCH = np.zeros(0, dtype=np.bool_)
+_NO_VALUES = np.zeros(0)
+_NO_CURVE = (np.zeros(1), np.ones((1, 1)))
+"""Stand-ins the life kernel takes for a missing contact mask, field or curve (unread)."""
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -44,6 +49,11 @@ class Curve:
         out = np.empty((x.shape[0], self._values.shape[1]))
         piecewise_linear(x, self._at, self._values, out)
         return out[:, 0] if out.shape[1] == 1 else out
+
+
+def _stops(curve: Curve | None) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """A curve's stop positions and values for the life kernel (a stand-in when None)."""
+    return _NO_CURVE if curve is None else (curve._at, curve._values)
 
 
 @dataclass(kw_only=True)
@@ -168,35 +178,27 @@ class Life(Operator):
         touching, self._touching = self._touching, None
         if particles.n == 0:
             return False
-        dt = step.dt
-        age = particles.field("age")
-        age += dt
-        lifetime = particles.field("lifetime")
-        dead = age > lifetime
-        if self.region is not None:
-            lower, upper = (np.asarray(v, dtype=np.float64) for v in self.region)
-            outside = np.any((particles.position < lower) | (particles.position > upper), axis=1)
-            dead |= outside
-        if touching is not None:
-            dead |= touching
-        a = np.clip(age / lifetime, 0.0, 1.0)
-        tint = particles.field("tint")
-        color = tint * self.color(a) if self.color is not None else tint
-        alpha = particles.field("alpha")
-        if self.alpha is not None:
-            alpha_now = particles.field("alpha_birth") * self.alpha(a)
-            alpha[:] = alpha_now
-        if self.min_intensity > 0:
-            dead |= alpha * np.max(color, axis=1) < self.min_intensity
-        particles.field("color")[:] = color
-        if self.size is not None:
-            particles.field("radius")[:] = particles.field("radius_birth") * self.size(a)
+        lower, upper = (_NO_VALUES, _NO_VALUES) if self.region is None else (
+            np.asarray(v, dtype=np.float64) for v in self.region)
+        field = particles.field
+        # Birth values exist only where their ramp is set.
+        alpha_birth = field("alpha_birth") if self.alpha is not None else _NO_VALUES
+        radius_birth, radius = ((field("radius_birth"), field("radius"))
+                                if self.size is not None else (_NO_VALUES, _NO_VALUES))
+        dead = np.empty(particles.n, dtype=np.bool_)
+        died = age_and_ramp(
+            step.dt, field("age"), field("lifetime"), particles.position, lower, upper,
+            self.region is not None, _NO_TOUCH if touching is None else touching,
+            touching is not None, field("tint"), *_stops(self.color), self.color is not None,
+            field("color"), alpha_birth, *_stops(self.alpha), self.alpha is not None,
+            field("alpha"), self.min_intensity, radius_birth, *_stops(self.size),
+            self.size is not None, radius, dead)
         parents = None
-        if self.burst is not None and dead.any():
-            dying = dead & (particles.field("generation") == 0)
-            parents = (particles.position[dying].copy(), particles.velocity[dying].copy(),
-                       particles.field("tint")[dying].copy(), particles.mass[dying].copy())
-        removed = particles.remove(dead) if dead.any() else 0
+        if self.burst is not None and died:
+            first = dead & (field("generation") == 0)
+            parents = (particles.position[first].copy(), particles.velocity[first].copy(),
+                       field("tint")[first].copy(), particles.mass[first].copy())
+        removed = particles.remove(dead) if died else 0
         self.deaths += removed
         if parents is not None and self.burst is not None:
             self.burst.spawn(particles, *parents)
