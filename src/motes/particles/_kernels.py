@@ -22,6 +22,18 @@ def curve_slopes(at, values):
 
 
 @nb.njit(inline="always")
+def _segment(at, value):
+    """j with ``at[j] <= value < at[j + 1]`` (−1 below the first stop, the last index at or
+    past the last, −1 for NaN): ``searchsorted(at, value, "right") − 1`` for increasing
+    stops, as a count of the stops at or below ``value``. Branch-free: with random ages a
+    search's exit is mispredicted (a scan or Numba's searchsorted took 6 ms of 10 at 10⁶)."""
+    j = -1
+    for m in range(at.shape[0]):
+        j += 1 if at[m] <= value else 0
+    return j
+
+
+@nb.njit(inline="always")
 def _interp(value, j, at, values, slopes, k):
     """Column k of the curve at ``value``, whose segment is j (``at[j] <= value``): the
     arithmetic of NumPy's ``interp`` (the exact-stop and NaN fallbacks, clamping to the
@@ -52,7 +64,7 @@ def piecewise_linear(x, at, values, out):
     NumPy walks the ages once per column."""
     slopes = curve_slopes(at, values)
     for i in nb.prange(x.shape[0]):
-        j = np.searchsorted(at, x[i], side="right") - 1  # at[j] <= x < at[j + 1]
+        j = _segment(at, x[i])
         for k in range(values.shape[1]):
             out[i, k] = _interp(x[i], j, at, values, slopes, k)
 
@@ -88,7 +100,7 @@ def age_and_ramp(dt, age, lifetime, position, lower, upper, region, touching, to
             gone = True
         a = min(max(age[i] / lifetime[i], 0.0), 1.0)
         brightest = -np.inf
-        j = np.searchsorted(color_at, a, side="right") - 1
+        j = _segment(color_at, a)
         for k in range(3):
             c = tint[i, k]
             if ramp_color:
@@ -97,12 +109,12 @@ def age_and_ramp(dt, age, lifetime, position, lower, upper, region, touching, to
             color[i, k] = c
             brightest = max(brightest, c)
         if ramp_alpha:
-            j = np.searchsorted(alpha_at, a, side="right") - 1
+            j = _segment(alpha_at, a)
             alpha[i] = alpha_birth[i] * _interp(a, j, alpha_at, alpha_values, alpha_slopes, 0)
         if min_intensity > 0 and alpha[i] * brightest < min_intensity:
             gone = True
         if ramp_size:
-            j = np.searchsorted(size_at, a, side="right") - 1
+            j = _segment(size_at, a)
             radius[i] = radius_birth[i] * _interp(a, j, size_at, size_values, size_slopes, 0)
         dead[i] = gone
     return np.count_nonzero(dead)
