@@ -144,6 +144,7 @@ def test_a_body_lands_on_a_sphere_obstacle_and_stays_on_it():
     the sum of the radii (1e-4 m allowed; measured exactly there, the speculative contact
     closing the gap) and is at rest after 2 s (the pool is far below)."""
     built = build_scene(load_scene("float-2d", (
+        "fluid.spacing=0.02", "blocks[0].upper=[1.0, 0.2]",
         "spheres=[{center = [0.5, 0.65], radius = 0.05}]",
         "bodies=[{name = 'disc', shape = 'sphere', radius = 0.03, density = 500, "
         "position = [0.5, 0.85]}]")).scene)
