@@ -156,3 +156,19 @@ def test_a_body_lands_on_a_sphere_obstacle_and_stays_on_it():
         lowest = min(lowest, float(bodies.position[disc, 1]))
     assert lowest >= 0.65 + 0.05 + 0.03 - 1e-4, lowest
     assert abs(bodies.velocity[disc, 1]) < 0.01
+
+
+def test_a_moving_mesh_is_a_body_carried_on_its_keys():
+    """A ``[[meshes]]`` entry with ``motion`` is a body that is not dynamic, ``mesh_0``: its
+    centre goes where its keys put it, its samples with it, at the keys' velocity."""
+    mesh = (f"meshes=[{{path = '{TORUS}', scale = 2.0, offset = [1.0, 0.0, 1.5], "
+            "motion = [[0.0, [0.0, 0.0, 0.0]], [0.1, [0.0, 0.0, -0.2]]]}]")
+    built = build_scene(load_scene("dam-break-3d", ("fluid.spacing=0.1", mesh)).scene)
+    bodies = next(m for m in built.world.models.values() if isinstance(m, RigidBodies))
+    k = bodies.names.index("mesh_0")
+    start = bodies.position[k].copy()
+    built.world.advance_frame()  # 1/30 s
+    t = built.world.t
+    np.testing.assert_allclose(bodies.position[k] - start, [0.0, 0.0, -2.0 * t], atol=1e-12)
+    np.testing.assert_allclose(bodies.velocity[k], [0.0, 0.0, -2.0], atol=1e-12)
+    assert not bodies.bodies[k].dynamic

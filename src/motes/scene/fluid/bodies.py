@@ -18,7 +18,7 @@ from motes.rigid.rotation import euler_quaternion
 from motes.scene.fluid.body_spec import BodySpec
 from motes.scene.fluid.schema import FluidScene, obstacle_name
 
-__all__ = ["OBSTACLE_COLOR", "SceneBodies", "body_shape", "scene_bodies"]
+__all__ = ["SceneBodies", "body_shape", "scene_bodies"]
 
 
 def body_shape(spec: BodySpec, dim: int) -> Shape:
@@ -115,7 +115,7 @@ def _carried(scene: FluidScene, porous: list[PorousBody]
     return found
 
 
-OBSTACLE_COLOR = (0.62, 0.64, 0.68)
+_OBSTACLE_COLOR = (0.62, 0.64, 0.68)
 """The grey of obstacles' samples where they are drawn."""
 
 
@@ -131,14 +131,14 @@ def _obstacles(scene: FluidScene) -> list[tuple[Body, list[float]]]:
         path = Keyframes(sphere.motion) if sphere.motion is not None else None
         found.append((Body.of(Ball(sphere.radius, dim=scene.dim), density=density,
                               name=obstacle_name("sphere", k), dynamic=False, path=path,
-                              color=OBSTACLE_COLOR), list(sphere.center)))
+                              color=_OBSTACLE_COLOR), list(sphere.center)))
     for k, spec in enumerate(scene.meshes):
         if spec.motion is None:
             continue  # a static mesh is a surface of boundary samples (it may be open)
         shape = MeshShape(load_mesh(spec.path).placed(spec.scale, spec.offset))
         found.append((Body.of(shape, density=density, name=obstacle_name("mesh", k),
                               dynamic=False, path=Keyframes(spec.motion),
-                              color=OBSTACLE_COLOR), [float(v) for v in shape.offset]))
+                              color=_OBSTACLE_COLOR), [float(v) for v in shape.offset]))
     return found
 
 
