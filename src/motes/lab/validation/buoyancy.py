@@ -15,6 +15,7 @@
 
 from __future__ import annotations
 
+import itertools
 from typing import TYPE_CHECKING, ClassVar
 
 import numpy as np
@@ -99,9 +100,11 @@ class ArchimedesSlab(ValidationCase):
 
     Judged: every ratio in a 0.5 m pool 2 m wide, at H = 10 spacings. The scene's own
     1 m tank halves the room the water has and doubles the side walls' bias on the level
-    (:func:`slab_drafts`); the full run shows it, in 1, 2 and 4 m tanks. It also shows the
-    refinement H = 5, 10, 20 in a 0.25 m pool 1 m wide: at 5 mm spacing the 100 rows of
-    the 0.5 m pool are beyond DFSPH's start-up (docs/rigid.md), the 50 of this one are not.
+    (:func:`slab_drafts`); the full run shows it, in 1, 2 and 4 m tanks. The full run also
+    refines H = 5, 10, 20 in a 0.25 m pool 2 m wide (at 5 mm spacing the 100 rows of the
+    0.5 m pool are beyond DFSPH's start-up, docs/rigid.md; the 50 of this one are not) and
+    judges that the worst error over the ratios falls at each refinement (the issue's
+    "closer at 20").
     """
 
     name = "archimedes-slab"
@@ -116,9 +119,10 @@ class ArchimedesSlab(ValidationCase):
     """(pool depth, spacing, tank width) of the judged runs, m."""
     shown: ClassVar[tuple[tuple[float, float, float, tuple[float, ...]], ...]] = (
         (0.5, 0.01, 1.0, (0.25, 0.5, 0.75)), (0.5, 0.01, 4.0, (0.25,)),
-        (0.25, 0.02, 1.0, (0.25, 0.5, 0.75)), (0.25, 0.01, 1.0, (0.25, 0.5, 0.75)),
-        (0.25, 0.005, 1.0, (0.25, 0.5, 0.75)))
-    """(depth, spacing, tank, ratios) of the full run's other runs."""
+        (0.25, 0.02, 2.0, (0.25, 0.5, 0.75)), (0.25, 0.01, 2.0, (0.25, 0.5, 0.75)),
+        (0.25, 0.005, 2.0, (0.25, 0.5, 0.75)))
+    """(depth, spacing, tank, ratios) of the full run's other runs; the 0.25 m pool's are the
+    refinement."""
 
     def run(self, quick: bool) -> Outcome:
         frames = 90 if quick else 120
@@ -140,14 +144,19 @@ class ArchimedesSlab(ValidationCase):
                                             "dashed"))
         judged = {key[3]: e for key, e in errors.items() if key[:3] == self.judged}
         worst = max(abs(e) for e in judged.values())
+        refined = [max(abs(errors[0.25, s, w, r]) for r in self.ratios)
+                   for d, s, w, _ in self.shown if d == 0.25] if not quick else []
         rows = [(f"s = {r}, pool {d} m deep, {w:g} m wide, H = {round(SLAB_HEIGHT / s)} "
                  "spacings", f"{e:+.1%}") for (d, s, w, r), e in errors.items()]
         if not quick:
             spacings = [s for d, s, w, _ in self.shown if d == 0.25]
             heights = [SLAB_HEIGHT / s for s in spacings]
+            rows.append(("worst over the ratios, 0.25 m pool, H = "
+                         + " → ".join(str(round(h)) for h in heights),
+                         " → ".join(f"{e:.1%}" for e in refined)))
             series = [
-                *(Series.of(f"s = {r}, 0.25 m pool, 1 m tank", heights,
-                            [100 * errors[0.25, s, 1.0, r] for s in spacings])
+                *(Series.of(f"s = {r}, 0.25 m pool, 2 m tank", heights,
+                            [100 * errors[0.25, s, 2.0, r] for s in spacings])
                   for r in self.ratios),
                 *(Series.of(f"0.5 m pool, {w:g} m tank", [10.0] * len(rs),
                             [100 * errors[0.5, 0.01, w, r] for r in rs], "points")
@@ -156,8 +165,9 @@ class ArchimedesSlab(ValidationCase):
                   for label, v in (("band +5 %", 5.0), ("band −5 %", -5.0)))]
         return Outcome(
             measured=worst, expected=0.0,
-            tolerance=f"|d/(sH) − 1| ≤ {self.band:.0%} at H = 10 (2 m tank)",
-            passed=worst <= self.band,
+            tolerance=f"|d/(sH) − 1| ≤ {self.band:.0%} at H = 10 (2 m tank)"
+                      + ("" if quick else "; the worst error falls with H = 5, 10, 20"),
+            passed=worst <= self.band and all(b < a for a, b in itertools.pairwise(refined)),
             summary=", ".join(f"s = {r}: {e:+.1%}" for r, e in judged.items()),
             figure=Figure("t (s)", "draft / H", series) if quick else Figure(
                 "H (spacings)", "mean draft / (s H) − 1 (%)", series, log_x=True),
