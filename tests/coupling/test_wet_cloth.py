@@ -21,76 +21,25 @@ import copy
 import numpy as np
 import pytest
 
-from motes.cloth import cloth_grid
-from motes.coupling import WetCloth, WetSheet
-from motes.forces import DampedSprings, Gravity
-from motes.particles import ParticleModel, ParticleSystem
-from motes.porous import MATERIALS, PorousSheet, PorousSheetModel
-from motes.state import FieldSpec, Particles
-from motes.world import World
-
-G = 9.81
-SPACING = 0.02
-SPANS = 20
-DRY_MASS = 0.0002  # kg per node: 1 kg/m², a heavy towel
-STIFFNESS = 2000.0  # N/m
-PRESTRETCH = 0.05
-
-
-def _strip(saturation: float | np.ndarray, *, permeability: float = 1e-14,
-           wet_stiffness: float = 1.0,
-           pinned: bool = True, seed: int | None = None) -> World:
-    """A strip of SPANS spans, two nodes wide, in the x–y plane, its end rows pinned and
-    its lengthwise springs at rest ``PRESTRETCH`` shorter than the spans (tension
-    ``T₀ = k d ε / (1 + ε)`` per row)."""
-    grid = cloth_grid((SPANS + 1, 2), SPACING, np.zeros(3))
-    particles = Particles(3, fields={"color": FieldSpec(shape=(3,), default=0.9),
-                                     "pinned": FieldSpec(default=0.0)})
-    ends = np.isin(np.arange(grid.position.shape[0]) // 2, [0, SPANS])
-    velocity = None
-    if seed is not None:
-        velocity = np.random.default_rng(seed).normal(scale=0.1, size=grid.position.shape)
-    particles.add(grid.position, velocity, DRY_MASS, color=np.array([0.8, 0.3, 0.2]),
-                  pinned=(ends & pinned).astype(float))
-    along = grid.structural[: SPANS * 2]  # (i, j)–(i+1, j): the first of the structural set
-    lengthwise = DampedSprings(pairs=along, rest_length=SPACING / (1 + PRESTRETCH),
-                               stiffness=STIFFNESS, damping=0.2)
-    across = DampedSprings.from_positions(grid.structural[SPANS * 2:], grid.position,
-                                          stiffness=STIFFNESS, damping=0.2)
-    system = ParticleSystem(particles=particles,
-                            forces=[Gravity(acceleration=(0.0, 0.0, -G)), lengthwise, across])
-    cloth = ParticleModel(system, "backward_euler", 1 / 60, fps=10, name="cloth")
-    width, area = grid.dual_cells(SPACING)
-    sheet = PorousSheet(position=grid.position, edges=grid.structural, rest_length=SPACING,
-                        width=width, area=area, thickness=0.003,
-                        material=MATERIALS["cloth"].with_(permeability=permeability),
-                        gravity=(0.0, 0.0, -G), initial_saturation=saturation)
-    water = PorousSheetModel([sheet])
-    wet = WetSheet(first=0, dry_mass=np.full(sheet.n, DRY_MASS),
-                   dry_color=np.tile([0.8, 0.3, 0.2], (sheet.n, 1)),
-                   springs=[lengthwise, across], wet_stiffness=wet_stiffness)
-    return World([cloth, water], [WetCloth(cloth=cloth, water=water, sheets=[wet])], fps=10)
-
-
-def _mid_sag(world: World) -> float:
-    z = world.model("cloth").particles.position[:, 2]  # type: ignore[attr-defined]
-    return float(-z[(SPANS // 2) * 2: (SPANS // 2) * 2 + 2].mean())
-
-
-def _node_load(world: World) -> float:
-    """The mean weight of an interior node, N."""
-    mass = world.model("cloth").particles.mass  # type: ignore[attr-defined]
-    interior = ~np.isin(np.arange(mass.size) // 2, [0, SPANS])
-    return float(mass[interior].mean() * G)
+from motes.lab.validation.wet_cloth import (
+    DRY_MASS,
+    SPACING,
+    SPANS,
+    STIFFNESS,
+    mid_sag,
+    node_load,
+    string_tension,
+)
+from motes.lab.validation.wet_cloth import wet_strip as _strip
 
 
 def test_a_wet_strip_sags_as_a_taut_string_by_its_weight():
-    tension = STIFFNESS * SPACING * PRESTRETCH / (1 + PRESTRETCH)
+    tension = string_tension()
     sags, loads = {}, {}
     for name, saturation in {"dry": 0.0, "wet": 0.8}.items():
         world = _strip(saturation)
         world.run(frames=40)  # 4 s: the damped strip is at rest
-        sags[name], loads[name] = _mid_sag(world), _node_load(world)
+        sags[name], loads[name] = mid_sag(world), node_load(world)
         predicted = loads[name] * SPACING * SPANS**2 / (8 * tension)
         assert sags[name] == pytest.approx(predicted, rel=0.05), (name, sags[name], predicted)
     assert loads["wet"] > 2 * loads["dry"]  # a real difference to measure

@@ -32,7 +32,8 @@ CI_GROUPS = {
                       "kepler-invariants", "lj-step0-32000", "lj-step0-4000",
                       "lj-step100-published", "lj-step100-lammps"),
     "fluids": ("hydrostatic", "dam-break-mps", "dam-break-martin-moyce", "vicsek-transition"),
-    "porous-and-surfaces": ("sorptivity", "squeeze-release", "mesh-inertia", "surface-volume"),
+    "porous-and-surfaces": ("sorptivity", "squeeze-release", "cloth-sag", "mesh-inertia",
+                            "surface-volume"),
 }
 """CI's cases in three tests, so that its two workers share them (one test of all 17 took
 ~150 s of one worker); cases that compile the same kernels stay together."""

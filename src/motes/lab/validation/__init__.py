@@ -31,6 +31,7 @@ from motes.lab.validation.seepage import GreenAmptSoakIn, PondThroughSlab
 from motes.lab.validation.settling import TerminalVelocity
 from motes.lab.validation.squeeze import SqueezeRelease
 from motes.lab.validation.surfaces import SurfaceVolume
+from motes.lab.validation.wet_cloth import ClothSag
 
 __all__ = ["CASES", "Figure", "Outcome", "Series", "UnavailableError", "ValidationCase"]
 
@@ -40,7 +41,7 @@ CASES: dict[str, type[ValidationCase]] = {case.name: case for case in (
     Hydrostatic, DamBreakMPS, DamBreakMartinMoyce, ArchimedesSlab, NeutralBuoyancy,
     HeavySlabRests, TerminalVelocity,
     Sorptivity, PondedSlab, CapillaryRise, PondThroughSlab, GreenAmptSoakIn,
-    SqueezeRelease,
+    SqueezeRelease, ClothSag,
     VicsekTransition,
     TorqueFreeTumbling, IncLineFriction, MeshInertia, HangingChain,
     SurfaceVolume,
