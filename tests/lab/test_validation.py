@@ -24,7 +24,7 @@ LONGEST = ("archimedes-slab", "neutral-buoyancy", "heavy-slab-rests", "soak-in-g
            "rigid-tumbling", "rigid-incline", "terminal-velocity")
 """The quick suite's longest cases (archimedes-slab 43 s, neutral-buoyancy 28 s and
 terminal-velocity 21 s of the whole suite's 143 s on 2026-12-21, in one process with its
-compiles): CI runs the other 17; the whole quick suite is a slow test, and the full suite
+compiles): CI runs the others; the whole quick suite is a slow test, and the full suite
 makes docs/validation.md."""
 
 CI_GROUPS = {
@@ -35,7 +35,7 @@ CI_GROUPS = {
     "porous-and-surfaces": ("sorptivity", "squeeze-release", "cloth-sag", "mesh-inertia",
                             "surface-volume"),
 }
-"""CI's cases in three tests, so that its two workers share them (one test of all 17 took
+"""CI's cases in three tests, so that its two workers share them (one test of the 17 took
 ~150 s of one worker); cases that compile the same kernels stay together."""
 
 
