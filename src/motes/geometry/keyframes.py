@@ -1,6 +1,6 @@
 """Keyframed motion: a piecewise-linear path through (time, vector) keys.
 
-Emitters follow one (their position), kinematic obstacles and porous bodies another (their
+Emitters follow one (their position), keyframed bodies and porous bodies another (their
 offset from where they are placed).
 """
 
