@@ -50,10 +50,15 @@ class Curve:
         piecewise_linear(x, self._at, self._values, out)
         return out[:, 0] if out.shape[1] == 1 else out
 
+    def table(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """The stops' positions (k,) and values (k, columns), as the compiled life pass
+        takes them."""
+        return self._at, self._values
+
 
 def _stops(curve: Curve | None) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """A curve's stop positions and values for the life kernel (a stand-in when None)."""
-    return _NO_CURVE if curve is None else (curve._at, curve._values)
+    return _NO_CURVE if curve is None else curve.table()
 
 
 @dataclass(kw_only=True)
