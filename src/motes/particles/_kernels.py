@@ -100,7 +100,7 @@ def age_and_ramp(dt, age, lifetime, position, lower, upper, region, touching, to
             gone = True
         a = min(max(age[i] / lifetime[i], 0.0), 1.0)
         brightest = -np.inf
-        j = _segment(color_at, a)
+        j = _segment(color_at, a) if ramp_color else 0
         for k in range(3):
             c = tint[i, k]
             if ramp_color:

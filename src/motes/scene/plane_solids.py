@@ -79,6 +79,8 @@ def _rigid_motion(rest: NDArray[np.float64], now: NDArray[np.float64]
 
 
 def _solids(scene: Any, start: dict[str, Any]) -> list[tuple[Solid, _Carried | None]]:
+    from motes.scene.fluid.schema import obstacle_name
+
     solids: list[tuple[Solid, _Carried | None]] = []
     for spec in scene.bodies:
         outline = (_rectangle(np.multiply(spec.size, -0.5), np.multiply(spec.size, 0.5))
@@ -99,7 +101,8 @@ def _solids(scene: Any, start: dict[str, Any]) -> list[tuple[Solid, _Carried | N
     for index, spec in enumerate(scene.spheres):
         if spec.motion is not None:  # a static disc is one of the stage's spheres
             solids.append((Solid(_fan(_disc(spec.center, spec.radius)),
-                                 motion=Keyframes(spec.motion), name=f"sphere_{index}"), None))
+                                 motion=Keyframes(spec.motion),
+                                 name=obstacle_name("sphere", index)), None))
     return solids
 
 

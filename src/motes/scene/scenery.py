@@ -256,7 +256,7 @@ def _fluid_parts(scene: Any, out: Path
     for index, spec in enumerate(scene.meshes):
         solids.append(Solid(load_mesh(spec.path).placed(spec.scale, spec.offset),
                             motion=None if spec.motion is None else Keyframes(spec.motion),
-                            name=f"mesh_{index}"))
+                            name=obstacle_name("mesh", index)))
     for index, spec in enumerate(scene.spheres):
         # A static sphere is drawn (and exported) as a sphere of the tank's props; a moving
         # one is a mesh on its keyframes, as a moving mesh is.
@@ -264,7 +264,8 @@ def _fluid_parts(scene: Any, out: Path
             sphere = sphere_mesh(spec.radius)
             solids.append(Solid(TriangleMesh(vertices=sphere.vertices + spec.center,
                                              triangles=sphere.triangles),
-                                motion=Keyframes(spec.motion), name=f"sphere_{index}"))
+                                motion=Keyframes(spec.motion),
+                                name=obstacle_name("sphere", index)))
     hidden = {sheet.model for sheet in sheets if sheet.model} | {
         solid.painted for solid in solids if solid.painted}
     if any(spec.mesh is None for spec in scene.porous):
